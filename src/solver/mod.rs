@@ -1,0 +1,634 @@
+//! The exact solver (issue 2, item 3): a vehicle crossing a piecewise-linear
+//! road is an LTI system between the instants a wheel crosses a breakpoint
+//! (the paper's phases). [`simulate`] steps exactly to each such instant and
+//! uses the first-order-hold exponential ([`discrete::Step`]) in between,
+//! with the uniform-`dt` step cached per contact configuration.
+//!
+//! One entry point, [`simulate`], streams samples to an [`Observer`];
+//! [`forced_response`] records them all into a [`TimeResponse`] with named
+//! signals.
+
+pub mod discrete;
+pub mod state_space;
+
+use crate::error::{Error, Result};
+use crate::profile::Travel;
+use crate::vehicle::{Contact, Multibody};
+pub use discrete::Step;
+use nalgebra::DVector;
+pub use state_space::StateSpace;
+
+/// How the compliant roadway is applied (SPEC §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Compliance {
+    /// Deck/slab tires rigid, pavement tires in series with the roadway.
+    Switched,
+    /// The paper's "new tires" for the whole passage.
+    Series,
+}
+
+impl Compliance {
+    /// Parses `switched` or `series`.
+    pub fn parse(what: &str, s: &str) -> Result<Self> {
+        match s {
+            "switched" => Ok(Compliance::Switched),
+            "series" => Ok(Compliance::Series),
+            _ => Err(Error::invalid(what, format!("expected 'switched' or 'series', got '{s}'"))),
+        }
+    }
+    /// `switched` or `series`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Compliance::Switched => "switched",
+            Compliance::Series => "series",
+        }
+    }
+}
+
+/// Whether a jump in the road gives the axle the tire damper's impulse `c_t·Δ` (SPEC §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepImpulse {
+    /// Exact for the model: the axle velocity jumps by `c_t·Δ/m_axle`.
+    Include,
+    /// The paper's assumption: a step changes no velocity.
+    Neglect,
+}
+
+impl StepImpulse {
+    /// Parses `include` or `neglect`.
+    pub fn parse(what: &str, s: &str) -> Result<Self> {
+        match s {
+            "include" => Ok(StepImpulse::Include),
+            "neglect" => Ok(StepImpulse::Neglect),
+            _ => Err(Error::invalid(what, format!("expected 'include' or 'neglect', got '{s}'"))),
+        }
+    }
+    /// `include` or `neglect`.
+    pub fn name(self) -> &'static str {
+        match self {
+            StepImpulse::Include => "include",
+            StepImpulse::Neglect => "neglect",
+        }
+    }
+}
+
+/// The approach roadway under the pavement (SPEC §2, paper eqs. 31–32).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Roadway {
+    /// Roadway stiffness k, N/m; `None` for a rigid pavement.
+    pub stiffness_n_m: Option<f64>,
+    /// Roadway damping c, N·s/m; `None` means the paper's `c/c_t = k/k_t`.
+    pub damping_n_s_m: Option<f64>,
+    /// How the compliance is applied.
+    pub compliance: Compliance,
+}
+
+impl Default for Roadway {
+    fn default() -> Self {
+        Roadway {
+            stiffness_n_m: None,
+            damping_n_s_m: None,
+            compliance: Compliance::Switched,
+        }
+    }
+}
+
+/// The system of one contact configuration, with its cached `dt` step and
+/// output rows on `w = [z; ξ; ξ̇]`.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// Which tires are on the pavement (bit i: tire i).
+    pub mask: usize,
+    /// Contacts per tire.
+    pub contacts: Vec<Contact>,
+    /// The state space.
+    pub ss: StateSpace,
+    /// The exact step of length `dt`.
+    pub step: Step,
+    /// Rider acceleration row, m/s².
+    pub rider_acc: Vec<f64>,
+    /// Dynamic tire-force rows, N.
+    pub tire_force: Vec<Vec<f64>>,
+    /// Road offset per tire, m: `−P_static/k` on a compliant pavement.
+    pub offset_m: Vec<f64>,
+}
+
+/// A vehicle prepared for simulation on a given roadway with a given `dt`:
+/// the systems of every contact configuration and their `dt` steps.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// The multibody description.
+    pub multibody: Multibody,
+    /// The approach roadway.
+    pub roadway: Roadway,
+    /// Output sampling interval, s.
+    pub dt_s: f64,
+    configs: Vec<Config>,
+}
+
+/// `a·b` over equal-length slices.
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl Model {
+    /// Prepares `multibody` on `roadway` for sampling interval `dt_s`.
+    pub fn new(multibody: Multibody, roadway: Roadway, dt_s: f64) -> Result<Model> {
+        crate::error::positive("--dt", dt_s)?;
+        let nt = multibody.tires.len();
+        let mut configs: Vec<Config> = Vec::with_capacity(1 << nt);
+        for mask in 0..(1usize << nt) {
+            let mut contacts = Vec::with_capacity(nt);
+            let mut offset_m = Vec::with_capacity(nt);
+            for (i, t) in multibody.tires.iter().enumerate() {
+                let on_pavement = mask & (1 << i) != 0;
+                let (contact, off) = match roadway.stiffness_n_m {
+                    None => (Contact::Rigid, 0.0),
+                    Some(k) => {
+                        let compliant =
+                            on_pavement || roadway.compliance == Compliance::Series;
+                        let contact = if !compliant {
+                            Contact::Rigid
+                        } else {
+                            match roadway.damping_n_s_m {
+                                Some(c) if (c - k * t.c_n_s_m / t.k_n_m).abs() > 1e-9 * c.abs().max(1.0) => {
+                                    Contact::Node { k_n_m: k, c_n_s_m: c }
+                                }
+                                _ => Contact::Series { k_n_m: k },
+                            }
+                        };
+                        let off = if on_pavement { -t.static_load_n / k } else { 0.0 };
+                        (contact, off)
+                    }
+                };
+                contacts.push(contact);
+                offset_m.push(off);
+            }
+            if let Some(same) = configs.iter().find(|c| c.contacts == contacts) {
+                let mut c = same.clone();
+                c.mask = mask;
+                c.offset_m = offset_m;
+                configs.push(c);
+                continue;
+            }
+            let so = multibody.assemble(&contacts);
+            let ss = StateSpace::new(&so)?;
+            let step = Step::new(&ss, dt_s);
+            let rider_acc = ss.rider_acc.iter().copied().collect();
+            let tire_force = (0..nt)
+                .map(|i| ss.tire_force.row(i).iter().copied().collect())
+                .collect();
+            configs.push(Config {
+                mask,
+                contacts,
+                ss,
+                step,
+                rider_acc,
+                tire_force,
+                offset_m,
+            });
+        }
+        Ok(Model {
+            multibody,
+            roadway,
+            dt_s,
+            configs,
+        })
+    }
+
+    /// The configuration with tires on the pavement given by `mask`.
+    pub fn config(&self, mask: usize) -> &Config {
+        &self.configs[mask]
+    }
+
+    /// Static wheel loads, N, front to rear.
+    pub fn static_loads_n(&self) -> Vec<f64> {
+        self.multibody.tires.iter().map(|t| t.static_load_n).collect()
+    }
+
+    /// The number of tires.
+    pub fn n_tires(&self) -> usize {
+        self.multibody.tires.len()
+    }
+}
+
+/// How the vehicle drives over a traversed profile (SPEC §2).
+#[derive(Debug, Clone)]
+pub struct Drive {
+    /// The profile in travel coordinates.
+    pub travel: Travel,
+    /// Constant speed, m/s.
+    pub speed_m_s: f64,
+    /// Distance of the front wheel before the first breakpoint at t = 0, m.
+    pub lead_in_m: f64,
+    /// Record length, s; `None`: until the last axle is 5 s past the last breakpoint.
+    pub duration_s: Option<f64>,
+    /// What a road jump does to the axle velocities.
+    pub step_impulse: StepImpulse,
+}
+
+/// The time-line of a passage: the instants wheels cross breakpoints and the
+/// segment each wheel is on in between.
+#[derive(Debug, Clone)]
+pub struct Timeline {
+    /// Interval start times, s (the first is 0).
+    pub starts_s: Vec<f64>,
+    /// Segment index of each wheel in each interval (`[interval][wheel]`).
+    pub segments: Vec<Vec<usize>>,
+    /// Segment index of each wheel just before t = 0.
+    pub initial_segments: Vec<usize>,
+    /// End of the record, s.
+    pub duration_s: f64,
+    /// Front-wheel travel coordinate at t = 0, m.
+    pub s0_m: f64,
+    /// Distances of the wheels behind the front wheel, m.
+    pub behind_m: Vec<f64>,
+}
+
+impl Drive {
+    /// The default record length: until the last wheel is 5 s past the last breakpoint.
+    pub fn default_duration_s(&self, behind_m: &[f64]) -> f64 {
+        let s0 = self.travel.breaks_s_m[0] - self.lead_in_m;
+        let last = *self.travel.breaks_s_m.last().expect("a profile has a breakpoint");
+        let l = behind_m.iter().copied().fold(0.0, f64::max);
+        (last + l - s0) / self.speed_m_s + 5.0
+    }
+
+    /// Builds the time-line for wheels at `behind_m` behind the front wheel.
+    pub fn timeline(&self, behind_m: &[f64]) -> Result<Timeline> {
+        crate::error::positive("--speed", self.speed_m_s)?;
+        crate::error::non_negative("--lead-in", self.lead_in_m)?;
+        let duration = match self.duration_s {
+            Some(d) => crate::error::positive("--duration", d)?,
+            None => self.default_duration_s(behind_m),
+        };
+        let v = self.speed_m_s;
+        let s0 = self.travel.breaks_s_m[0] - self.lead_in_m;
+        let cross = |i: usize, s_j: f64| (s_j + behind_m[i] - s0) / v;
+        let mut times: Vec<f64> = vec![0.0];
+        for i in 0..behind_m.len() {
+            for &sj in &self.travel.breaks_s_m {
+                let t = cross(i, sj);
+                if t > 0.0 && t < duration {
+                    times.push(t);
+                }
+            }
+        }
+        times.sort_by(f64::total_cmp);
+        times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * duration.max(1.0));
+        let seg_at = |i: usize, t: f64, strict: bool| {
+            self.travel
+                .breaks_s_m
+                .iter()
+                .filter(|&&sj| {
+                    let tc = cross(i, sj);
+                    if strict { tc < t } else { tc <= t + 1e-12 * duration.max(1.0) }
+                })
+                .count()
+        };
+        let segments = times
+            .iter()
+            .map(|&t| (0..behind_m.len()).map(|i| seg_at(i, t, false)).collect())
+            .collect();
+        let initial_segments = (0..behind_m.len()).map(|i| seg_at(i, 0.0, true)).collect();
+        Ok(Timeline {
+            starts_s: times,
+            segments,
+            initial_segments,
+            duration_s: duration,
+            s0_m: s0,
+            behind_m: behind_m.to_vec(),
+        })
+    }
+}
+
+/// One output sample handed to an [`Observer`].
+pub struct Sample<'a> {
+    /// Sample index (t = k·dt).
+    pub k: usize,
+    /// Time, s.
+    pub t_s: f64,
+    /// `w = [z; ξ; ξ̇]` of the configuration in force.
+    pub w: &'a [f64],
+    /// The configuration in force.
+    pub config: &'a Config,
+}
+
+impl Sample<'_> {
+    /// Rider (seat point) vertical acceleration, m/s².
+    #[inline]
+    pub fn rider_acc_m_s2(&self) -> f64 {
+        dot(&self.config.rider_acc, self.w)
+    }
+    /// Dynamic part of tire i's force, N (add the static load for the total).
+    #[inline]
+    pub fn tire_force_dynamic_n(&self, i: usize) -> f64 {
+        dot(&self.config.tire_force[i], self.w)
+    }
+    /// Road height under tire i as the solver sees it (with the compliant offset), m.
+    #[inline]
+    pub fn road_m(&self, i: usize) -> f64 {
+        self.w[self.config.ss.nz() + i]
+    }
+}
+
+/// Receives the samples of a simulation, in time order.
+pub trait Observer {
+    /// Called once before the first sample with the number of samples.
+    fn start(&mut self, _n_samples: usize, _dt_s: f64) {}
+    /// Called for each sample.
+    fn sample(&mut self, s: &Sample<'_>);
+}
+
+/// Road inputs of interval `iv`: heights at time `t0` and rates, per wheel.
+fn road_inputs(
+    model: &Model,
+    drive: &Drive,
+    tl: &Timeline,
+    segs: &[usize],
+    t: f64,
+    xi: &mut [f64],
+    rate: &mut [f64],
+) -> usize {
+    let mut mask = 0;
+    for (i, &sg) in segs.iter().enumerate() {
+        if drive.travel.segments[sg].pavement {
+            mask |= 1 << i;
+        }
+    }
+    let cfg = model.config(mask);
+    for (i, &sg) in segs.iter().enumerate() {
+        let seg = &drive.travel.segments[sg];
+        let s = tl.s0_m + drive.speed_m_s * t - tl.behind_m[i];
+        xi[i] = seg.height_m(s) + cfg.offset_m[i];
+        rate[i] = seg.slope * drive.speed_m_s;
+    }
+    mask
+}
+
+/// Re-expresses the state of configuration `from` (road `xi_from`) in
+/// configuration `to`: displacements and massive velocities continuous, a
+/// new roadway node starting at the height its tire stood on.
+fn transfer_state(
+    from: &Config,
+    to: &Config,
+    z: &DVector<f64>,
+    xi_from: &DVector<f64>,
+    xi_encode: &DVector<f64>,
+) -> DVector<f64> {
+    let (q, vm) = from.ss.decode(z, xi_from);
+    if from.contacts == to.contacts {
+        return to.ss.encode(&q, &vm, xi_encode);
+    }
+    let nv = from.ss.dof_names.len() - node_count(&from.contacts);
+    let n_to = to.ss.dof_names.len();
+    let mut q_to = DVector::zeros(n_to);
+    q_to.rows_mut(0, nv).copy_from(&q.rows(0, nv));
+    let (mut k_from, mut k_to) = (nv, nv);
+    for (i, (cf, ct)) in from.contacts.iter().zip(&to.contacts).enumerate() {
+        let had = matches!(cf, Contact::Node { .. });
+        let has = matches!(ct, Contact::Node { .. });
+        if has {
+            q_to[k_to] = if had { q[k_from] } else { xi_from[i] };
+            k_to += 1;
+        }
+        if had {
+            k_from += 1;
+        }
+    }
+    // Vehicle massive DOFs are the same set in every configuration.
+    to.ss.encode(&q_to, &vm, xi_encode)
+}
+
+fn node_count(c: &[Contact]) -> usize {
+    c.iter().filter(|c| matches!(c, Contact::Node { .. })).count()
+}
+
+/// Simulates `model` on `drive`, handing every sample `t = k·dt`,
+/// `k = 0..=round(duration/dt)`, to `obs`. Samples at a breakpoint instant
+/// show the state just after it. Returns the number of samples.
+pub fn simulate(model: &Model, drive: &Drive, obs: &mut dyn Observer) -> Result<usize> {
+    let behind: Vec<f64> = model.multibody.tires.iter().map(|t| t.behind_front_m).collect();
+    let tl = drive.timeline(&behind)?;
+    let dt = model.dt_s;
+    let n_steps = (tl.duration_s / dt).round() as usize;
+    let nt = behind.len();
+    obs.start(n_steps + 1, dt);
+
+    let mut xi = vec![0.0; nt];
+    let mut rate = vec![0.0; nt];
+    // Steady state just before t = 0.
+    let mask0 = road_inputs(model, drive, &tl, &tl.initial_segments, 0.0, &mut xi, &mut rate);
+    let mut cfg = model.config(mask0);
+    let mut z = cfg
+        .ss
+        .steady_state(&DVector::from_column_slice(&xi), &DVector::from_column_slice(&rate))?;
+    let mut xi_prev = DVector::from_column_slice(&xi);
+
+    let max_nz = (0..(1 << nt)).map(|m| model.config(m).ss.nz()).max().unwrap_or(0);
+    let mut w = vec![0.0; max_nz + 2 * nt];
+    let mut znext = vec![0.0; max_nz];
+    let mut k = 0usize;
+    let n_iv = tl.starts_s.len();
+    for iv in 0..n_iv {
+        let t0 = tl.starts_s[iv];
+        let t1 = if iv + 1 < n_iv { tl.starts_s[iv + 1] } else { tl.duration_s };
+        let mask = road_inputs(model, drive, &tl, &tl.segments[iv], t0, &mut xi, &mut rate);
+        let new_cfg = model.config(mask);
+        let xi_new = DVector::from_column_slice(&xi);
+        // Transition at t0 (SPEC §2): include → states (integrated forces)
+        // held while ξ jumps; neglect → velocities held.
+        let xi_enc = match drive.step_impulse {
+            StepImpulse::Include => &xi_prev,
+            StepImpulse::Neglect => &xi_new,
+        };
+        z = transfer_state(cfg, new_cfg, &z, &xi_prev, xi_enc);
+        cfg = new_cfg;
+        let nz = cfg.ss.nz();
+        let nw = nz + 2 * nt;
+        let w = &mut w[..nw];
+        w[..nz].copy_from_slice(z.as_slice());
+        w[nz + nt..].copy_from_slice(&rate);
+        let xi0 = xi.clone();
+        let set_xi = |w: &mut [f64], t: f64| {
+            for i in 0..nt {
+                w[nz + i] = xi0[i] + rate[i] * (t - t0);
+            }
+        };
+        set_xi(w, t0);
+        let mut t = t0;
+        let tol = 1e-9 * dt;
+        let last = iv + 1 == n_iv;
+        loop {
+            if k > n_steps {
+                break;
+            }
+            let tk = k as f64 * dt;
+            let inside = if last { tk <= t1 + tol } else { tk < t1 - tol };
+            if !inside {
+                break;
+            }
+            let h = tk - t;
+            if h > tol {
+                let znz = &mut znext[..nz];
+                if (h - dt).abs() <= tol {
+                    cfg.step.apply(w, znz);
+                } else {
+                    Step::new(&cfg.ss, h).apply(w, znz);
+                }
+                w[..nz].copy_from_slice(znz);
+                set_xi(w, tk);
+            }
+            t = tk;
+            obs.sample(&Sample {
+                k,
+                t_s: tk,
+                w,
+                config: cfg,
+            });
+            k += 1;
+        }
+        let h = t1 - t;
+        if !last && h > tol {
+            let znz = &mut znext[..nz];
+            Step::new(&cfg.ss, h).apply(w, znz);
+            w[..nz].copy_from_slice(znz);
+            set_xi(w, t1);
+        }
+        z = DVector::from_column_slice(&w[..nz]);
+        xi_prev = DVector::from_column_slice(&w[nz..nz + nt]);
+    }
+    Ok(n_steps + 1)
+}
+
+/// A named, unit-carrying signal of a [`TimeResponse`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Signal {
+    /// Column name with its unit, e.g. `y1_acc_m_s2`.
+    pub name: String,
+    /// Samples.
+    pub values: Vec<f64>,
+}
+
+/// The whole time history of a run: time and named signals (python-control's
+/// `TimeResponseData`, in spirit).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeResponse {
+    /// Sample times, s.
+    pub time_s: Vec<f64>,
+    /// Signals, each as long as `time_s`.
+    pub signals: Vec<Signal>,
+}
+
+impl TimeResponse {
+    /// The signal called `name`.
+    pub fn get(&self, name: &str) -> Option<&[f64]> {
+        self.signals
+            .iter()
+            .find(|s| s.name == name)
+            .map(|s| s.values.as_slice())
+    }
+}
+
+/// Records every output of a simulation: DOF displacement, velocity and
+/// acceleration, road height and tire force per tire, rider acceleration.
+pub struct Recorder {
+    names: Vec<String>,
+    n_vehicle_dofs: usize,
+    static_loads_n: Vec<f64>,
+    /// The recorded response.
+    pub response: TimeResponse,
+}
+
+fn dof_unit(name: &str) -> (&'static str, &'static str, &'static str) {
+    if name == "phi" {
+        ("rad", "rad_s", "rad_s2")
+    } else {
+        ("m", "m_s", "m_s2")
+    }
+}
+
+impl Recorder {
+    /// A recorder for `model`'s vehicle DOFs and tires.
+    pub fn new(model: &Model) -> Recorder {
+        let dofs = model.multibody.dof_names();
+        let tires: Vec<String> = model.multibody.tires.iter().map(|t| t.name.clone()).collect();
+        let mut names = Vec::new();
+        for d in &dofs {
+            let (p, v, a) = dof_unit(d);
+            names.push(format!("{d}_{p}"));
+            names.push(format!("{d}_vel_{v}"));
+            names.push(format!("{d}_acc_{a}"));
+        }
+        for t in &tires {
+            names.push(format!("road_{t}_m"));
+        }
+        for t in &tires {
+            names.push(format!("tire_force_{t}_n"));
+        }
+        names.push("rider_acc_m_s2".into());
+        Recorder {
+            n_vehicle_dofs: dofs.len(),
+            static_loads_n: model.static_loads_n(),
+            response: TimeResponse {
+                time_s: Vec::new(),
+                signals: names
+                    .iter()
+                    .map(|n| Signal {
+                        name: n.clone(),
+                        values: Vec::new(),
+                    })
+                    .collect(),
+            },
+            names,
+        }
+    }
+
+    /// Signal names in column order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+}
+
+impl Observer for Recorder {
+    fn start(&mut self, n: usize, _dt: f64) {
+        self.response.time_s.reserve(n);
+        for s in &mut self.response.signals {
+            s.values.reserve(n);
+        }
+    }
+
+    fn sample(&mut self, s: &Sample<'_>) {
+        self.response.time_s.push(s.t_s);
+        let ss = &s.config.ss;
+        let sig = &mut self.response.signals;
+        let mut c = 0;
+        for d in 0..self.n_vehicle_dofs {
+            for m in [&ss.pos, &ss.vel, &ss.acc] {
+                let v: f64 = m.row(d).iter().zip(s.w).map(|(a, b)| a * b).sum();
+                sig[c].values.push(v);
+                c += 1;
+            }
+        }
+        let nt = self.static_loads_n.len();
+        for i in 0..nt {
+            sig[c].values.push(s.road_m(i) - s.config.offset_m[i]);
+            c += 1;
+        }
+        for i in 0..nt {
+            sig[c]
+                .values
+                .push(self.static_loads_n[i] + s.tire_force_dynamic_n(i));
+            c += 1;
+        }
+        sig[c].values.push(s.rider_acc_m_s2());
+    }
+}
+
+/// Runs `simulate` and records every signal.
+pub fn forced_response(model: &Model, drive: &Drive) -> Result<TimeResponse> {
+    let mut rec = Recorder::new(model);
+    simulate(model, drive, &mut rec)?;
+    Ok(rec.response)
+}

@@ -1,0 +1,269 @@
+//! First-order state space of an assembled vehicle, with the road entering
+//! as displacement only (issue 2, item 3).
+//!
+//! For `M q̈ + C q̇ + K q = Bk ξ + Bc ξ̇`, split q into massive DOFs `q_m`
+//! (mass > 0) and massless DOFs `q_s` (J = 0 pitch, roadway nodes). The
+//! states are
+//!
+//! - `q_m`,
+//! - `v̂ = q̇_m + M⁻¹(C_ms q_s − Bc_m ξ)` (an integrated force over mass: the
+//!   momentum-like state, so that ξ̇ is never needed),
+//! - `ŝ = q_s + C_ss⁻¹(C_sm q_m − Bc_s ξ)` (the integrated massless equation),
+//!
+//! and `ż = A z + B ξ` holds exactly. A massless DOF needs damping
+//! (`C_ss` invertible): with J = 0 the pitch equation becomes first order.
+//! Every physical output (positions, velocities, accelerations of all DOFs,
+//! tire forces) is a row acting on `w = [z; ξ; ξ̇]`.
+
+use crate::error::{Error, Result};
+use crate::vehicle::SecondOrder;
+use nalgebra::{DMatrix, DVector, RowDVector};
+
+/// A linear state space `ż = A z + B ξ` with output rows on `w = [z; ξ; ξ̇]`.
+#[derive(Debug, Clone)]
+pub struct StateSpace {
+    /// State matrix (nz × nz), 1/s.
+    pub a: DMatrix<f64>,
+    /// Road input matrix (nz × nu).
+    pub b: DMatrix<f64>,
+    /// Displacement of every DOF (n × nw), m or rad.
+    pub pos: DMatrix<f64>,
+    /// Velocity of every DOF (n × nw), m/s or rad/s.
+    pub vel: DMatrix<f64>,
+    /// Acceleration of every DOF (n × nw), m/s² or rad/s².
+    pub acc: DMatrix<f64>,
+    /// Dynamic tire force of each tire (nu × nw), N, compression positive.
+    pub tire_force: DMatrix<f64>,
+    /// Rider (or seat point) vertical acceleration (nw), m/s².
+    pub rider_acc: DVector<f64>,
+    /// Indices of massive DOFs.
+    pub massive: Vec<usize>,
+    /// Indices of massless DOFs.
+    pub massless: Vec<usize>,
+    /// Encoding of physical values into states: z = Eq·q + Ev·q̇_m + Eu·ξ.
+    enc_q: DMatrix<f64>,
+    enc_v: DMatrix<f64>,
+    enc_u: DMatrix<f64>,
+    /// DOF names.
+    pub dof_names: Vec<String>,
+}
+
+fn select(m: &DMatrix<f64>, rows: &[usize], cols: &[usize]) -> DMatrix<f64> {
+    DMatrix::from_fn(rows.len(), cols.len(), |i, j| m[(rows[i], cols[j])])
+}
+
+impl StateSpace {
+    /// Builds the state space of an assembled model.
+    pub fn new(so: &SecondOrder) -> Result<StateSpace> {
+        let n = so.mass.len();
+        let nu = so.bk.ncols();
+        let massive: Vec<usize> = (0..n).filter(|&i| so.mass[i] > 0.0).collect();
+        let massless: Vec<usize> = (0..n).filter(|&i| so.mass[i] <= 0.0).collect();
+        let (nm, ns) = (massive.len(), massless.len());
+        let nz = 2 * nm + ns;
+        let nw = nz + 2 * nu;
+        let all_u: Vec<usize> = (0..nu).collect();
+        let minv = DMatrix::from_diagonal(&DVector::from_iterator(
+            nm,
+            massive.iter().map(|&i| 1.0 / so.mass[i]),
+        ));
+        let c_ss = select(&so.c, &massless, &massless);
+        let c_ss_inv = if ns > 0 {
+            let names: Vec<&str> = massless.iter().map(|&i| so.dof_names[i].as_str()).collect();
+            let inv = c_ss.clone().try_inverse().ok_or_else(|| {
+                Error::Model(format!(
+                    "the massless DOF(s) {} have no damping, so their equation is algebraic; \
+                     give them inertia (e.g. J > 0) or damping",
+                    names.join(", ")
+                ))
+            })?;
+            if !inv.iter().all(|v| v.is_finite()) {
+                return Err(Error::Model(format!(
+                    "the damping on massless DOF(s) {} is singular",
+                    names.join(", ")
+                )));
+            }
+            inv
+        } else {
+            DMatrix::zeros(0, 0)
+        };
+        let blk = |m: &DMatrix<f64>, r: &[usize], c: &[usize]| select(m, r, c);
+        let (c_ms, c_sm, c_mm) = (
+            blk(&so.c, &massive, &massless),
+            blk(&so.c, &massless, &massive),
+            blk(&so.c, &massive, &massive),
+        );
+        let (k_mm, k_ms, k_sm, k_ss) = (
+            blk(&so.k, &massive, &massive),
+            blk(&so.k, &massive, &massless),
+            blk(&so.k, &massless, &massive),
+            blk(&so.k, &massless, &massless),
+        );
+        let (bk_m, bk_s) = (select(&so.bk, &massive, &all_u), select(&so.bk, &massless, &all_u));
+        let (bc_m, bc_s) = (select(&so.bc, &massive, &all_u), select(&so.bc, &massless, &all_u));
+
+        // Selector rows on w = [q_m, v̂, ŝ, ξ, ξ̇].
+        let sel = |start: usize, len: usize| {
+            let mut m = DMatrix::zeros(len, nw);
+            for i in 0..len {
+                m[(i, start + i)] = 1.0;
+            }
+            m
+        };
+        let qm = sel(0, nm);
+        let vh = sel(nm, nm);
+        let sh = sel(2 * nm, ns);
+        let u = sel(nz, nu);
+        let ud = sel(nz + nu, nu);
+        let qs = &sh - &c_ss_inv * &c_sm * &qm + &c_ss_inv * &bc_s * &u;
+        let vm = &vh - &minv * &c_ms * &qs + &minv * &bc_m * &u;
+        let vh_dot = &minv * (-(&c_mm * &vm) - &k_mm * &qm - &k_ms * &qs + &bk_m * &u);
+        let sh_dot = &c_ss_inv * (-(&k_sm * &qm) - &k_ss * &qs + &bk_s * &u);
+        let mut zdot = DMatrix::zeros(nz, nw);
+        zdot.rows_mut(0, nm).copy_from(&vm);
+        zdot.rows_mut(nm, nm).copy_from(&vh_dot);
+        zdot.rows_mut(2 * nm, ns).copy_from(&sh_dot);
+        debug_assert!(zdot.columns(nz + nu, nu).iter().all(|v| *v == 0.0));
+        let a = zdot.columns(0, nz).into_owned();
+        let b = zdot.columns(nz, nu).into_owned();
+
+        // d/dt of a row r on w: r_z·ż + r_ξ·ξ̇ (ξ̈ = 0 between breakpoints).
+        let deriv = |r: &DMatrix<f64>| -> DMatrix<f64> {
+            let mut d = r.columns(0, nz) * &zdot;
+            let shifted = r.columns(nz, nu).into_owned();
+            let mut cols = d.columns_mut(nz + nu, nu);
+            cols += shifted;
+            d
+        };
+        let mut pos = DMatrix::zeros(n, nw);
+        for (k, &i) in massive.iter().enumerate() {
+            pos.row_mut(i).copy_from(&qm.row(k));
+        }
+        for (k, &i) in massless.iter().enumerate() {
+            pos.row_mut(i).copy_from(&qs.row(k));
+        }
+        let vel = deriv(&pos);
+        let acc = deriv(&vel);
+
+        let mut tire_force = DMatrix::zeros(nu, nw);
+        for (i, el) in so.tire_elements.iter().enumerate() {
+            let axle_p: RowDVector<f64> = el.upper.transpose() * &pos;
+            let axle_v: RowDVector<f64> = el.upper.transpose() * &vel;
+            let (cp, cv): (RowDVector<f64>, RowDVector<f64>) = match (&el.lower, el.road) {
+                (None, Some(r)) => (u.row(r).into_owned(), ud.row(r).into_owned()),
+                (Some(w), _) => (w.transpose() * &pos, w.transpose() * &vel),
+                (None, None) => unreachable!("a tire element ends on the road or a node"),
+            };
+            let f = (cp - axle_p) * el.k + (cv - axle_v) * el.c;
+            tire_force.row_mut(i).copy_from(&f);
+        }
+        let rider_acc = (so.rider_row.transpose() * &acc).transpose();
+
+        // Encoding z from (q, q̇_m, ξ).
+        let mut enc_q = DMatrix::zeros(nz, n);
+        let mut enc_v = DMatrix::zeros(nz, nm);
+        let mut enc_u = DMatrix::zeros(nz, nu);
+        for (k, &i) in massive.iter().enumerate() {
+            enc_q[(k, i)] = 1.0;
+            enc_v[(nm + k, k)] = 1.0;
+        }
+        let mc = &minv * &c_ms;
+        for (k, &i) in massless.iter().enumerate() {
+            for r in 0..nm {
+                enc_q[(nm + r, i)] += mc[(r, k)];
+            }
+            enc_q[(2 * nm + k, i)] = 1.0;
+        }
+        let cc = &c_ss_inv * &c_sm;
+        for r in 0..ns {
+            for (k, &i) in massive.iter().enumerate() {
+                enc_q[(2 * nm + r, i)] += cc[(r, k)];
+            }
+        }
+        enc_u.rows_mut(nm, nm).copy_from(&(-(&minv * &bc_m)));
+        enc_u.rows_mut(2 * nm, ns).copy_from(&(-(&c_ss_inv * &bc_s)));
+
+        Ok(StateSpace {
+            a,
+            b,
+            pos,
+            vel,
+            acc,
+            tire_force,
+            rider_acc,
+            massive,
+            massless,
+            enc_q,
+            enc_v,
+            enc_u,
+            dof_names: so.dof_names.clone(),
+        })
+    }
+
+    /// Number of states.
+    pub fn nz(&self) -> usize {
+        self.a.nrows()
+    }
+
+    /// Number of road inputs (tires).
+    pub fn nu(&self) -> usize {
+        self.b.ncols()
+    }
+
+    /// Encodes displacements `q` (all DOFs), massive-DOF velocities and road
+    /// heights `xi` into the state vector.
+    pub fn encode(&self, q: &DVector<f64>, qdot_m: &DVector<f64>, xi: &DVector<f64>) -> DVector<f64> {
+        &self.enc_q * q + &self.enc_v * qdot_m + &self.enc_u * xi
+    }
+
+    /// Decodes displacements of all DOFs and velocities of the massive DOFs
+    /// from a state and the road heights.
+    pub fn decode(&self, z: &DVector<f64>, xi: &DVector<f64>) -> (DVector<f64>, DVector<f64>) {
+        let w = self.extend(z, xi, &DVector::zeros(self.nu()));
+        let q = &self.pos * &w;
+        let v = &self.vel * &w;
+        let vm = DVector::from_iterator(self.massive.len(), self.massive.iter().map(|&i| v[i]));
+        (q, vm)
+    }
+
+    /// `w = [z; ξ; ξ̇]`.
+    pub fn extend(&self, z: &DVector<f64>, xi: &DVector<f64>, xi_rate: &DVector<f64>) -> DVector<f64> {
+        let (nz, nu) = (self.nz(), self.nu());
+        let mut w = DVector::zeros(nz + 2 * nu);
+        w.rows_mut(0, nz).copy_from(z);
+        w.rows_mut(nz, nu).copy_from(xi);
+        w.rows_mut(nz + nu, nu).copy_from(xi_rate);
+        w
+    }
+
+    /// The steady state on a straight road `ξ(t) = xi0 + xi_rate·t` at t = 0
+    /// (a vehicle at rest, or moving steadily along a grade).
+    pub fn steady_state(&self, xi0: &DVector<f64>, xi_rate: &DVector<f64>) -> Result<DVector<f64>> {
+        let lu = self.a.clone().lu();
+        let z1 = -lu
+            .solve(&(&self.b * xi_rate))
+            .ok_or_else(|| Error::Model("the state matrix is singular (no static equilibrium)".into()))?;
+        let z0 = lu
+            .solve(&(&z1 - &self.b * xi0))
+            .ok_or_else(|| Error::Model("the state matrix is singular (no static equilibrium)".into()))?;
+        Ok(z0)
+    }
+
+    /// The transfer function from road input `j` to DOF displacement `i` at
+    /// complex frequency `s`, from the state space: `Pos·[(sI−A)⁻¹B; I; sI]`.
+    pub fn transfer(&self, s: nalgebra::Complex<f64>) -> DMatrix<nalgebra::Complex<f64>> {
+        use nalgebra::Complex;
+        let (nz, nu) = (self.nz(), self.nu());
+        let a_c: DMatrix<Complex<f64>> = self.a.map(|v| Complex::new(v, 0.0));
+        let si = DMatrix::<Complex<f64>>::identity(nz, nz) * s - a_c;
+        let b_c = self.b.map(|v| Complex::new(v, 0.0));
+        let x = si.lu().solve(&b_c).expect("sI − A singular at the given s");
+        let mut w = DMatrix::zeros(nz + 2 * nu, nu);
+        w.rows_mut(0, nz).copy_from(&x);
+        for j in 0..nu {
+            w[(nz + j, j)] = Complex::new(1.0, 0.0);
+            w[(nz + nu + j, j)] = s;
+        }
+        self.pos.map(|v| Complex::new(v, 0.0)) * w
+    }
+}

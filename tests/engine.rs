@@ -1,0 +1,450 @@
+//! Engine checks against independent references: the paper's appendix
+//! matrices written out literally, and a fixed-step RK4 integration of the
+//! paper's eqs. (1)–(5) written out literally.
+
+use bridgebump::profile::{Direction, Profile};
+use bridgebump::solver::{
+    Compliance, Drive, Model, Roadway, StateSpace, StepImpulse, forced_response,
+};
+use bridgebump::vehicle::{Contact, Multibody, VehicleKind, VehicleParams};
+use nalgebra::{Complex, DMatrix, DVector};
+
+type C = Complex<f64>;
+
+/// The paper's appendix [M(s)], element by element.
+fn paper_m(p: &VehicleParams, s: C) -> DMatrix<C> {
+    let (m1, m2, m3, m, j) = (p.m1, p.m2, p.m3, p.m, p.j);
+    let (k1, k2, k3, k4, k5) = (p.k1, p.k2, p.k3, p.k4, p.k5);
+    let (c1, c2, c3, c4, c5) = (p.c1, p.c2, p.c3, p.c4, p.c5);
+    let (a, b, d) = (p.a, p.b, p.d);
+    let mut mm = DMatrix::from_element(5, 5, C::new(0.0, 0.0));
+    mm[(0, 0)] = s * s * m1 + k1 + s * c1;
+    mm[(0, 3)] = -(s * c1 + k1);
+    mm[(0, 4)] = s * c1 * a + k1 * a;
+    mm[(1, 1)] = s * s * m2 + k2 + k3 + s * c2 + s * c3;
+    mm[(1, 3)] = -(s * c2 + k2);
+    mm[(1, 4)] = s * d * c2 + d * k2;
+    mm[(2, 2)] = s * s * m3 + k4 + k5 + s * c4 + s * c5;
+    mm[(2, 3)] = -(s * c4 + k4);
+    mm[(2, 4)] = -(s * c4 * b + k4 * b);
+    mm[(3, 0)] = -(s * c1 + k1);
+    mm[(3, 1)] = -(s * c2 + k2);
+    mm[(3, 2)] = -(s * c4 + k4);
+    mm[(3, 3)] = s * s * m + k1 + k2 + k4 + s * c1 + s * c2 + s * c4;
+    mm[(3, 4)] = -(s * a * c1 + s * d * c2 - s * b * c4 + a * k1 + d * k2 - b * k4);
+    mm[(4, 0)] = s * a * c1 + a * k1;
+    mm[(4, 1)] = s * d * c2 + d * k2;
+    mm[(4, 2)] = -(s * b * c4 + b * k4);
+    mm[(4, 3)] = -(s * a * c1 + s * d * c2 - s * b * c4 + a * k1 + d * k2 - b * k4);
+    mm[(4, 4)] = s * s * j
+        + a * a * k1
+        + d * d * k2
+        + b * b * k4
+        + s * a * a * c1
+        + s * d * d * c2
+        + s * b * b * c4;
+    mm
+}
+
+/// The paper's appendix [K(s)] (5 × 10) acting on {Y(0)} of eq. (11).
+fn paper_k(p: &VehicleParams, s: C) -> DMatrix<C> {
+    let (m1, m2, m3, m, j) = (p.m1, p.m2, p.m3, p.m, p.j);
+    let (c1, c2, c3, c4, c5) = (p.c1, p.c2, p.c3, p.c4, p.c5);
+    let (a, b, d) = (p.a, p.b, p.d);
+    let z = C::new(0.0, 0.0);
+    let r = |v: f64| C::new(v, 0.0);
+    let mut k = DMatrix::from_element(5, 10, z);
+    k[(0, 0)] = s * m1 + c1;
+    k[(0, 1)] = r(m1);
+    k[(0, 6)] = r(-c1);
+    k[(0, 8)] = r(c1 * a);
+    k[(1, 2)] = s * m2 + c2 + c3;
+    k[(1, 3)] = r(m2);
+    k[(1, 6)] = r(-c2);
+    k[(1, 8)] = r(c2 * d);
+    k[(2, 4)] = s * m3 + c4 + c5;
+    k[(2, 5)] = r(m3);
+    k[(2, 6)] = r(-c4);
+    k[(2, 8)] = r(-c4 * b);
+    k[(3, 0)] = r(-c1);
+    k[(3, 2)] = r(-c2);
+    k[(3, 4)] = r(-c4);
+    k[(3, 6)] = s * m + c1 + c2 + c4;
+    k[(3, 7)] = r(m);
+    k[(3, 8)] = r(-(a * c1 + d * c2 - b * c4));
+    k[(4, 0)] = r(a * c1);
+    k[(4, 2)] = r(d * c2);
+    k[(4, 4)] = r(-b * c4);
+    k[(4, 6)] = r(-(a * c1 + d * c2 - b * c4));
+    k[(4, 8)] = s * j + a * a * c1 + d * d * c2 + b * b * c4;
+    k[(4, 9)] = r(j);
+    k
+}
+
+fn five_dof_ss(p: &VehicleParams) -> (StateSpace, Multibody) {
+    let mb = Multibody::preset(VehicleKind::FiveDof, p);
+    let so = mb.assemble(&[Contact::Rigid, Contact::Rigid]);
+    (StateSpace::new(&so).unwrap(), mb)
+}
+
+#[test]
+fn appendix_m_matches_state_space_transfer() {
+    let p = VehicleParams::paper_truck();
+    let (ss, _) = five_dof_ss(&p);
+    for s in [C::new(0.0, 3.0), C::new(-1.0, 10.0), C::new(2.0, 0.5), C::new(0.3, 40.0)] {
+        let mm = paper_m(&p, s);
+        // {Pave} per unit road input under each tire (zero initial state).
+        let mut pave = DMatrix::from_element(5, 2, C::new(0.0, 0.0));
+        pave[(1, 0)] = s * p.c3 + p.k3;
+        pave[(2, 1)] = s * p.c5 + p.k5;
+        let y_paper = mm.lu().solve(&pave).unwrap();
+        let y_ss = ss.transfer(s);
+        let scale = y_paper.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        for (a, b) in y_paper.iter().zip(y_ss.iter()) {
+            assert!((a - b).norm() <= 1e-9 * scale, "s = {s}: {a} vs {b}");
+        }
+    }
+}
+
+#[test]
+fn appendix_k_matches_state_space_free_response() {
+    // Free response from initial conditions, road at 0:
+    // paper Y(s) = M⁻¹ K Y(0); state space Y(s) = Pos·(sI − A)⁻¹ z0.
+    let p = VehicleParams::paper_truck();
+    let (ss, _) = five_dof_ss(&p);
+    let y0 = [0.01, -0.2, 0.004, 0.3, -0.006, 0.1, 0.002, -0.05, 0.003, 0.07];
+    let q = DVector::from_iterator(5, (0..5).map(|i| y0[2 * i]));
+    let v = DVector::from_iterator(5, (0..5).map(|i| y0[2 * i + 1]));
+    let z0 = ss.encode(&q, &v, &DVector::zeros(2));
+    let nz = ss.nz();
+    for s in [C::new(0.0, 5.0), C::new(-0.5, 20.0), C::new(1.5, 1.0)] {
+        let y0c = DVector::from_iterator(10, y0.iter().map(|v| C::new(*v, 0.0)));
+        let y_paper = paper_m(&p, s).lu().solve(&(paper_k(&p, s) * y0c)).unwrap();
+        let a_c = ss.a.map(|v| C::new(v, 0.0));
+        let si = DMatrix::<C>::identity(nz, nz) * s - a_c;
+        let zs = si.lu().solve(&z0.map(|v| C::new(v, 0.0))).unwrap();
+        let y_ss = ss.pos.columns(0, nz).map(|v| C::new(v, 0.0)) * zs;
+        let scale = y_paper.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        for (a, b) in y_paper.iter().zip(y_ss.iter()) {
+            assert!((a - b).norm() <= 1e-9 * scale, "s = {s}: {a} vs {b}");
+        }
+    }
+}
+
+/// Road under a wheel: height and slope at travel position `s` (m).
+fn road(profile: &Profile, s: f64) -> (f64, f64) {
+    let h = 1e-6;
+    // A forward slope is exact for a piecewise-linear road (right limit at a break).
+    let z = profile.height_m(s);
+    let slope = (profile.height_m(s + 2.0 * h) - profile.height_m(s + h)) / h;
+    (z, slope)
+}
+
+/// The paper's eqs. (1)–(5) as q̈ = f(q, q̇, ξ, ξ̇), written out literally.
+fn paper_accel(p: &VehicleParams, q: &[f64; 5], qd: &[f64; 5], xi: [f64; 2], xid: [f64; 2]) -> [f64; 5] {
+    let [y1, y2, y3, y, ph] = *q;
+    let [y1d, y2d, y3d, yd, phd] = *qd;
+    let (k1, k2, k3, k4, k5) = (p.k1, p.k2, p.k3, p.k4, p.k5);
+    let (c1, c2, c3, c4, c5) = (p.c1, p.c2, p.c3, p.c4, p.c5);
+    let (a, b, d) = (p.a, p.b, p.d);
+    let e1 = k1 * y1 - k1 * y + k1 * a * ph + c1 * y1d - c1 * yd + c1 * a * phd;
+    let e2 = (k2 + k3) * y2 - k2 * y + k2 * d * ph + (c2 + c3) * y2d - c2 * yd + c2 * d * phd
+        - k3 * xi[0]
+        - c3 * xid[0];
+    let e3 = (k4 + k5) * y3 - k4 * y - k4 * b * ph + (c4 + c5) * y3d - c4 * yd - c4 * b * phd
+        - k5 * xi[1]
+        - c5 * xid[1];
+    let e4 = (k1 + k2 + k4) * y - (a * k1 + d * k2 - b * k4) * ph - (a * c1 + d * c2 - b * c4) * phd
+        + (c1 + c2 + c4) * yd
+        - k1 * y1
+        - c1 * y1d
+        - k2 * y2
+        - c2 * y2d
+        - k4 * y3
+        - c4 * y3d;
+    let e5 = -(a * k1 + d * k2 - b * k4) * y - (a * c1 + d * c2 - b * c4) * yd
+        + (a * a * k1 + d * d * k2 + b * b * k4) * ph
+        + (a * a * c1 + d * d * c2 + b * b * c4) * phd
+        + a * k1 * y1
+        + a * c1 * y1d
+        + d * k2 * y2
+        + d * c2 * y2d
+        - b * k4 * y3
+        - b * c4 * y3d;
+    [-e1 / p.m1, -e2 / p.m2, -e3 / p.m3, -e4 / p.m, -e5 / p.j]
+}
+
+struct Rk4Out {
+    rider_acc: Vec<f64>,
+    force_front: Vec<f64>,
+    force_rear: Vec<f64>,
+}
+
+/// RK4 at `sub` substeps per `dt`, splitting at every breakpoint crossing;
+/// road jumps give the axle the damper impulse `c_t·Δ/m_axle`.
+fn rk4_reference(p: &VehicleParams, profile: &Profile, v: f64, dt: f64, n: usize, sub: usize) -> Rk4Out {
+    let l = p.b + p.d;
+    let breaks: Vec<f64> = profile.breaks.iter().map(|b| b.x_m).collect();
+    let s0 = breaks[0];
+    let pos = |t: f64, i: usize| s0 + v * t - if i == 0 { 0.0 } else { l };
+    let mut events: Vec<(f64, usize, f64)> = Vec::new(); // (time, wheel, jump)
+    for (bi, &x) in breaks.iter().enumerate() {
+        let jump = profile.breaks[bi].z_after_m - profile.breaks[bi].z_before_m;
+        events.push(((x - s0) / v, 0, jump));
+        events.push(((x - s0 + l) / v, 1, jump));
+    }
+    events.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Initial state: at rest on the level deck, height under the wheels.
+    let z0 = profile.breaks[0].z_before_m;
+    let mut q = [z0; 5];
+    q[4] = 0.0;
+    let mut qd = [0.0; 5];
+    let loads = p.static_loads_n(VehicleKind::FiveDof);
+    let xi_at = |t: f64, eps: f64| -> ([f64; 2], [f64; 2]) {
+        let mut xi = [0.0; 2];
+        let mut xid = [0.0; 2];
+        for i in 0..2 {
+            let (z, sl) = road(profile, pos(t, i) + eps);
+            xi[i] = z;
+            xid[i] = sl * v;
+        }
+        (xi, xid)
+    };
+    let f = |q: &[f64; 5], qd: &[f64; 5], t: f64, mid: f64| {
+        // `mid` picks the segment: evaluate the road at a time inside the step.
+        let (mut xi, xid) = xi_at(mid, 0.0);
+        for i in 0..2 {
+            xi[i] += xid[i] * (t - mid);
+        }
+        paper_accel(p, q, qd, xi, xid)
+    };
+    let mut out = Rk4Out {
+        rider_acc: Vec::new(),
+        force_front: Vec::new(),
+        force_rear: Vec::new(),
+    };
+    let mut t = 0.0;
+    let mut ev = 0;
+    let apply_events = |t: f64, ev: &mut usize, qd: &mut [f64; 5]| {
+        while *ev < events.len() && events[*ev].0 <= t + 1e-12 {
+            let (_, wheel, jump) = events[*ev];
+            if wheel == 0 {
+                qd[1] += p.c3 * jump / p.m2;
+            } else {
+                qd[2] += p.c5 * jump / p.m3;
+            }
+            *ev += 1;
+        }
+    };
+    let record = |t: f64, q: &[f64; 5], qd: &[f64; 5], out: &mut Rk4Out| {
+        let (xi, xid) = xi_at(t, 1e-9);
+        let acc = paper_accel(p, q, qd, xi, xid);
+        out.rider_acc.push(acc[0]);
+        out.force_front.push(loads[0] + p.k3 * (xi[0] - q[1]) + p.c3 * (xid[0] - qd[1]));
+        out.force_rear.push(loads[1] + p.k5 * (xi[1] - q[2]) + p.c5 * (xid[1] - qd[2]));
+    };
+    apply_events(0.0, &mut ev, &mut qd);
+    record(0.0, &q, &qd, &mut out);
+    for k in 1..n {
+        let t_end = k as f64 * dt;
+        // Sub-intervals split at events.
+        let mut stops = Vec::new();
+        if ev < events.len() && events[ev].0 < t_end - 1e-12 {
+            stops.push(events[ev].0);
+        }
+        stops.push(t_end);
+        for &stop in &stops {
+            let span = stop - t;
+            if span > 1e-15 {
+                let m = ((span / dt) * sub as f64).ceil().max(1.0) as usize;
+                let h = span / m as f64;
+                let mid = 0.5 * (t + stop);
+                for _ in 0..m {
+                    let add = |a: &[f64; 5], b: &[f64; 5], s: f64| {
+                        let mut r = [0.0; 5];
+                        for i in 0..5 {
+                            r[i] = a[i] + s * b[i];
+                        }
+                        r
+                    };
+                    let k1v = qd;
+                    let k1a = f(&q, &qd, t, mid);
+                    let (q2, v2) = (add(&q, &k1v, h / 2.0), add(&qd, &k1a, h / 2.0));
+                    let k2a = f(&q2, &v2, t + h / 2.0, mid);
+                    let (q3, v3) = (add(&q, &v2, h / 2.0), add(&qd, &k2a, h / 2.0));
+                    let k3a = f(&q3, &v3, t + h / 2.0, mid);
+                    let (q4, v4) = (add(&q, &v3, h), add(&qd, &k3a, h));
+                    let k4a = f(&q4, &v4, t + h, mid);
+                    for i in 0..5 {
+                        q[i] += h / 6.0 * (k1v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
+                        qd[i] += h / 6.0 * (k1a[i] + 2.0 * k2a[i] + 2.0 * k3a[i] + k4a[i]);
+                    }
+                    t += h;
+                }
+                t = stop;
+            }
+            apply_events(t, &mut ev, &mut qd);
+        }
+        record(t, &q, &qd, &mut out);
+    }
+    out
+}
+
+fn max_rel_diff(a: &[f64], b: &[f64]) -> f64 {
+    let scale = a.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / scale
+}
+
+fn dynamic(a: &[f64], load: f64) -> Vec<f64> {
+    a.iter().map(|v| v - load).collect()
+}
+
+fn check_against_rk4(profile: Profile, duration: f64) {
+    let p = VehicleParams::paper_truck();
+    let v = 33.33;
+    let dt = 1e-3;
+    let model = Model::new(Multibody::preset(VehicleKind::FiveDof, &p), Roadway::default(), dt).unwrap();
+    let drive = Drive {
+        travel: profile.travel(Direction::Down),
+        speed_m_s: v,
+        lead_in_m: 0.0,
+        duration_s: Some(duration),
+        step_impulse: StepImpulse::Include,
+    };
+    let resp = forced_response(&model, &drive).unwrap();
+    let n = resp.time_s.len();
+    let rk = rk4_reference(&p, &profile, v, dt, n, 40);
+
+    let loads = p.static_loads_n(VehicleKind::FiveDof);
+    let acc = max_rel_diff(&rk.rider_acc, resp.get("rider_acc_m_s2").unwrap());
+    let ff = max_rel_diff(
+        &dynamic(&rk.force_front, loads[0]),
+        &dynamic(resp.get("tire_force_front_n").unwrap(), loads[0]),
+    );
+    let fr = max_rel_diff(
+        &dynamic(&rk.force_rear, loads[1]),
+        &dynamic(resp.get("tire_force_rear_n").unwrap(), loads[1]),
+    );
+    assert!(acc < 1e-6 && ff < 1e-6 && fr < 1e-6, "rider {acc:e}, front {ff:e}, rear {fr:e}");
+}
+
+#[test]
+fn exact_solver_matches_rk4_case_one_step() {
+    check_against_rk4(Profile::step(0.01, 0.0), 3.0);
+}
+
+#[test]
+fn exact_solver_matches_rk4_case_two_slab() {
+    check_against_rk4(Profile::slab(0.005, 10.0, 0.0), 3.0);
+}
+
+fn run(kind: VehicleKind, p: &VehicleParams, profile: &Profile, dir: Direction, roadway: Roadway) -> bridgebump::solver::TimeResponse {
+    let model = Model::new(Multibody::preset(kind, p), roadway, 1e-3).unwrap();
+    let drive = Drive {
+        travel: profile.travel(dir),
+        speed_m_s: 20.0,
+        lead_in_m: 0.0,
+        duration_s: Some(4.0),
+        step_impulse: StepImpulse::Include,
+    };
+    forced_response(&model, &drive).unwrap()
+}
+
+#[test]
+fn static_equilibrium_at_rest() {
+    // A level road with a lead-in long enough to reach nothing: the tire
+    // forces stay at their static loads and nothing accelerates.
+    let p = VehicleParams::paper_truck();
+    for kind in VehicleKind::ALL {
+        let model = Model::new(Multibody::preset(kind, &p), Roadway::default(), 1e-3).unwrap();
+        let drive = Drive {
+            travel: Profile::step(0.0, 0.0).travel(Direction::Down),
+            speed_m_s: 10.0,
+            lead_in_m: 100.0,
+            duration_s: Some(2.0),
+            step_impulse: StepImpulse::Include,
+        };
+        let r = forced_response(&model, &drive).unwrap();
+        let loads = p.static_loads_n(kind);
+        for (i, t) in ["front", "rear"].iter().enumerate().take(loads.len()) {
+            let f = r.get(&format!("tire_force_{t}_n")).unwrap();
+            assert!(f.iter().all(|v| (v - loads[i]).abs() < 1e-9 * loads[i]), "{kind:?}");
+        }
+        assert!(r.get("rider_acc_m_s2").unwrap().iter().all(|a| a.abs() < 1e-12));
+    }
+}
+
+#[test]
+fn doubling_the_step_doubles_the_response() {
+    let p = VehicleParams::paper_truck();
+    let a = run(VehicleKind::FiveDof, &p, &Profile::step(0.01, 0.0), Direction::Down, Roadway::default());
+    let b = run(VehicleKind::FiveDof, &p, &Profile::step(0.02, 0.0), Direction::Down, Roadway::default());
+    let (ra, rb) = (a.get("rider_acc_m_s2").unwrap(), b.get("rider_acc_m_s2").unwrap());
+    let peak = ra.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    for (x, y) in ra.iter().zip(rb) {
+        assert!((2.0 * x - y).abs() <= 1e-9 * peak);
+    }
+}
+
+#[test]
+fn slab_up_mirrors_down_on_level_deck() {
+    // Up the slab: the road seen by the wheels is the down road reversed in
+    // x. On a level deck with a rigid roadway the up response to slope θ
+    // equals the down response to the same shape shifted: driving up a
+    // slab of slope θ from pavement at −Δh is, up to a constant height,
+    // driving down a slab of slope −θ onto a pavement at +Δh.
+    let p = VehicleParams::paper_truck();
+    let up = run(VehicleKind::FiveDof, &p, &Profile::slab(0.005, 10.0, 0.0), Direction::Up, Roadway::default());
+    let down_neg = run(VehicleKind::FiveDof, &p, &Profile::slab(-0.005, 10.0, 0.0), Direction::Down, Roadway::default());
+    for sig in ["rider_acc_m_s2", "tire_force_front_n", "tire_force_rear_n"] {
+        let (u, d) = (up.get(sig).unwrap(), down_neg.get(sig).unwrap());
+        let d = max_rel_diff(&dynamic(d, d[0]), &dynamic(u, u[0]));
+        assert!(d < 1e-9, "{sig}: {d:e}");
+    }
+}
+
+#[test]
+fn pitch_inertia_to_zero_is_continuous() {
+    let profile = Profile::slab(0.005, 10.0, 0.0);
+    let mut p = VehicleParams::paper_truck();
+    p.j = 0.0;
+    let r0 = run(VehicleKind::FiveDof, &p, &profile, Direction::Down, Roadway::default());
+    let mut prev = f64::INFINITY;
+    for j in [10.0, 1.0, 0.1] {
+        p.j = j;
+        let rj = run(VehicleKind::FiveDof, &p, &profile, Direction::Down, Roadway::default());
+        let d = max_rel_diff(r0.get("rider_acc_m_s2").unwrap(), rj.get("rider_acc_m_s2").unwrap());
+        assert!(d < prev, "J = {j}: difference {d:e} did not shrink (was {prev:e})");
+        prev = d;
+    }
+    assert!(prev < 1e-3, "J = 0.1 differs from J = 0 by {prev:e}");
+}
+
+#[test]
+fn proportional_roadway_damping_equals_series_formula() {
+    // With c/c_t = k/k_t the node model and the series formula are the same
+    // system; use the rear tire's ratio on a quarter car (front tire only).
+    let p = VehicleParams::paper_truck();
+    let k = 6e6;
+    let c_prop = k * p.c3 / p.k3;
+    let profile = Profile::step(0.01, 0.0);
+    let series = run(VehicleKind::QuarterCar, &p, &profile, Direction::Down, Roadway {
+        stiffness_n_m: Some(k),
+        damping_n_s_m: None,
+        compliance: Compliance::Switched,
+    });
+    // A damping a hair off proportional forces the node model.
+    let node = run(VehicleKind::QuarterCar, &p, &profile, Direction::Down, Roadway {
+        stiffness_n_m: Some(k),
+        damping_n_s_m: Some(c_prop * (1.0 + 1e-7)),
+        compliance: Compliance::Switched,
+    });
+    for sig in ["rider_acc_m_s2", "tire_force_front_n"] {
+        let d = max_rel_diff(series.get(sig).unwrap(), node.get(sig).unwrap());
+        assert!(d < 1e-5, "{sig}: {d:e}");
+    }
+}
