@@ -5,6 +5,7 @@
 //! acceleration is weighted per ISO 2631-1 ([`comfort`]). Definitions of every
 //! quantity: `SPEC.md` (shared design notes), summarised in the README.
 
+pub mod comfort;
 pub mod error;
 pub mod modes;
 pub mod profile;

@@ -1,0 +1,401 @@
+//! Vibration metrics of a weighted acceleration (SPEC §3): overall RMS,
+//! running RMS (linear and exponential), MTVV, VDV, crest factor, MSDV, the
+//! ISO 2631-1 comfort reaction band, and the vibration frequency.
+
+use crate::error::{Error, Result};
+use realfft::RealFftPlanner;
+use realfft::num_complex::Complex;
+
+/// Running-RMS averaging (SPEC §3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Averaging {
+    /// `[1/τ ∫_{t0−τ}^{t0} a_w² dt]^½` — ISO 2631-1 eq. (1), the paper's eq. (33).
+    Linear,
+    /// `[1/τ ∫_{−∞}^{t0} a_w² e^{(t−t0)/τ} dt]^½`.
+    Exponential,
+}
+
+impl Averaging {
+    /// Parses `linear` or `exponential`.
+    pub fn parse(what: &str, s: &str) -> Result<Self> {
+        match s {
+            "linear" => Ok(Averaging::Linear),
+            "exponential" => Ok(Averaging::Exponential),
+            _ => Err(Error::invalid(what, format!("expected 'linear' or 'exponential', got '{s}'"))),
+        }
+    }
+    /// `linear` or `exponential`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Averaging::Linear => "linear",
+            Averaging::Exponential => "exponential",
+        }
+    }
+}
+
+/// Streaming running RMS with integration time `tau_s`, `a_w = 0` before the
+/// record. Linear averaging keeps the last τ/dt squares (a ring buffer);
+/// exponential averaging keeps one number.
+#[derive(Debug, Clone)]
+pub struct RunningRms {
+    averaging: Averaging,
+    dt_over_tau: f64,
+    decay: f64,
+    ring: Vec<f64>,
+    pos: usize,
+    sum: f64,
+    exp_state: f64,
+}
+
+impl RunningRms {
+    /// A running RMS for sampling interval `dt_s` and integration time `tau_s`.
+    pub fn new(averaging: Averaging, tau_s: f64, dt_s: f64) -> RunningRms {
+        let n = ((tau_s / dt_s).round() as usize).max(1);
+        RunningRms {
+            averaging,
+            dt_over_tau: dt_s / tau_s,
+            decay: (-dt_s / tau_s).exp(),
+            ring: if averaging == Averaging::Linear { vec![0.0; n] } else { Vec::new() },
+            pos: 0,
+            sum: 0.0,
+            exp_state: 0.0,
+        }
+    }
+
+    /// Clears the history (a new record).
+    pub fn reset(&mut self) {
+        self.ring.fill(0.0);
+        self.pos = 0;
+        self.sum = 0.0;
+        self.exp_state = 0.0;
+    }
+
+    /// Feeds a weighted sample; returns the running RMS at this sample.
+    #[inline]
+    pub fn push(&mut self, aw: f64) -> f64 {
+        let sq = aw * aw;
+        let ms = match self.averaging {
+            Averaging::Linear => {
+                let old = std::mem::replace(&mut self.ring[self.pos], sq);
+                self.pos += 1;
+                if self.pos == self.ring.len() {
+                    self.pos = 0;
+                    // Re-sum once a window to keep rounding from drifting.
+                    self.sum = self.ring.iter().sum();
+                } else {
+                    self.sum += sq - old;
+                }
+                self.sum * self.dt_over_tau
+            }
+            Averaging::Exponential => {
+                self.exp_state = self.exp_state * self.decay + sq * self.dt_over_tau;
+                self.exp_state
+            }
+        };
+        ms.max(0.0).sqrt()
+    }
+}
+
+/// Accumulates the metrics of one weighted record, sample by sample.
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    running: RunningRms,
+    dt_s: f64,
+    n: usize,
+    sum_sq: f64,
+    sum_4: f64,
+    peak: f64,
+    mtvv: f64,
+    mtvv_time_s: f64,
+}
+
+impl MetricsAccumulator {
+    /// An accumulator for `dt_s` with the given running-RMS settings.
+    pub fn new(averaging: Averaging, tau_s: f64, dt_s: f64) -> Self {
+        MetricsAccumulator {
+            running: RunningRms::new(averaging, tau_s, dt_s),
+            dt_s,
+            n: 0,
+            sum_sq: 0.0,
+            sum_4: 0.0,
+            peak: 0.0,
+            mtvv: 0.0,
+            mtvv_time_s: 0.0,
+        }
+    }
+
+    /// Starts a new record.
+    pub fn reset(&mut self) {
+        self.running.reset();
+        self.n = 0;
+        self.sum_sq = 0.0;
+        self.sum_4 = 0.0;
+        self.peak = 0.0;
+        self.mtvv = 0.0;
+        self.mtvv_time_s = 0.0;
+    }
+
+    /// Feeds one weighted sample; returns its running RMS.
+    #[inline]
+    pub fn push(&mut self, aw: f64) -> f64 {
+        let sq = aw * aw;
+        self.sum_sq += sq;
+        self.sum_4 += sq * sq;
+        self.peak = self.peak.max(aw.abs());
+        let r = self.running.push(aw);
+        if r > self.mtvv {
+            self.mtvv = r;
+            self.mtvv_time_s = self.n as f64 * self.dt_s;
+        }
+        self.n += 1;
+        r
+    }
+
+    /// The metrics so far.
+    pub fn metrics(&self) -> WeightedMetrics {
+        let dur = self.n as f64 * self.dt_s;
+        let rms = if self.n > 0 { (self.sum_sq * self.dt_s / dur).sqrt() } else { 0.0 };
+        WeightedMetrics {
+            mtvv_m_s2: self.mtvv,
+            mtvv_time_s: self.mtvv_time_s,
+            rms_m_s2: rms,
+            vdv_m_s1_75: (self.sum_4 * self.dt_s).powf(0.25),
+            peak_m_s2: self.peak,
+            crest_factor: if rms > 0.0 { self.peak / rms } else { 0.0 },
+        }
+    }
+}
+
+/// Metrics of a weighted acceleration record.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct WeightedMetrics {
+    /// Maximum transient vibration value: the largest running RMS, m/s².
+    pub mtvv_m_s2: f64,
+    /// When the MTVV occurs, s from the start of the record.
+    pub mtvv_time_s: f64,
+    /// Overall RMS over the record, m/s².
+    pub rms_m_s2: f64,
+    /// Vibration dose value `[∫ a_w⁴ dt]^¼`, m/s^1.75.
+    pub vdv_m_s1_75: f64,
+    /// Peak |a_w|, m/s².
+    pub peak_m_s2: f64,
+    /// Crest factor: peak / RMS.
+    pub crest_factor: f64,
+}
+
+/// Motion sickness dose value `[∫ a_wf² dt]^½` (m/s^1.5) of a Wf-weighted record.
+pub fn msdv_m_s1_5(wf_weighted: &[f64], dt_s: f64) -> f64 {
+    (wf_weighted.iter().map(|v| v * v).sum::<f64>() * dt_s).sqrt()
+}
+
+/// ISO 2631-1:1997 Annex C.2.3 comfort reactions, as half-open ranges of the
+/// overall vibration total value (m/s²); the ranges overlap as in the standard.
+pub const COMFORT_BANDS: [(f64, f64, &str); 6] = [
+    (0.0, 0.315, "not uncomfortable"),
+    (0.315, 0.63, "a little uncomfortable"),
+    (0.5, 1.0, "fairly uncomfortable"),
+    (0.8, 1.6, "uncomfortable"),
+    (1.25, 2.5, "very uncomfortable"),
+    (2.0, f64::INFINITY, "extremely uncomfortable"),
+];
+
+/// The comfort reaction(s) whose range contains `magnitude_m_s2`, joined by
+/// " / " where ranges overlap (e.g. 0.55 m/s²: "a little uncomfortable /
+/// fairly uncomfortable").
+pub fn comfort_band(magnitude_m_s2: f64) -> String {
+    COMFORT_BANDS
+        .iter()
+        .filter(|(lo, hi, _)| magnitude_m_s2 >= *lo && magnitude_m_s2 < *hi)
+        .map(|(_, _, s)| *s)
+        .collect::<Vec<_>>()
+        .join(" / ")
+}
+
+/// Reusable FFT plan and buffers for [`vibration_frequency_hz`].
+#[derive(Default)]
+pub struct SpectrumWorkspace {
+    planner: RealFftPlanner<f64>,
+    input: Vec<f64>,
+    output: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+}
+
+fn dtft_mag2(x: &[f64], mean: f64, f_hz: f64, dt_s: f64) -> f64 {
+    let w = 2.0 * std::f64::consts::PI * f_hz * dt_s;
+    let (s, c) = w.sin_cos();
+    // Phasor recurrence e^{−jωn}, renormalised every 1024 samples.
+    let (mut pr, mut pi) = (1.0_f64, 0.0_f64);
+    let (mut re, mut im) = (0.0, 0.0);
+    for (n, &v) in x.iter().enumerate() {
+        let v = v - mean;
+        re += v * pr;
+        im += v * pi;
+        let npr = pr * c + pi * s;
+        pi = pi * c - pr * s;
+        pr = npr;
+        if n % 1024 == 1023 {
+            let r = (pr * pr + pi * pi).sqrt();
+            pr /= r;
+            pi /= r;
+        }
+    }
+    re * re + im * im
+}
+
+/// The vibration frequency (SPEC §3): the frequency of the largest peak of
+/// the amplitude spectrum of `x` (mean removed), Hz. The peak is located on a
+/// 2×-zero-padded FFT and refined on the exact DTFT by successive parabolic
+/// fits to better than 1e-4 Hz. Returns 0 for a constant record.
+pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
+    let n = x.len();
+    if n < 4 {
+        return 0.0;
+    }
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let nfft = (2 * n).next_power_of_two();
+    let fft = ws.planner.plan_fft_forward(nfft);
+    ws.input.clear();
+    ws.input.extend(x.iter().map(|v| v - mean));
+    ws.input.resize(nfft, 0.0);
+    ws.output.resize(nfft / 2 + 1, Complex::new(0.0, 0.0));
+    ws.scratch.resize(fft.get_scratch_len(), Complex::new(0.0, 0.0));
+    if fft
+        .process_with_scratch(&mut ws.input, &mut ws.output, &mut ws.scratch)
+        .is_err()
+    {
+        return 0.0;
+    }
+    let (kmax, mag) = ws
+        .output
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(k, c)| (k, c.norm_sqr()))
+        .fold((0, 0.0), |best, cur| if cur.1 > best.1 { cur } else { best });
+    if mag <= 0.0 {
+        return 0.0;
+    }
+    let df = 1.0 / (nfft as f64 * dt_s);
+    let mut f0 = kmax as f64 * df;
+    let mut h = df;
+    for _ in 0..12 {
+        let (ym, y0, yp) = (
+            dtft_mag2(x, mean, (f0 - h).max(0.0), dt_s).sqrt(),
+            dtft_mag2(x, mean, f0, dt_s).sqrt(),
+            dtft_mag2(x, mean, f0 + h, dt_s).sqrt(),
+        );
+        let denom = ym - 2.0 * y0 + yp;
+        let shift = if denom < 0.0 { 0.5 * (ym - yp) / denom } else { 0.0 };
+        let shift = shift.clamp(-1.0, 1.0);
+        f0 = (f0 + shift * h).max(0.0);
+        if h < 1e-5 {
+            break;
+        }
+        h *= 0.25;
+    }
+    f0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn running_rms_of_a_sine() {
+        // Linear running RMS of a constant-amplitude sine settles at A/√2
+        // once τ spans whole periods.
+        let dt = 1e-3;
+        let mut r = RunningRms::new(Averaging::Linear, 1.0, dt);
+        let mut last = 0.0;
+        for k in 0..3000 {
+            last = r.push(3.0 * (2.0 * PI * 5.0 * k as f64 * dt).sin());
+        }
+        assert!((last - 3.0 / 2f64.sqrt()).abs() < 1e-9, "{last}");
+        let mut e = RunningRms::new(Averaging::Exponential, 1.0, dt);
+        for k in 0..20_000 {
+            last = e.push(3.0 * (2.0 * PI * 5.0 * k as f64 * dt).sin());
+        }
+        // Exponential averaging ripples at 2f by about 1/(4πfτ) of the mean square.
+        assert!((last - 3.0 / 2f64.sqrt()).abs() < 0.04, "{last}");
+    }
+
+    #[test]
+    fn vdv_of_a_sine() {
+        // ∫ (A sin ωt)⁴ dt over T = 3A⁴T/8 for whole periods.
+        let dt = 1e-4;
+        let mut m = MetricsAccumulator::new(Averaging::Linear, 1.0, dt);
+        let n = 20_000; // 2 s, 8 Hz: 16 whole periods
+        for k in 0..n {
+            m.push(1.5 * (2.0 * PI * 8.0 * k as f64 * dt).sin());
+        }
+        let got = m.metrics();
+        let expect = (3.0 * 1.5f64.powi(4) * 2.0 / 8.0).powf(0.25);
+        assert!((got.vdv_m_s1_75 - expect).abs() < 1e-9, "{} vs {expect}", got.vdv_m_s1_75);
+        assert!((got.rms_m_s2 - 1.5 / 2f64.sqrt()).abs() < 1e-9);
+        assert!((got.crest_factor - 2f64.sqrt()).abs() < 1e-3);
+    }
+
+    #[test]
+    fn linear_and_exponential_mtvv_on_a_burst() {
+        // A 0.5 s burst of amplitude A at 10 Hz, τ = 1 s.
+        // Linear: the window holds the whole burst: MTVV² = A²/2·0.5/1.
+        // Exponential: ∫₀^T (A²/2) e^{(t−T)/τ} dt / τ = A²/2·(1 − e^{−0.5}).
+        let dt = 1e-4;
+        let amp = 2.0;
+        let sig = |k: usize| {
+            let t = k as f64 * dt;
+            if t < 0.5 { amp * (2.0 * PI * 10.0 * t).sin() } else { 0.0 }
+        };
+        let run = |avg| {
+            let mut m = MetricsAccumulator::new(avg, 1.0, dt);
+            for k in 0..30_000 {
+                m.push(sig(k));
+            }
+            m.metrics().mtvv_m_s2
+        };
+        let lin = run(Averaging::Linear);
+        let exp = run(Averaging::Exponential);
+        assert!((lin - (amp * amp / 2.0 * 0.5).sqrt()).abs() < 1e-3 * lin, "{lin}");
+        let e_exact = (amp * amp / 2.0 * (1.0 - (-0.5f64).exp())).sqrt();
+        assert!((exp - e_exact).abs() < 5e-3 * e_exact, "{exp} vs {e_exact}");
+        assert!(exp < lin);
+    }
+
+    #[test]
+    fn comfort_band_edges() {
+        assert_eq!(comfort_band(0.0), "not uncomfortable");
+        assert_eq!(comfort_band(0.3149), "not uncomfortable");
+        assert_eq!(comfort_band(0.315), "a little uncomfortable");
+        assert_eq!(comfort_band(0.5), "a little uncomfortable / fairly uncomfortable");
+        assert_eq!(comfort_band(0.63), "fairly uncomfortable");
+        assert_eq!(comfort_band(0.8), "fairly uncomfortable / uncomfortable");
+        assert_eq!(comfort_band(1.0), "uncomfortable");
+        assert_eq!(comfort_band(1.6), "very uncomfortable");
+        assert_eq!(comfort_band(2.0), "very uncomfortable / extremely uncomfortable");
+        assert_eq!(comfort_band(2.5), "extremely uncomfortable");
+    }
+
+    #[test]
+    fn frequency_of_a_decaying_sine() {
+        // x = e^{−σt} sin(2πf t): the amplitude spectrum peaks at
+        // √(f² − (σ/2π)²)·… — for light damping close to f; use σ small and
+        // a long record so that the peak is at f within 1e-3 Hz.
+        let dt = 1e-3;
+        for f in [1.3712, 2.05, 5.551] {
+            let x: Vec<f64> = (0..20_000)
+                .map(|k| {
+                    let t = k as f64 * dt;
+                    (-0.02 * t).exp() * (2.0 * PI * f * t).sin()
+                })
+                .collect();
+            let mut ws = SpectrumWorkspace::default();
+            let got = vibration_frequency_hz(&x, dt, &mut ws);
+            assert!((got - f).abs() < 2e-3, "{got} vs {f}");
+        }
+        // A pure sine over whole periods: exact.
+        let x: Vec<f64> = (0..8000).map(|k| (2.0 * PI * 2.5 * k as f64 * 1e-3).sin()).collect();
+        let got = vibration_frequency_hz(&x, 1e-3, &mut SpectrumWorkspace::default());
+        assert!((got - 2.5).abs() < 1e-3, "{got}");
+    }
+}

@@ -1,0 +1,12 @@
+//! Ride comfort per ISO 2631-1 (SPEC §3): frequency weightings and vibration
+//! metrics. This module knows nothing of vehicles: it takes sampled
+//! accelerations.
+
+pub mod metrics;
+pub mod weighting;
+
+pub use metrics::{
+    Averaging, MetricsAccumulator, RunningRms, SpectrumWorkspace, WeightedMetrics, comfort_band,
+    msdv_m_s1_5, vibration_frequency_hz,
+};
+pub use weighting::{DiscreteWeighting, Weighting, WeightingFilter};
