@@ -7,8 +7,11 @@
 
 pub mod comfort;
 pub mod error;
+pub mod io;
 pub mod modes;
 pub mod profile;
+pub mod ride;
+pub mod scenario;
 pub mod solver;
 pub mod vehicle;
 

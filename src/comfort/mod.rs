@@ -3,6 +3,7 @@
 //! accelerations.
 
 pub mod metrics;
+pub mod record;
 pub mod weighting;
 
 pub use metrics::{

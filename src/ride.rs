@@ -1,0 +1,205 @@
+//! One run's ride metrics: the engine ([`crate::solver`]) and comfort
+//! ([`crate::comfort`]) put together — tire forces (SPEC §3: `F_max`),
+//! rider acceleration, MTVV and the other weighted metrics, vibration frequency.
+
+use crate::comfort::{
+    Averaging, DiscreteWeighting, MetricsAccumulator, SpectrumWorkspace, Weighting, comfort_band,
+    msdv_m_s1_5, vibration_frequency_hz,
+};
+use crate::error::Result;
+use crate::solver::{Drive, Model, Observer, Sample, simulate};
+
+/// How the rider's acceleration is judged (SPEC §3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComfortOptions {
+    /// Frequency weighting; `None` = unweighted.
+    pub weighting: Option<Weighting>,
+    /// Running-RMS averaging for the MTVV.
+    pub averaging: Averaging,
+    /// Running-RMS integration time τ, s.
+    pub tau_s: f64,
+    /// Whether to compute the MSDV (an extra Wf filter pass).
+    pub msdv: bool,
+}
+
+impl Default for ComfortOptions {
+    fn default() -> Self {
+        ComfortOptions {
+            weighting: Some(Weighting::Wk),
+            averaging: Averaging::Linear,
+            tau_s: 1.0,
+            msdv: true,
+        }
+    }
+}
+
+/// The metrics of one run (issue 2 item 5, issue 3 item 3).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RunMetrics {
+    /// Largest tire force over tires and time (static load included), N.
+    pub max_tire_force_n: f64,
+    /// Largest force of each tire, front to rear, N.
+    pub tire_max_force_n: Vec<f64>,
+    /// Smallest force of each tire, N (negative: lift-off).
+    pub tire_min_force_n: Vec<f64>,
+    /// Static load of each tire, N.
+    pub tire_static_force_n: Vec<f64>,
+    /// Largest |unweighted rider acceleration|, m/s².
+    pub peak_rider_acceleration_m_s2: f64,
+    /// Whether any tire force fell below zero (the linear model no longer holds).
+    pub lift_off: bool,
+    /// MTVV of the weighted rider acceleration, m/s².
+    pub mtvv_m_s2: f64,
+    /// When the MTVV occurs, s.
+    pub mtvv_time_s: f64,
+    /// Vibration frequency (peak of the unweighted amplitude spectrum), Hz.
+    pub frequency_hz: f64,
+    /// Overall RMS of the weighted acceleration, m/s².
+    pub rms_m_s2: f64,
+    /// Vibration dose value, m/s^1.75.
+    pub vdv_m_s1_75: f64,
+    /// Peak |weighted acceleration| / RMS.
+    pub crest_factor: f64,
+    /// Motion sickness dose value (Wf), m/s^1.5, when computed.
+    pub msdv_m_s1_5: Option<f64>,
+    /// ISO 2631-1 comfort reaction of the MTVV.
+    pub comfort: String,
+    /// The weighting used (`Wk`, …, or `none`).
+    pub weighting: String,
+    /// Record length, s.
+    pub duration_s: f64,
+    /// Sampling interval, s.
+    pub dt_s: f64,
+}
+
+/// Collects the rider acceleration and tire-force extremes of a run.
+struct Collector {
+    static_n: Vec<f64>,
+    rider: Vec<f64>,
+    tmax: Vec<f64>,
+    tmin: Vec<f64>,
+}
+
+impl Observer for Collector {
+    fn start(&mut self, n: usize, _dt: f64) {
+        self.rider.clear();
+        self.rider.reserve(n);
+        self.tmax.iter_mut().for_each(|v| *v = f64::NEG_INFINITY);
+        self.tmin.iter_mut().for_each(|v| *v = f64::INFINITY);
+    }
+    #[inline]
+    fn sample(&mut self, s: &Sample<'_>) {
+        self.rider.push(s.rider_acc_m_s2());
+        for i in 0..self.static_n.len() {
+            let f = self.static_n[i] + s.tire_force_dynamic_n(i);
+            self.tmax[i] = self.tmax[i].max(f);
+            self.tmin[i] = self.tmin[i].min(f);
+        }
+    }
+}
+
+/// Evaluates runs of one prepared model, reusing filters and buffers.
+pub struct Evaluator {
+    /// The prepared model.
+    pub model: Model,
+    /// Comfort settings.
+    pub comfort: ComfortOptions,
+    weighting: Option<DiscreteWeighting>,
+    wf: Option<DiscreteWeighting>,
+    acc: MetricsAccumulator,
+    spectrum: SpectrumWorkspace,
+    collector: Collector,
+    weighted: Vec<f64>,
+}
+
+impl Evaluator {
+    /// An evaluator for `model` with `comfort` settings.
+    pub fn new(model: Model, comfort: ComfortOptions) -> Result<Evaluator> {
+        crate::error::positive("--tau", comfort.tau_s)?;
+        let dt = model.dt_s;
+        let nt = model.n_tires();
+        Ok(Evaluator {
+            weighting: comfort.weighting.map(|w| DiscreteWeighting::new(w, dt)),
+            wf: comfort.msdv.then(|| DiscreteWeighting::new(Weighting::Wf, dt)),
+            acc: MetricsAccumulator::new(comfort.averaging, comfort.tau_s, dt),
+            spectrum: SpectrumWorkspace::default(),
+            collector: Collector {
+                static_n: model.static_loads_n(),
+                rider: Vec::new(),
+                tmax: vec![0.0; nt],
+                tmin: vec![0.0; nt],
+            },
+            weighted: Vec::new(),
+            model,
+            comfort,
+        })
+    }
+
+    /// The unweighted rider acceleration of the last run, m/s².
+    pub fn rider_acceleration(&self) -> &[f64] {
+        &self.collector.rider
+    }
+
+    /// The weighted rider acceleration of the last run, m/s².
+    pub fn weighted_acceleration(&self) -> &[f64] {
+        &self.weighted
+    }
+
+    /// Simulates `drive` and computes its metrics.
+    pub fn evaluate(&mut self, drive: &Drive) -> Result<RunMetrics> {
+        let n = simulate(&self.model, drive, &mut self.collector)?;
+        let dt = self.model.dt_s;
+        let c = &self.collector;
+        self.weighted.clear();
+        match &self.weighting {
+            Some(w) => {
+                let mut f = w.filter();
+                for &a in &c.rider {
+                    if let Some(y) = f.push(a) {
+                        self.weighted.push(y);
+                    }
+                }
+                self.weighted.extend(f.finish());
+            }
+            None => self.weighted.extend_from_slice(&c.rider),
+        }
+        self.acc.reset();
+        for &a in &self.weighted {
+            self.acc.push(a);
+        }
+        let wm = self.acc.metrics();
+        let frequency_hz = vibration_frequency_hz(&c.rider, dt, &mut self.spectrum);
+        let msdv = self.wf.as_ref().map(|wf| msdv_m_s1_5(&wf.apply(&c.rider), dt));
+        let max_tire = c.tmax.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let lift_off = c.tmin.iter().any(|&v| v < 0.0);
+        Ok(RunMetrics {
+            max_tire_force_n: max_tire,
+            tire_max_force_n: c.tmax.clone(),
+            tire_min_force_n: c.tmin.clone(),
+            tire_static_force_n: c.static_n.clone(),
+            peak_rider_acceleration_m_s2: c.rider.iter().fold(0.0, |m, v| m.max(v.abs())),
+            lift_off,
+            mtvv_m_s2: wm.mtvv_m_s2,
+            mtvv_time_s: wm.mtvv_time_s,
+            frequency_hz,
+            rms_m_s2: wm.rms_m_s2,
+            vdv_m_s1_75: wm.vdv_m_s1_75,
+            crest_factor: wm.crest_factor,
+            msdv_m_s1_5: msdv,
+            comfort: comfort_band(wm.mtvv_m_s2),
+            weighting: self.comfort.weighting.map_or("none", |w| w.name()).to_string(),
+            duration_s: (n - 1) as f64 * dt,
+            dt_s: dt,
+        })
+    }
+
+    /// The running RMS of the last run's weighted acceleration, m/s².
+    pub fn running_rms(&self) -> Vec<f64> {
+        let mut r = crate::comfort::RunningRms::new(
+            self.comfort.averaging,
+            self.comfort.tau_s,
+            self.model.dt_s,
+        );
+        self.weighted.iter().map(|&a| r.push(a)).collect()
+    }
+}

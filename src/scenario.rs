@@ -1,0 +1,405 @@
+//! Scenarios: every input of a run as optional settings (from a TOML file or
+//! the command line, the latter overriding), resolved with defaults into a
+//! [`Case`] that builds the solver's [`Model`] and [`Drive`].
+//!
+//! The TOML keys are the command-line flags with `_` for `-` and the unit
+//! appended where the flag has one; `[set]` holds vehicle parameters by the
+//! paper's symbols. See `examples/scenario.toml`.
+
+use crate::comfort::{Averaging, Weighting};
+use crate::error::{Error, Result, nearest, non_negative, positive};
+use crate::profile::{Direction, Profile};
+use crate::ride::ComfortOptions;
+use crate::solver::{Compliance, Drive, Model, Roadway, StepImpulse};
+use crate::vehicle::{Multibody, VehicleKind, VehicleParams};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Every setting of a run, each optional (unset = default or lower layer).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// `five-dof`, `half-car`, `three-dof` or `quarter-car`.
+    pub vehicle: Option<String>,
+    /// Vehicle parameters by paper symbol (`J`, `k3`, …).
+    #[serde(default)]
+    pub set: BTreeMap<String, f64>,
+    /// `step` (Case I) or `slab` (Case II).
+    pub approach: Option<String>,
+    /// Step height u, m.
+    pub step_m: Option<f64>,
+    /// Approach slab slope θ (Δi), m/m.
+    pub slab_slope: Option<f64>,
+    /// Approach slab length L', m.
+    pub slab_length_m: Option<f64>,
+    /// Bridge deck slope θ1, m/m.
+    pub deck_slope: Option<f64>,
+    /// Surveyed profile CSV (`x_m,z_m`); replaces the approach.
+    pub profile: Option<PathBuf>,
+    /// Approach roadway stiffness k, N/m.
+    pub roadway_stiffness_n_m: Option<f64>,
+    /// Approach roadway damping c, N·s/m.
+    pub roadway_damping_n_s_m: Option<f64>,
+    /// `switched` or `series`.
+    pub compliance: Option<String>,
+    /// `include` or `neglect`.
+    pub step_impulse: Option<String>,
+    /// Speed, m/s.
+    pub speed_m_s: Option<f64>,
+    /// Speed, km/h (alternative to `speed_m_s`).
+    pub speed_kmh: Option<f64>,
+    /// `down` (off the bridge) or `up`.
+    pub direction: Option<String>,
+    /// Front wheel distance before the first breakpoint at t = 0, m.
+    pub lead_in_m: Option<f64>,
+    /// Record length, s.
+    pub duration_s: Option<f64>,
+    /// Sampling interval, s.
+    pub dt_s: Option<f64>,
+    /// `Wk`, `Wd`, `Wf`, `Wc`, `We`, `Wj`, `Wb` or `none`.
+    pub weighting: Option<String>,
+    /// `linear` or `exponential`.
+    pub averaging: Option<String>,
+    /// Running-RMS integration time, s.
+    pub tau_s: Option<f64>,
+}
+
+/// The TOML keys a scenario accepts.
+pub const SCENARIO_KEYS: [&str; 21] = [
+    "vehicle",
+    "set",
+    "approach",
+    "step_m",
+    "slab_slope",
+    "slab_length_m",
+    "deck_slope",
+    "profile",
+    "roadway_stiffness_n_m",
+    "roadway_damping_n_s_m",
+    "compliance",
+    "step_impulse",
+    "speed_m_s",
+    "speed_kmh",
+    "direction",
+    "lead_in_m",
+    "duration_s",
+    "dt_s",
+    "weighting",
+    "averaging",
+    "tau_s",
+];
+
+macro_rules! merge_fields {
+    ($base:ident, $over:ident; $($f:ident),*) => {
+        $( if $over.$f.is_some() { $base.$f = $over.$f.clone(); } )*
+    };
+}
+
+impl Scenario {
+    /// Reads a TOML scenario; unknown keys are refused with the nearest valid one.
+    pub fn from_toml_file(path: &Path) -> Result<Scenario> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::file(path, e))?;
+        Scenario::from_toml_str(&text).map_err(|e| match e {
+            Error::Invalid { name, message } => Error::file(path, format!("{name}: {message}")),
+            other => Error::file(path, other),
+        })
+    }
+
+    /// Parses TOML text (see [`Scenario::from_toml_file`]).
+    pub fn from_toml_str(text: &str) -> Result<Scenario> {
+        let table: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| Error::invalid("toml", e.message().to_string() + &span_hint(text, e.span())))?;
+        let keys: Vec<&str> = SCENARIO_KEYS.to_vec();
+        for k in table.keys() {
+            if !keys.contains(&k.as_str()) {
+                let hint = nearest(k, &keys)
+                    .map(|n| format!(" (did you mean '{n}'?)"))
+                    .unwrap_or_default();
+                return Err(Error::invalid(k.clone(), format!("unknown key{hint}")));
+            }
+        }
+        let sc: Scenario = toml::from_str(text)
+            .map_err(|e| Error::invalid("toml", e.message().to_string() + &span_hint(text, e.span())))?;
+        Ok(sc)
+    }
+
+    /// `self` with every setting of `over` that is set replacing it.
+    pub fn merged(mut self, over: &Scenario) -> Scenario {
+        merge_fields!(self, over; vehicle, approach, step_m, slab_slope, slab_length_m,
+            deck_slope, profile, roadway_stiffness_n_m, roadway_damping_n_s_m, compliance,
+            step_impulse, speed_m_s, speed_kmh, direction, lead_in_m, duration_s, dt_s,
+            weighting, averaging, tau_s);
+        if over.speed_m_s.is_some() {
+            self.speed_kmh = None;
+        }
+        if over.speed_kmh.is_some() {
+            self.speed_m_s = None;
+        }
+        for (k, v) in &over.set {
+            self.set.insert(k.clone(), *v);
+        }
+        self
+    }
+
+    /// Resolves defaults and checks every value.
+    pub fn resolve(&self) -> Result<Case> {
+        let vehicle = match &self.vehicle {
+            Some(v) => VehicleKind::parse("--vehicle", v)?,
+            None => VehicleKind::FiveDof,
+        };
+        let mut params = VehicleParams::paper_truck();
+        for (k, v) in &self.set {
+            params.set(&format!("--set {k}"), k, *v)?;
+        }
+        params.validate(vehicle)?;
+        let deck_slope = crate::error::finite("--deck-slope", self.deck_slope.unwrap_or(0.0))?;
+        let approach = if let Some(p) = &self.profile {
+            Approach::Profile(p.clone(), Profile::read_csv(p)?)
+        } else {
+            match self.approach.as_deref().unwrap_or("step") {
+                "step" => Approach::Step {
+                    step_m: crate::error::finite("--step", self.step_m.unwrap_or(0.01))?,
+                },
+                "slab" => Approach::Slab {
+                    slope: crate::error::finite("--slab-slope", self.slab_slope.unwrap_or(0.005))?,
+                    length_m: positive("--slab-length", self.slab_length_m.unwrap_or(10.0))?,
+                },
+                other => {
+                    return Err(Error::invalid(
+                        "--approach",
+                        format!("expected 'step' or 'slab', got '{other}'"),
+                    ));
+                }
+            }
+        };
+        let stiffness = self
+            .roadway_stiffness_n_m
+            .map(|k| positive("--roadway-stiffness", k))
+            .transpose()?;
+        let damping = self
+            .roadway_damping_n_s_m
+            .map(|c| non_negative("--roadway-damping", c))
+            .transpose()?;
+        if damping.is_some() && stiffness.is_none() {
+            return Err(Error::invalid(
+                "--roadway-damping",
+                "needs --roadway-stiffness (a roadway damper alone has no static support)",
+            ));
+        }
+        let roadway = Roadway {
+            stiffness_n_m: stiffness,
+            damping_n_s_m: damping,
+            compliance: match &self.compliance {
+                Some(c) => Compliance::parse("--compliance", c)?,
+                None => Compliance::Switched,
+            },
+        };
+        let speed_m_s = match (self.speed_m_s, self.speed_kmh) {
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid("--speed-kmh", "give either --speed or --speed-kmh, not both"));
+            }
+            (Some(v), None) => positive("--speed", v)?,
+            (None, Some(v)) => positive("--speed-kmh", v)? / 3.6,
+            (None, None) => 33.33,
+        };
+        let comfort = ComfortOptions {
+            weighting: match &self.weighting {
+                Some(w) => Weighting::parse("--weighting", w)?,
+                None => Some(Weighting::Wk),
+            },
+            averaging: match &self.averaging {
+                Some(a) => Averaging::parse("--averaging", a)?,
+                None => Averaging::Linear,
+            },
+            tau_s: positive("--tau", self.tau_s.unwrap_or(1.0))?,
+            msdv: true,
+        };
+        Ok(Case {
+            vehicle,
+            params,
+            approach,
+            deck_slope,
+            roadway,
+            step_impulse: match &self.step_impulse {
+                Some(s) => StepImpulse::parse("--step-impulse", s)?,
+                None => StepImpulse::Include,
+            },
+            speed_m_s,
+            direction: match &self.direction {
+                Some(d) => Direction::parse("--direction", d)?,
+                None => Direction::Down,
+            },
+            lead_in_m: non_negative("--lead-in", self.lead_in_m.unwrap_or(0.0))?,
+            duration_s: self.duration_s.map(|d| positive("--duration", d)).transpose()?,
+            dt_s: positive("--dt", self.dt_s.unwrap_or(0.001))?,
+            comfort,
+        })
+    }
+}
+
+fn span_hint(text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    span.map(|s| {
+        let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+        format!(" (line {line})")
+    })
+    .unwrap_or_default()
+}
+
+/// The approach road of a case.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Approach {
+    /// Case I: a step of `step_m` at the joint.
+    Step {
+        /// Step height u, m.
+        step_m: f64,
+    },
+    /// Case II: an approach slab.
+    Slab {
+        /// Slab slope θ.
+        slope: f64,
+        /// Slab length L', m.
+        length_m: f64,
+    },
+    /// A surveyed profile read from a CSV file.
+    Profile(PathBuf, Profile),
+}
+
+/// A fully resolved run: every input with its value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Vehicle model.
+    pub vehicle: VehicleKind,
+    /// Vehicle parameters.
+    pub params: VehicleParams,
+    /// Approach road.
+    pub approach: Approach,
+    /// Bridge deck slope θ1.
+    pub deck_slope: f64,
+    /// Approach roadway.
+    pub roadway: Roadway,
+    /// Step impulse handling.
+    pub step_impulse: StepImpulse,
+    /// Speed, m/s.
+    pub speed_m_s: f64,
+    /// Direction of travel.
+    pub direction: Direction,
+    /// Lead-in, m.
+    pub lead_in_m: f64,
+    /// Record length, s (`None`: default).
+    pub duration_s: Option<f64>,
+    /// Sampling interval, s.
+    pub dt_s: f64,
+    /// Comfort evaluation settings.
+    pub comfort: ComfortOptions,
+}
+
+impl Case {
+    /// The road profile in road coordinates.
+    pub fn profile(&self) -> Profile {
+        match &self.approach {
+            Approach::Step { step_m } => Profile::step(*step_m, self.deck_slope),
+            Approach::Slab { slope, length_m } => Profile::slab(*slope, *length_m, self.deck_slope),
+            Approach::Profile(_, p) => p.clone(),
+        }
+    }
+
+    /// The vehicle prepared for the solver.
+    pub fn model(&self) -> Result<Model> {
+        Model::new(Multibody::preset(self.vehicle, &self.params), self.roadway, self.dt_s)
+    }
+
+    /// How the vehicle drives over the approach.
+    pub fn drive(&self) -> Drive {
+        Drive {
+            travel: self.profile().travel(self.direction),
+            speed_m_s: self.speed_m_s,
+            lead_in_m: self.lead_in_m,
+            duration_s: self.duration_s,
+            step_impulse: self.step_impulse,
+        }
+    }
+
+    /// The resolved inputs as JSON (for `--json` outputs).
+    pub fn inputs_json(&self) -> serde_json::Value {
+        let mut params = serde_json::Map::new();
+        for (name, _) in crate::vehicle::PARAM_NAMES {
+            params.insert(name.into(), self.params.get(name).unwrap_or(f64::NAN).into());
+        }
+        let (approach, extra) = match &self.approach {
+            Approach::Step { step_m } => ("step", serde_json::json!({ "step_m": step_m })),
+            Approach::Slab { slope, length_m } => (
+                "slab",
+                serde_json::json!({ "slab_slope": slope, "slab_length_m": length_m,
+                    "settlement_m": slope * length_m }),
+            ),
+            Approach::Profile(p, _) => ("profile", serde_json::json!({ "profile": p.display().to_string() })),
+        };
+        let mut v = serde_json::json!({
+            "vehicle": self.vehicle.name(),
+            "params": params,
+            "approach": approach,
+            "deck_slope": self.deck_slope,
+            "roadway_stiffness_n_m": self.roadway.stiffness_n_m,
+            "roadway_damping_n_s_m": self.roadway.damping_n_s_m,
+            "compliance": self.roadway.compliance.name(),
+            "step_impulse": self.step_impulse.name(),
+            "speed_m_s": self.speed_m_s,
+            "direction": self.direction.name(),
+            "lead_in_m": self.lead_in_m,
+            "dt_s": self.dt_s,
+            "weighting": self.comfort.weighting.map_or("none", |w| w.name()),
+            "averaging": self.comfort.averaging.name(),
+            "tau_s": self.comfort.tau_s,
+        });
+        if let (Some(obj), Some(ex)) = (v.as_object_mut(), extra.as_object()) {
+            for (k, val) in ex {
+                obj.insert(k.clone(), val.clone());
+            }
+        }
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unknown_key_suggests() {
+        let e = Scenario::from_toml_str("sped_m_s = 3\n").unwrap_err().to_string();
+        assert!(e.contains("sped_m_s") && e.contains("speed_m_s"), "{e}");
+    }
+
+    #[test]
+    fn file_then_flags() {
+        let file = Scenario::from_toml_str("speed_kmh = 72\nvehicle = \"three-dof\"\n[set]\nJ = 10\n").unwrap();
+        let flags = Scenario {
+            speed_m_s: Some(15.0),
+            ..Default::default()
+        };
+        let c = file.merged(&flags).resolve().unwrap();
+        assert_eq!(c.speed_m_s, 15.0);
+        assert_eq!(c.vehicle, VehicleKind::ThreeDof);
+        assert_eq!(c.params.j, 10.0);
+        let c = Scenario::from_toml_str("speed_kmh = 72\n").unwrap().resolve().unwrap();
+        assert!((c.speed_m_s - 20.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_values_name_their_flag() {
+        let bad = |s: Scenario, flag: &str| {
+            let e = s.resolve().unwrap_err().to_string();
+            assert!(e.contains(flag), "{e} should name {flag}");
+        };
+        bad(Scenario { speed_m_s: Some(-1.0), ..Default::default() }, "--speed");
+        bad(Scenario { dt_s: Some(0.0), ..Default::default() }, "--dt");
+        bad(Scenario { duration_s: Some(f64::NAN), ..Default::default() }, "--duration");
+        bad(Scenario { step_m: Some(f64::INFINITY), ..Default::default() }, "--step");
+        bad(Scenario { roadway_damping_n_s_m: Some(-3.0), roadway_stiffness_n_m: Some(1e6), ..Default::default() }, "--roadway-damping");
+        let mut set = BTreeMap::new();
+        set.insert("k3".to_string(), 0.0);
+        bad(Scenario { set, ..Default::default() }, "k3");
+    }
+}
