@@ -56,7 +56,10 @@ pub fn finite(name: &str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(Error::invalid(name, format!("must be a finite number, got {value}")))
+        Err(Error::invalid(
+            name,
+            format!("must be a finite number, got {value}"),
+        ))
     }
 }
 
@@ -111,7 +114,10 @@ mod tests {
 
     #[test]
     fn suggestions() {
-        assert_eq!(nearest("spead_m_s", &["speed_m_s", "step_m"]), Some("speed_m_s"));
+        assert_eq!(
+            nearest("spead_m_s", &["speed_m_s", "step_m"]),
+            Some("speed_m_s")
+        );
         assert_eq!(nearest("zzzzzzzz", &["speed_m_s", "step_m"]), None);
     }
 

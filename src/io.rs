@@ -10,9 +10,15 @@ pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     if !dir.is_dir() {
-        return Err(Error::file(path, format!("the folder {} does not exist", dir.display())));
+        return Err(Error::file(
+            path,
+            format!("the folder {} does not exist", dir.display()),
+        ));
     }
     let name = path
         .file_name()

@@ -9,6 +9,7 @@ pub mod comfort;
 pub mod error;
 pub mod io;
 pub mod modes;
+pub mod paper;
 pub mod profile;
 pub mod ride;
 pub mod scenario;

@@ -32,13 +32,18 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Simulate one crossing and report tire forces and ride comfort.
-    #[command(after_help = "Examples:\n  bridgebump run\n  bridgebump run --step 0.02 --speed-kmh 100 --json\n  \
+    #[command(
+        after_help = "Examples:\n  bridgebump run\n  bridgebump run --step 0.02 --speed-kmh 100 --json\n  \
                             bridgebump run --approach slab --slab-slope 0.004 --slab-length 8 --csv out.csv\n  \
                             bridgebump run --roadway-stiffness 6e6 --roadway-damping 5e4\n  \
-                            bridgebump run --scenario examples/scenario.toml --set J=0")]
-    Run(RunCmd),
+                            bridgebump run --scenario examples/scenario.toml --set J=0",
+        allow_negative_numbers = true
+    )]
+    Run(Box<RunCmd>),
     /// Natural frequencies, damping ratios and mode shapes of a vehicle.
-    #[command(after_help = "Examples:\n  bridgebump modes\n  bridgebump modes --vehicle quarter-car --json")]
+    #[command(
+        after_help = "Examples:\n  bridgebump modes\n  bridgebump modes --vehicle quarter-car --json"
+    )]
     Modes(ModesCmd),
     /// Ride-comfort metrics of a measured acceleration record (CSV).
     #[command(after_help = "Examples:\n  bridgebump comfort --input seat.csv\n  \
@@ -46,8 +51,10 @@ enum Command {
                             bridgebump comfort --input raw.csv --fs 1000")]
     Comfort(ComfortCmd),
     /// Weighting factors |W(f)| of an ISO 2631-1 / BS 6841 weighting.
-    #[command(after_help = "Examples:\n  bridgebump weighting --name Wk --frequencies 1,4,8,16\n  \
-                            bridgebump weighting --name Wd --json")]
+    #[command(
+        after_help = "Examples:\n  bridgebump weighting --name Wk --frequencies 1,4,8,16\n  \
+                            bridgebump weighting --name Wd --json"
+    )]
     Weighting(WeightingCmd),
 }
 
@@ -271,7 +278,10 @@ fn print_summary(case: &Case, m: &RunMetrics) {
         m.comfort
     );
     println!("  vibration frequency:          {:.3} Hz", m.frequency_hz);
-    println!("  peak rider acceleration:      {:.3} m/s² (unweighted)", m.peak_rider_acceleration_m_s2);
+    println!(
+        "  peak rider acceleration:      {:.3} m/s² (unweighted)",
+        m.peak_rider_acceleration_m_s2
+    );
     println!(
         "  weighted RMS / VDV / crest:   {:.3} m/s² / {:.3} m/s^1.75 / {:.2}",
         m.rms_m_s2, m.vdv_m_s1_75, m.crest_factor
@@ -279,7 +289,10 @@ fn print_summary(case: &Case, m: &RunMetrics) {
     if let Some(msdv) = m.msdv_m_s1_5 {
         println!("  MSDV (Wf):                    {msdv:.4} m/s^1.5");
     }
-    println!("  max tire force F_max:         {:.2} kN", m.max_tire_force_n / 1e3);
+    println!(
+        "  max tire force F_max:         {:.2} kN",
+        m.max_tire_force_n / 1e3
+    );
     let names = ["front", "rear"];
     for i in 0..m.tire_max_force_n.len() {
         println!(
@@ -331,7 +344,10 @@ fn cmd_run(c: RunCmd) -> Result<()> {
         })?;
     }
     if c.json {
-        println!("{}", serde_json::to_string_pretty(&metrics_json(&case, &m))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&metrics_json(&case, &m))?
+        );
     } else {
         print_summary(&case, &m);
         if let Some(p) = &c.csv {
@@ -349,11 +365,19 @@ fn cmd_modes(c: ModesCmd) -> Result<()> {
     let ss = bridgebump::solver::StateSpace::new(&so)?;
     let ms = modes(&ss, &so);
     if c.json {
-        println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "vehicle": case.vehicle.name(), "modes": ms }))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(
+                &serde_json::json!({ "vehicle": case.vehicle.name(), "modes": ms })
+            )?
+        );
         return Ok(());
     }
     println!("Modes of {} on a rigid road:", case.vehicle.name());
-    println!("  {:>10} {:>10} {:>9}  {:<8} note", "f_d (Hz)", "f_n (Hz)", "ζ", "DOF");
+    println!(
+        "  {:>10} {:>10} {:>9}  {:<8} note",
+        "f_d (Hz)", "f_n (Hz)", "ζ", "DOF"
+    );
     for m in ms {
         let (z, note) = match (m.damping_ratio, m.time_constant_s) {
             (Some(z), _) => (format!("{z:.4}"), String::new()),
@@ -389,7 +413,10 @@ fn cmd_comfort(c: ComfortCmd) -> Result<()> {
     }
     let wm = acc.metrics();
     let freq = comfort::vibration_frequency_hz(&rec.samples, rec.dt_s, &mut Default::default());
-    let msdv = comfort::msdv_m_s1_5(&DiscreteWeighting::new(Weighting::Wf, rec.dt_s).apply(&rec.samples), rec.dt_s);
+    let msdv = comfort::msdv_m_s1_5(
+        &DiscreteWeighting::new(Weighting::Wf, rec.dt_s).apply(&rec.samples),
+        rec.dt_s,
+    );
     let wname = weighting.map_or("none", |w| w.name());
     if c.json {
         let v = serde_json::json!({
@@ -420,8 +447,17 @@ fn cmd_comfort(c: ComfortCmd) -> Result<()> {
             1.0 / rec.dt_s,
             rec.samples.len() as f64 * rec.dt_s
         );
-        println!("  MTVV ({wname}, τ = {tau} s, {}): {:.4} m/s² at t = {:.3} s — {}", averaging.name(), wm.mtvv_m_s2, wm.mtvv_time_s, comfort::comfort_band(wm.mtvv_m_s2));
-        println!("  overall RMS: {:.4} m/s², VDV: {:.4} m/s^1.75, crest factor: {:.2}", wm.rms_m_s2, wm.vdv_m_s1_75, wm.crest_factor);
+        println!(
+            "  MTVV ({wname}, τ = {tau} s, {}): {:.4} m/s² at t = {:.3} s — {}",
+            averaging.name(),
+            wm.mtvv_m_s2,
+            wm.mtvv_time_s,
+            comfort::comfort_band(wm.mtvv_m_s2)
+        );
+        println!(
+            "  overall RMS: {:.4} m/s², VDV: {:.4} m/s^1.75, crest factor: {:.2}",
+            wm.rms_m_s2, wm.vdv_m_s1_75, wm.crest_factor
+        );
         println!("  MSDV (Wf): {msdv:.4} m/s^1.5, vibration frequency: {freq:.3} Hz");
     }
     Ok(())
@@ -435,7 +471,10 @@ fn cmd_weighting(c: WeightingCmd) -> Result<()> {
         Some(s) => s
             .split(',')
             .map(|x| {
-                let v: f64 = x.trim().parse().with_context(|| format!("--frequencies: '{x}' is not a number"))?;
+                let v: f64 = x
+                    .trim()
+                    .parse()
+                    .with_context(|| format!("--frequencies: '{x}' is not a number"))?;
                 if !(v.is_finite() && v > 0.0) {
                     bail!("--frequencies: {v} must be a positive frequency in Hz");
                 }
@@ -451,7 +490,12 @@ fn cmd_weighting(c: WeightingCmd) -> Result<()> {
             .collect();
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        println!("{:>12}  {:>10}  {:>9}", "f (Hz)", format!("|{}|", w.name()), "dB");
+        println!(
+            "{:>12}  {:>10}  {:>9}",
+            "f (Hz)",
+            format!("|{}|", w.name()),
+            "dB"
+        );
         for f in freqs {
             let k = w.factor(f);
             println!("{f:>12.4}  {k:>10.5}  {:>9.3}", 20.0 * k.log10());
@@ -463,7 +507,7 @@ fn cmd_weighting(c: WeightingCmd) -> Result<()> {
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run(c) => cmd_run(c),
+        Command::Run(c) => cmd_run(*c),
         Command::Modes(c) => cmd_modes(c),
         Command::Comfort(c) => cmd_comfort(c),
         Command::Weighting(c) => cmd_weighting(c),

@@ -66,7 +66,13 @@ pub fn modes(ss: &StateSpace, so: &SecondOrder) -> Vec<Mode> {
         let use_energy = energy.iter().any(|e| *e > 0.0)
             && energy.iter().cloned().fold(0.0, f64::max)
                 > 1e-12 * (0..n_dof).map(|i| q[i].norm_sqr()).sum::<f64>();
-        let score = |i: usize| if use_energy { energy[i] } else { q[i].norm_sqr() };
+        let score = |i: usize| {
+            if use_energy {
+                energy[i]
+            } else {
+                q[i].norm_sqr()
+            }
+        };
         let dom = (0..n_dof)
             .max_by(|&i, &j| score(i).total_cmp(&score(j)))
             .map(|i| ss.dof_names[i].clone())
@@ -74,7 +80,11 @@ pub fn modes(ss: &StateSpace, so: &SecondOrder) -> Vec<Mode> {
         let wn = lam.norm();
         let real = lam.im.abs() <= 1e-9 * wn.max(1e-300);
         out.push(Mode {
-            damped_frequency_hz: if real { 0.0 } else { lam.im / (2.0 * std::f64::consts::PI) },
+            damped_frequency_hz: if real {
+                0.0
+            } else {
+                lam.im / (2.0 * std::f64::consts::PI)
+            },
             undamped_frequency_hz: wn / (2.0 * std::f64::consts::PI),
             damping_ratio: if real { None } else { Some(-lam.re / wn) },
             overdamped: real,
@@ -106,11 +116,7 @@ mod tests {
         assert_eq!(ms.len(), 2);
         // det(K − ω²M) = 0 for M = diag(m2, m4), K = [[k2+k3, −k2], [−k2, k2]].
         let m4 = p.m * p.b / (p.b + p.d);
-        let (a, b, c) = (
-            p.m2 * m4,
-            -(p.m2 * p.k2 + m4 * (p.k2 + p.k3)),
-            p.k2 * p.k3,
-        );
+        let (a, b, c) = (p.m2 * m4, -(p.m2 * p.k2 + m4 * (p.k2 + p.k3)), p.k2 * p.k3);
         let disc = (b * b - 4.0 * a * c).sqrt();
         let w1 = ((-b - disc) / (2.0 * a)).sqrt();
         let w2 = ((-b + disc) / (2.0 * a)).sqrt();

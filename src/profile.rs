@@ -52,7 +52,10 @@ impl Direction {
         match s {
             "down" => Ok(Direction::Down),
             "up" => Ok(Direction::Up),
-            _ => Err(Error::invalid(what, format!("expected 'down' or 'up', got '{s}'"))),
+            _ => Err(Error::invalid(
+                what,
+                format!("expected 'down' or 'up', got '{s}'"),
+            )),
         }
     }
 
@@ -128,7 +131,10 @@ impl Profile {
                     if last.z_after_m != last.z_before_m {
                         return Err(Error::invalid(
                             what,
-                            format!("point {}: three points at x = {x} m; a jump takes two", i + 1),
+                            format!(
+                                "point {}: three points at x = {x} m; a jump takes two",
+                                i + 1
+                            ),
                         ));
                     }
                     last.z_after_m = z;
@@ -269,11 +275,7 @@ impl Profile {
             } else if j == n {
                 (s[n - 1], za[n - 1], sa)
             } else {
-                (
-                    s[j - 1],
-                    za[j - 1],
-                    (zb[j] - za[j - 1]) / (s[j] - s[j - 1]),
-                )
+                (s[j - 1], za[j - 1], (zb[j] - za[j - 1]) / (s[j] - s[j - 1]))
             };
             // A segment's surface: pavement when its interior lies at x >= pavement start.
             let mid_s = if j == 0 {

@@ -120,7 +120,9 @@ impl Evaluator {
         let nt = model.n_tires();
         Ok(Evaluator {
             weighting: comfort.weighting.map(|w| DiscreteWeighting::new(w, dt)),
-            wf: comfort.msdv.then(|| DiscreteWeighting::new(Weighting::Wf, dt)),
+            wf: comfort
+                .msdv
+                .then(|| DiscreteWeighting::new(Weighting::Wf, dt)),
             acc: MetricsAccumulator::new(comfort.averaging, comfort.tau_s, dt),
             spectrum: SpectrumWorkspace::default(),
             collector: Collector {
@@ -169,7 +171,10 @@ impl Evaluator {
         }
         let wm = self.acc.metrics();
         let frequency_hz = vibration_frequency_hz(&c.rider, dt, &mut self.spectrum);
-        let msdv = self.wf.as_ref().map(|wf| msdv_m_s1_5(&wf.apply(&c.rider), dt));
+        let msdv = self
+            .wf
+            .as_ref()
+            .map(|wf| msdv_m_s1_5(&wf.apply(&c.rider), dt));
         let max_tire = c.tmax.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let lift_off = c.tmin.iter().any(|&v| v < 0.0);
         Ok(RunMetrics {
@@ -187,7 +192,11 @@ impl Evaluator {
             crest_factor: wm.crest_factor,
             msdv_m_s1_5: msdv,
             comfort: comfort_band(wm.mtvv_m_s2),
-            weighting: self.comfort.weighting.map_or("none", |w| w.name()).to_string(),
+            weighting: self
+                .comfort
+                .weighting
+                .map_or("none", |w| w.name())
+                .to_string(),
             duration_s: (n - 1) as f64 * dt,
             dt_s: dt,
         })

@@ -108,9 +108,9 @@ impl Scenario {
 
     /// Parses TOML text (see [`Scenario::from_toml_file`]).
     pub fn from_toml_str(text: &str) -> Result<Scenario> {
-        let table: toml::Table = text
-            .parse()
-            .map_err(|e: toml::de::Error| Error::invalid("toml", e.message().to_string() + &span_hint(text, e.span())))?;
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            Error::invalid("toml", e.message().to_string() + &span_hint(text, e.span()))
+        })?;
         let keys: Vec<&str> = SCENARIO_KEYS.to_vec();
         for k in table.keys() {
             if !keys.contains(&k.as_str()) {
@@ -120,8 +120,9 @@ impl Scenario {
                 return Err(Error::invalid(k.clone(), format!("unknown key{hint}")));
             }
         }
-        let sc: Scenario = toml::from_str(text)
-            .map_err(|e| Error::invalid("toml", e.message().to_string() + &span_hint(text, e.span())))?;
+        let sc: Scenario = toml::from_str(text).map_err(|e| {
+            Error::invalid("toml", e.message().to_string() + &span_hint(text, e.span()))
+        })?;
         Ok(sc)
     }
 
@@ -198,7 +199,10 @@ impl Scenario {
         };
         let speed_m_s = match (self.speed_m_s, self.speed_kmh) {
             (Some(_), Some(_)) => {
-                return Err(Error::invalid("--speed-kmh", "give either --speed or --speed-kmh, not both"));
+                return Err(Error::invalid(
+                    "--speed-kmh",
+                    "give either --speed or --speed-kmh, not both",
+                ));
             }
             (Some(v), None) => positive("--speed", v)?,
             (None, Some(v)) => positive("--speed-kmh", v)? / 3.6,
@@ -232,7 +236,10 @@ impl Scenario {
                 None => Direction::Down,
             },
             lead_in_m: non_negative("--lead-in", self.lead_in_m.unwrap_or(0.0))?,
-            duration_s: self.duration_s.map(|d| positive("--duration", d)).transpose()?,
+            duration_s: self
+                .duration_s
+                .map(|d| positive("--duration", d))
+                .transpose()?,
             dt_s: positive("--dt", self.dt_s.unwrap_or(0.001))?,
             comfort,
         })
@@ -307,7 +314,11 @@ impl Case {
 
     /// The vehicle prepared for the solver.
     pub fn model(&self) -> Result<Model> {
-        Model::new(Multibody::preset(self.vehicle, &self.params), self.roadway, self.dt_s)
+        Model::new(
+            Multibody::preset(self.vehicle, &self.params),
+            self.roadway,
+            self.dt_s,
+        )
     }
 
     /// How the vehicle drives over the approach.
@@ -325,7 +336,10 @@ impl Case {
     pub fn inputs_json(&self) -> serde_json::Value {
         let mut params = serde_json::Map::new();
         for (name, _) in crate::vehicle::PARAM_NAMES {
-            params.insert(name.into(), self.params.get(name).unwrap_or(f64::NAN).into());
+            params.insert(
+                name.into(),
+                self.params.get(name).unwrap_or(f64::NAN).into(),
+            );
         }
         let (approach, extra) = match &self.approach {
             Approach::Step { step_m } => ("step", serde_json::json!({ "step_m": step_m })),
@@ -334,7 +348,10 @@ impl Case {
                 serde_json::json!({ "slab_slope": slope, "slab_length_m": length_m,
                     "settlement_m": slope * length_m }),
             ),
-            Approach::Profile(p, _) => ("profile", serde_json::json!({ "profile": p.display().to_string() })),
+            Approach::Profile(p, _) => (
+                "profile",
+                serde_json::json!({ "profile": p.display().to_string() }),
+            ),
         };
         let mut v = serde_json::json!({
             "vehicle": self.vehicle.name(),
@@ -368,13 +385,17 @@ mod tests {
 
     #[test]
     fn unknown_key_suggests() {
-        let e = Scenario::from_toml_str("sped_m_s = 3\n").unwrap_err().to_string();
+        let e = Scenario::from_toml_str("sped_m_s = 3\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("sped_m_s") && e.contains("speed_m_s"), "{e}");
     }
 
     #[test]
     fn file_then_flags() {
-        let file = Scenario::from_toml_str("speed_kmh = 72\nvehicle = \"three-dof\"\n[set]\nJ = 10\n").unwrap();
+        let file =
+            Scenario::from_toml_str("speed_kmh = 72\nvehicle = \"three-dof\"\n[set]\nJ = 10\n")
+                .unwrap();
         let flags = Scenario {
             speed_m_s: Some(15.0),
             ..Default::default()
@@ -383,7 +404,10 @@ mod tests {
         assert_eq!(c.speed_m_s, 15.0);
         assert_eq!(c.vehicle, VehicleKind::ThreeDof);
         assert_eq!(c.params.j, 10.0);
-        let c = Scenario::from_toml_str("speed_kmh = 72\n").unwrap().resolve().unwrap();
+        let c = Scenario::from_toml_str("speed_kmh = 72\n")
+            .unwrap()
+            .resolve()
+            .unwrap();
         assert!((c.speed_m_s - 20.0).abs() < 1e-12);
     }
 
@@ -393,13 +417,50 @@ mod tests {
             let e = s.resolve().unwrap_err().to_string();
             assert!(e.contains(flag), "{e} should name {flag}");
         };
-        bad(Scenario { speed_m_s: Some(-1.0), ..Default::default() }, "--speed");
-        bad(Scenario { dt_s: Some(0.0), ..Default::default() }, "--dt");
-        bad(Scenario { duration_s: Some(f64::NAN), ..Default::default() }, "--duration");
-        bad(Scenario { step_m: Some(f64::INFINITY), ..Default::default() }, "--step");
-        bad(Scenario { roadway_damping_n_s_m: Some(-3.0), roadway_stiffness_n_m: Some(1e6), ..Default::default() }, "--roadway-damping");
+        bad(
+            Scenario {
+                speed_m_s: Some(-1.0),
+                ..Default::default()
+            },
+            "--speed",
+        );
+        bad(
+            Scenario {
+                dt_s: Some(0.0),
+                ..Default::default()
+            },
+            "--dt",
+        );
+        bad(
+            Scenario {
+                duration_s: Some(f64::NAN),
+                ..Default::default()
+            },
+            "--duration",
+        );
+        bad(
+            Scenario {
+                step_m: Some(f64::INFINITY),
+                ..Default::default()
+            },
+            "--step",
+        );
+        bad(
+            Scenario {
+                roadway_damping_n_s_m: Some(-3.0),
+                roadway_stiffness_n_m: Some(1e6),
+                ..Default::default()
+            },
+            "--roadway-damping",
+        );
         let mut set = BTreeMap::new();
         set.insert("k3".to_string(), 0.0);
-        bad(Scenario { set, ..Default::default() }, "k3");
+        bad(
+            Scenario {
+                set,
+                ..Default::default()
+            },
+            "k3",
+        );
     }
 }

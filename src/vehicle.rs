@@ -57,7 +57,10 @@ impl VehicleKind {
                     .unwrap_or_default();
                 Error::invalid(
                     what,
-                    format!("unknown vehicle '{s}'{hint}; expected one of {}", names.join(", ")),
+                    format!(
+                        "unknown vehicle '{s}'{hint}; expected one of {}",
+                        names.join(", ")
+                    ),
                 )
             })
     }
@@ -207,11 +210,17 @@ impl VehicleParams {
             };
             return Err(Error::invalid(
                 what,
-                format!("unknown parameter '{name}'{hint}; parameters are {}", names.join(", ")),
+                format!(
+                    "unknown parameter '{name}'{hint}; parameters are {}",
+                    names.join(", ")
+                ),
             ));
         };
         if !value.is_finite() {
-            return Err(Error::invalid(what, format!("{name} must be finite, got {value}")));
+            return Err(Error::invalid(
+                what,
+                format!("{name} must be finite, got {value}"),
+            ));
         }
         *slot = value;
         Ok(())
@@ -688,6 +697,11 @@ mod tests {
         p.j = 0.0;
         assert!(p.validate(VehicleKind::FiveDof).is_ok());
         p.c3 = -5.0;
-        assert!(p.validate(VehicleKind::FiveDof).unwrap_err().to_string().contains("c3"));
+        assert!(
+            p.validate(VehicleKind::FiveDof)
+                .unwrap_err()
+                .to_string()
+                .contains("c3")
+        );
     }
 }

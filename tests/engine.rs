@@ -91,7 +91,12 @@ fn five_dof_ss(p: &VehicleParams) -> (StateSpace, Multibody) {
 fn appendix_m_matches_state_space_transfer() {
     let p = VehicleParams::paper_truck();
     let (ss, _) = five_dof_ss(&p);
-    for s in [C::new(0.0, 3.0), C::new(-1.0, 10.0), C::new(2.0, 0.5), C::new(0.3, 40.0)] {
+    for s in [
+        C::new(0.0, 3.0),
+        C::new(-1.0, 10.0),
+        C::new(2.0, 0.5),
+        C::new(0.3, 40.0),
+    ] {
         let mm = paper_m(&p, s);
         // {Pave} per unit road input under each tire (zero initial state).
         let mut pave = DMatrix::from_element(5, 2, C::new(0.0, 0.0));
@@ -112,7 +117,9 @@ fn appendix_k_matches_state_space_free_response() {
     // paper Y(s) = M⁻¹ K Y(0); state space Y(s) = Pos·(sI − A)⁻¹ z0.
     let p = VehicleParams::paper_truck();
     let (ss, _) = five_dof_ss(&p);
-    let y0 = [0.01, -0.2, 0.004, 0.3, -0.006, 0.1, 0.002, -0.05, 0.003, 0.07];
+    let y0 = [
+        0.01, -0.2, 0.004, 0.3, -0.006, 0.1, 0.002, -0.05, 0.003, 0.07,
+    ];
     let q = DVector::from_iterator(5, (0..5).map(|i| y0[2 * i]));
     let v = DVector::from_iterator(5, (0..5).map(|i| y0[2 * i + 1]));
     let z0 = ss.encode(&q, &v, &DVector::zeros(2));
@@ -141,7 +148,13 @@ fn road(profile: &Profile, s: f64) -> (f64, f64) {
 }
 
 /// The paper's eqs. (1)–(5) as q̈ = f(q, q̇, ξ, ξ̇), written out literally.
-fn paper_accel(p: &VehicleParams, q: &[f64; 5], qd: &[f64; 5], xi: [f64; 2], xid: [f64; 2]) -> [f64; 5] {
+fn paper_accel(
+    p: &VehicleParams,
+    q: &[f64; 5],
+    qd: &[f64; 5],
+    xi: [f64; 2],
+    xid: [f64; 2],
+) -> [f64; 5] {
     let [y1, y2, y3, y, ph] = *q;
     let [y1d, y2d, y3d, yd, phd] = *qd;
     let (k1, k2, k3, k4, k5) = (p.k1, p.k2, p.k3, p.k4, p.k5);
@@ -151,17 +164,20 @@ fn paper_accel(p: &VehicleParams, q: &[f64; 5], qd: &[f64; 5], xi: [f64; 2], xid
     let e2 = (k2 + k3) * y2 - k2 * y + k2 * d * ph + (c2 + c3) * y2d - c2 * yd + c2 * d * phd
         - k3 * xi[0]
         - c3 * xid[0];
-    let e3 = (k4 + k5) * y3 - k4 * y - k4 * b * ph + (c4 + c5) * y3d - c4 * yd - c4 * b * phd
+    let e3 = (k4 + k5) * y3 - k4 * y - k4 * b * ph + (c4 + c5) * y3d
+        - c4 * yd
+        - c4 * b * phd
         - k5 * xi[1]
         - c5 * xid[1];
-    let e4 = (k1 + k2 + k4) * y - (a * k1 + d * k2 - b * k4) * ph - (a * c1 + d * c2 - b * c4) * phd
-        + (c1 + c2 + c4) * yd
-        - k1 * y1
-        - c1 * y1d
-        - k2 * y2
-        - c2 * y2d
-        - k4 * y3
-        - c4 * y3d;
+    let e4 =
+        (k1 + k2 + k4) * y - (a * k1 + d * k2 - b * k4) * ph - (a * c1 + d * c2 - b * c4) * phd
+            + (c1 + c2 + c4) * yd
+            - k1 * y1
+            - c1 * y1d
+            - k2 * y2
+            - c2 * y2d
+            - k4 * y3
+            - c4 * y3d;
     let e5 = -(a * k1 + d * k2 - b * k4) * y - (a * c1 + d * c2 - b * c4) * yd
         + (a * a * k1 + d * d * k2 + b * b * k4) * ph
         + (a * a * c1 + d * d * c2 + b * b * c4) * phd
@@ -182,7 +198,14 @@ struct Rk4Out {
 
 /// RK4 at `sub` substeps per `dt`, splitting at every breakpoint crossing;
 /// road jumps give the axle the damper impulse `c_t·Δ/m_axle`.
-fn rk4_reference(p: &VehicleParams, profile: &Profile, v: f64, dt: f64, n: usize, sub: usize) -> Rk4Out {
+fn rk4_reference(
+    p: &VehicleParams,
+    profile: &Profile,
+    v: f64,
+    dt: f64,
+    n: usize,
+    sub: usize,
+) -> Rk4Out {
     let l = p.b + p.d;
     let breaks: Vec<f64> = profile.breaks.iter().map(|b| b.x_m).collect();
     let s0 = breaks[0];
@@ -240,8 +263,10 @@ fn rk4_reference(p: &VehicleParams, profile: &Profile, v: f64, dt: f64, n: usize
         let (xi, xid) = xi_at(t, 1e-9);
         let acc = paper_accel(p, q, qd, xi, xid);
         out.rider_acc.push(acc[0]);
-        out.force_front.push(loads[0] + p.k3 * (xi[0] - q[1]) + p.c3 * (xid[0] - qd[1]));
-        out.force_rear.push(loads[1] + p.k5 * (xi[1] - q[2]) + p.c5 * (xid[1] - qd[2]));
+        out.force_front
+            .push(loads[0] + p.k3 * (xi[0] - q[1]) + p.c3 * (xid[0] - qd[1]));
+        out.force_rear
+            .push(loads[1] + p.k5 * (xi[1] - q[2]) + p.c5 * (xid[1] - qd[2]));
     };
     apply_events(0.0, &mut ev, &mut qd);
     record(0.0, &q, &qd, &mut out);
@@ -307,7 +332,12 @@ fn check_against_rk4(profile: Profile, duration: f64) {
     let p = VehicleParams::paper_truck();
     let v = 33.33;
     let dt = 1e-3;
-    let model = Model::new(Multibody::preset(VehicleKind::FiveDof, &p), Roadway::default(), dt).unwrap();
+    let model = Model::new(
+        Multibody::preset(VehicleKind::FiveDof, &p),
+        Roadway::default(),
+        dt,
+    )
+    .unwrap();
     let drive = Drive {
         travel: profile.travel(Direction::Down),
         speed_m_s: v,
@@ -329,7 +359,10 @@ fn check_against_rk4(profile: Profile, duration: f64) {
         &dynamic(&rk.force_rear, loads[1]),
         &dynamic(resp.get("tire_force_rear_n").unwrap(), loads[1]),
     );
-    assert!(acc < 1e-6 && ff < 1e-6 && fr < 1e-6, "rider {acc:e}, front {ff:e}, rear {fr:e}");
+    assert!(
+        acc < 1e-6 && ff < 1e-6 && fr < 1e-6,
+        "rider {acc:e}, front {ff:e}, rear {fr:e}"
+    );
 }
 
 #[test]
@@ -342,7 +375,13 @@ fn exact_solver_matches_rk4_case_two_slab() {
     check_against_rk4(Profile::slab(0.005, 10.0, 0.0), 3.0);
 }
 
-fn run(kind: VehicleKind, p: &VehicleParams, profile: &Profile, dir: Direction, roadway: Roadway) -> bridgebump::solver::TimeResponse {
+fn run(
+    kind: VehicleKind,
+    p: &VehicleParams,
+    profile: &Profile,
+    dir: Direction,
+    roadway: Roadway,
+) -> bridgebump::solver::TimeResponse {
     let model = Model::new(Multibody::preset(kind, p), roadway, 1e-3).unwrap();
     let drive = Drive {
         travel: profile.travel(dir),
@@ -372,18 +411,41 @@ fn static_equilibrium_at_rest() {
         let loads = p.static_loads_n(kind);
         for (i, t) in ["front", "rear"].iter().enumerate().take(loads.len()) {
             let f = r.get(&format!("tire_force_{t}_n")).unwrap();
-            assert!(f.iter().all(|v| (v - loads[i]).abs() < 1e-9 * loads[i]), "{kind:?}");
+            assert!(
+                f.iter().all(|v| (v - loads[i]).abs() < 1e-9 * loads[i]),
+                "{kind:?}"
+            );
         }
-        assert!(r.get("rider_acc_m_s2").unwrap().iter().all(|a| a.abs() < 1e-12));
+        assert!(
+            r.get("rider_acc_m_s2")
+                .unwrap()
+                .iter()
+                .all(|a| a.abs() < 1e-12)
+        );
     }
 }
 
 #[test]
 fn doubling_the_step_doubles_the_response() {
     let p = VehicleParams::paper_truck();
-    let a = run(VehicleKind::FiveDof, &p, &Profile::step(0.01, 0.0), Direction::Down, Roadway::default());
-    let b = run(VehicleKind::FiveDof, &p, &Profile::step(0.02, 0.0), Direction::Down, Roadway::default());
-    let (ra, rb) = (a.get("rider_acc_m_s2").unwrap(), b.get("rider_acc_m_s2").unwrap());
+    let a = run(
+        VehicleKind::FiveDof,
+        &p,
+        &Profile::step(0.01, 0.0),
+        Direction::Down,
+        Roadway::default(),
+    );
+    let b = run(
+        VehicleKind::FiveDof,
+        &p,
+        &Profile::step(0.02, 0.0),
+        Direction::Down,
+        Roadway::default(),
+    );
+    let (ra, rb) = (
+        a.get("rider_acc_m_s2").unwrap(),
+        b.get("rider_acc_m_s2").unwrap(),
+    );
     let peak = ra.iter().map(|v| v.abs()).fold(0.0, f64::max);
     for (x, y) in ra.iter().zip(rb) {
         assert!((2.0 * x - y).abs() <= 1e-9 * peak);
@@ -398,8 +460,20 @@ fn slab_up_mirrors_down_on_level_deck() {
     // slab of slope θ from pavement at −Δh is, up to a constant height,
     // driving down a slab of slope −θ onto a pavement at +Δh.
     let p = VehicleParams::paper_truck();
-    let up = run(VehicleKind::FiveDof, &p, &Profile::slab(0.005, 10.0, 0.0), Direction::Up, Roadway::default());
-    let down_neg = run(VehicleKind::FiveDof, &p, &Profile::slab(-0.005, 10.0, 0.0), Direction::Down, Roadway::default());
+    let up = run(
+        VehicleKind::FiveDof,
+        &p,
+        &Profile::slab(0.005, 10.0, 0.0),
+        Direction::Up,
+        Roadway::default(),
+    );
+    let down_neg = run(
+        VehicleKind::FiveDof,
+        &p,
+        &Profile::slab(-0.005, 10.0, 0.0),
+        Direction::Down,
+        Roadway::default(),
+    );
     for sig in ["rider_acc_m_s2", "tire_force_front_n", "tire_force_rear_n"] {
         let (u, d) = (up.get(sig).unwrap(), down_neg.get(sig).unwrap());
         let d = max_rel_diff(&dynamic(d, d[0]), &dynamic(u, u[0]));
@@ -412,13 +486,31 @@ fn pitch_inertia_to_zero_is_continuous() {
     let profile = Profile::slab(0.005, 10.0, 0.0);
     let mut p = VehicleParams::paper_truck();
     p.j = 0.0;
-    let r0 = run(VehicleKind::FiveDof, &p, &profile, Direction::Down, Roadway::default());
+    let r0 = run(
+        VehicleKind::FiveDof,
+        &p,
+        &profile,
+        Direction::Down,
+        Roadway::default(),
+    );
     let mut prev = f64::INFINITY;
     for j in [10.0, 1.0, 0.1] {
         p.j = j;
-        let rj = run(VehicleKind::FiveDof, &p, &profile, Direction::Down, Roadway::default());
-        let d = max_rel_diff(r0.get("rider_acc_m_s2").unwrap(), rj.get("rider_acc_m_s2").unwrap());
-        assert!(d < prev, "J = {j}: difference {d:e} did not shrink (was {prev:e})");
+        let rj = run(
+            VehicleKind::FiveDof,
+            &p,
+            &profile,
+            Direction::Down,
+            Roadway::default(),
+        );
+        let d = max_rel_diff(
+            r0.get("rider_acc_m_s2").unwrap(),
+            rj.get("rider_acc_m_s2").unwrap(),
+        );
+        assert!(
+            d < prev,
+            "J = {j}: difference {d:e} did not shrink (was {prev:e})"
+        );
         prev = d;
     }
     assert!(prev < 1e-3, "J = 0.1 differs from J = 0 by {prev:e}");
@@ -432,17 +524,29 @@ fn proportional_roadway_damping_equals_series_formula() {
     let k = 6e6;
     let c_prop = k * p.c3 / p.k3;
     let profile = Profile::step(0.01, 0.0);
-    let series = run(VehicleKind::QuarterCar, &p, &profile, Direction::Down, Roadway {
-        stiffness_n_m: Some(k),
-        damping_n_s_m: None,
-        compliance: Compliance::Switched,
-    });
+    let series = run(
+        VehicleKind::QuarterCar,
+        &p,
+        &profile,
+        Direction::Down,
+        Roadway {
+            stiffness_n_m: Some(k),
+            damping_n_s_m: None,
+            compliance: Compliance::Switched,
+        },
+    );
     // A damping a hair off proportional forces the node model.
-    let node = run(VehicleKind::QuarterCar, &p, &profile, Direction::Down, Roadway {
-        stiffness_n_m: Some(k),
-        damping_n_s_m: Some(c_prop * (1.0 + 1e-7)),
-        compliance: Compliance::Switched,
-    });
+    let node = run(
+        VehicleKind::QuarterCar,
+        &p,
+        &profile,
+        Direction::Down,
+        Roadway {
+            stiffness_n_m: Some(k),
+            damping_n_s_m: Some(c_prop * (1.0 + 1e-7)),
+            compliance: Compliance::Switched,
+        },
+    );
     for sig in ["rider_acc_m_s2", "tire_force_front_n"] {
         let d = max_rel_diff(series.get(sig).unwrap(), node.get(sig).unwrap());
         assert!(d < 1e-5, "{sig}: {d:e}");

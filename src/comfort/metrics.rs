@@ -21,7 +21,10 @@ impl Averaging {
         match s {
             "linear" => Ok(Averaging::Linear),
             "exponential" => Ok(Averaging::Exponential),
-            _ => Err(Error::invalid(what, format!("expected 'linear' or 'exponential', got '{s}'"))),
+            _ => Err(Error::invalid(
+                what,
+                format!("expected 'linear' or 'exponential', got '{s}'"),
+            )),
         }
     }
     /// `linear` or `exponential`.
@@ -55,7 +58,11 @@ impl RunningRms {
             averaging,
             dt_over_tau: dt_s / tau_s,
             decay: (-dt_s / tau_s).exp(),
-            ring: if averaging == Averaging::Linear { vec![0.0; n] } else { Vec::new() },
+            ring: if averaging == Averaging::Linear {
+                vec![0.0; n]
+            } else {
+                Vec::new()
+            },
             pos: 0,
             sum: 0.0,
             exp_state: 0.0,
@@ -154,7 +161,11 @@ impl MetricsAccumulator {
     /// The metrics so far.
     pub fn metrics(&self) -> WeightedMetrics {
         let dur = self.n as f64 * self.dt_s;
-        let rms = if self.n > 0 { (self.sum_sq * self.dt_s / dur).sqrt() } else { 0.0 };
+        let rms = if self.n > 0 {
+            (self.sum_sq * self.dt_s / dur).sqrt()
+        } else {
+            0.0
+        };
         WeightedMetrics {
             mtvv_m_s2: self.mtvv,
             mtvv_time_s: self.mtvv_time_s,
@@ -258,7 +269,8 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
     ws.input.extend(x.iter().map(|v| v - mean));
     ws.input.resize(nfft, 0.0);
     ws.output.resize(nfft / 2 + 1, Complex::new(0.0, 0.0));
-    ws.scratch.resize(fft.get_scratch_len(), Complex::new(0.0, 0.0));
+    ws.scratch
+        .resize(fft.get_scratch_len(), Complex::new(0.0, 0.0));
     if fft
         .process_with_scratch(&mut ws.input, &mut ws.output, &mut ws.scratch)
         .is_err()
@@ -271,25 +283,31 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
         .enumerate()
         .skip(1)
         .map(|(k, c)| (k, c.norm_sqr()))
-        .fold((0, 0.0), |best, cur| if cur.1 > best.1 { cur } else { best });
+        .fold(
+            (0, 0.0),
+            |best, cur| if cur.1 > best.1 { cur } else { best },
+        );
     if mag <= 0.0 {
         return 0.0;
     }
     let df = 1.0 / (nfft as f64 * dt_s);
     let mut f0 = kmax as f64 * df;
-    let mut h = df;
-    for _ in 0..12 {
-        let (ym, y0, yp) = (
-            dtft_mag2(x, mean, (f0 - h).max(0.0), dt_s).sqrt(),
-            dtft_mag2(x, mean, f0, dt_s).sqrt(),
-            dtft_mag2(x, mean, f0 + h, dt_s).sqrt(),
-        );
+    let mut h = 0.5 * df;
+    let mut y0 = dtft_mag2(x, mean, f0, dt_s).sqrt();
+    // Parabolic refinement on the exact DTFT, the step shrinking 4× a round,
+    // until it is below 1e-4 Hz.
+    while h >= 1e-4 {
+        let ym = dtft_mag2(x, mean, (f0 - h).max(0.0), dt_s).sqrt();
+        let yp = dtft_mag2(x, mean, f0 + h, dt_s).sqrt();
         let denom = ym - 2.0 * y0 + yp;
-        let shift = if denom < 0.0 { 0.5 * (ym - yp) / denom } else { 0.0 };
-        let shift = shift.clamp(-1.0, 1.0);
-        f0 = (f0 + shift * h).max(0.0);
-        if h < 1e-5 {
-            break;
+        let shift = if denom < 0.0 {
+            (0.5 * (ym - yp) / denom).clamp(-1.0, 1.0)
+        } else {
+            0.0
+        };
+        if shift != 0.0 {
+            f0 = (f0 + shift * h).max(0.0);
+            y0 = dtft_mag2(x, mean, f0, dt_s).sqrt();
         }
         h *= 0.25;
     }
@@ -331,7 +349,11 @@ mod tests {
         }
         let got = m.metrics();
         let expect = (3.0 * 1.5f64.powi(4) * 2.0 / 8.0).powf(0.25);
-        assert!((got.vdv_m_s1_75 - expect).abs() < 1e-9, "{} vs {expect}", got.vdv_m_s1_75);
+        assert!(
+            (got.vdv_m_s1_75 - expect).abs() < 1e-9,
+            "{} vs {expect}",
+            got.vdv_m_s1_75
+        );
         assert!((got.rms_m_s2 - 1.5 / 2f64.sqrt()).abs() < 1e-9);
         assert!((got.crest_factor - 2f64.sqrt()).abs() < 1e-3);
     }
@@ -345,7 +367,11 @@ mod tests {
         let amp = 2.0;
         let sig = |k: usize| {
             let t = k as f64 * dt;
-            if t < 0.5 { amp * (2.0 * PI * 10.0 * t).sin() } else { 0.0 }
+            if t < 0.5 {
+                amp * (2.0 * PI * 10.0 * t).sin()
+            } else {
+                0.0
+            }
         };
         let run = |avg| {
             let mut m = MetricsAccumulator::new(avg, 1.0, dt);
@@ -356,7 +382,10 @@ mod tests {
         };
         let lin = run(Averaging::Linear);
         let exp = run(Averaging::Exponential);
-        assert!((lin - (amp * amp / 2.0 * 0.5).sqrt()).abs() < 1e-3 * lin, "{lin}");
+        assert!(
+            (lin - (amp * amp / 2.0 * 0.5).sqrt()).abs() < 1e-3 * lin,
+            "{lin}"
+        );
         let e_exact = (amp * amp / 2.0 * (1.0 - (-0.5f64).exp())).sqrt();
         assert!((exp - e_exact).abs() < 5e-3 * e_exact, "{exp} vs {e_exact}");
         assert!(exp < lin);
@@ -367,12 +396,18 @@ mod tests {
         assert_eq!(comfort_band(0.0), "not uncomfortable");
         assert_eq!(comfort_band(0.3149), "not uncomfortable");
         assert_eq!(comfort_band(0.315), "a little uncomfortable");
-        assert_eq!(comfort_band(0.5), "a little uncomfortable / fairly uncomfortable");
+        assert_eq!(
+            comfort_band(0.5),
+            "a little uncomfortable / fairly uncomfortable"
+        );
         assert_eq!(comfort_band(0.63), "fairly uncomfortable");
         assert_eq!(comfort_band(0.8), "fairly uncomfortable / uncomfortable");
         assert_eq!(comfort_band(1.0), "uncomfortable");
         assert_eq!(comfort_band(1.6), "very uncomfortable");
-        assert_eq!(comfort_band(2.0), "very uncomfortable / extremely uncomfortable");
+        assert_eq!(
+            comfort_band(2.0),
+            "very uncomfortable / extremely uncomfortable"
+        );
         assert_eq!(comfort_band(2.5), "extremely uncomfortable");
     }
 
@@ -394,7 +429,9 @@ mod tests {
             assert!((got - f).abs() < 2e-3, "{got} vs {f}");
         }
         // A pure sine over whole periods: exact.
-        let x: Vec<f64> = (0..8000).map(|k| (2.0 * PI * 2.5 * k as f64 * 1e-3).sin()).collect();
+        let x: Vec<f64> = (0..8000)
+            .map(|k| (2.0 * PI * 2.5 * k as f64 * 1e-3).sin())
+            .collect();
         let got = vibration_frequency_hz(&x, 1e-3, &mut SpectrumWorkspace::default());
         assert!((got - 2.5).abs() < 1e-3, "{got}");
     }

@@ -31,14 +31,24 @@ pub fn read_record(path: &Path, column: Option<&str>, fs_hz: Option<f64>) -> Res
     let time_col = names.iter().position(|n| n == "time_s");
     let col = match column {
         Some(c) => names.iter().position(|n| n == c).ok_or_else(|| {
-            Error::invalid("--column", format!("no column '{c}' in {}; columns: {}", path.display(), names.join(", ")))
+            Error::invalid(
+                "--column",
+                format!(
+                    "no column '{c}' in {}; columns: {}",
+                    path.display(),
+                    names.join(", ")
+                ),
+            )
         })?,
         None => (0..names.len())
             .find(|&i| Some(i) != time_col)
             .ok_or_else(|| Error::file(path, "line 1: no acceleration column besides time_s"))?,
     };
     if time_col.is_none() && fs_hz.is_none() {
-        return Err(Error::invalid("--fs", format!("{} has no time_s column: give --fs HZ", path.display())));
+        return Err(Error::invalid(
+            "--fs",
+            format!("{} has no time_s column: give --fs HZ", path.display()),
+        ));
     }
     let mut times = Vec::new();
     let mut samples = Vec::new();
@@ -46,14 +56,27 @@ pub fn read_record(path: &Path, column: Option<&str>, fs_hz: Option<f64>) -> Res
         let ln = i + 1;
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         if cells.len() != names.len() {
-            return Err(Error::file(path, format!("line {ln}: {} cells, the header has {}", cells.len(), names.len())));
+            return Err(Error::file(
+                path,
+                format!(
+                    "line {ln}: {} cells, the header has {}",
+                    cells.len(),
+                    names.len()
+                ),
+            ));
         }
         let num = |j: usize| -> Result<f64> {
             let v: f64 = cells[j].parse().map_err(|_| {
-                Error::file(path, format!("line {ln}: {} '{}' is not a number", names[j], cells[j]))
+                Error::file(
+                    path,
+                    format!("line {ln}: {} '{}' is not a number", names[j], cells[j]),
+                )
             })?;
             if !v.is_finite() {
-                return Err(Error::file(path, format!("line {ln}: {} is not finite", names[j])));
+                return Err(Error::file(
+                    path,
+                    format!("line {ln}: {} is not finite", names[j]),
+                ));
             }
             Ok(v)
         };
@@ -63,7 +86,10 @@ pub fn read_record(path: &Path, column: Option<&str>, fs_hz: Option<f64>) -> Res
             if let Some(&prev) = times.last()
                 && t <= prev
             {
-                return Err(Error::file(path, format!("line {ln}: time_s {t} does not increase (previous {prev})")));
+                return Err(Error::file(
+                    path,
+                    format!("line {ln}: time_s {t} does not increase (previous {prev})"),
+                ));
             }
             if times.len() >= 2 {
                 let dt0 = times[1] - times[0];
@@ -71,7 +97,9 @@ pub fn read_record(path: &Path, column: Option<&str>, fs_hz: Option<f64>) -> Res
                 if (dt - dt0).abs() > 1e-6 * dt0.max(1e-12) + 1e-9 {
                     return Err(Error::file(
                         path,
-                        format!("line {ln}: irregular time step {dt} s (the record starts with {dt0} s); resample to a uniform rate"),
+                        format!(
+                            "line {ln}: irregular time step {dt} s (the record starts with {dt0} s); resample to a uniform rate"
+                        ),
                     ));
                 }
             }
@@ -86,5 +114,9 @@ pub fn read_record(path: &Path, column: Option<&str>, fs_hz: Option<f64>) -> Res
         (None, Some(fs)) => 1.0 / crate::error::positive("--fs", fs)?,
         (None, None) => unreachable!(),
     };
-    Ok(Record { dt_s, samples, column: names[col].clone() })
+    Ok(Record {
+        dt_s,
+        samples,
+        column: names[col].clone(),
+    })
 }

@@ -108,13 +108,34 @@ impl Weighting {
             k,
         };
         match self {
-            Weighting::Wk => p(0.4, 100.0, Some(12.5), Some((12.5, 0.63)), Some((2.37, 0.91, 3.35, 0.91)), 1.0),
+            Weighting::Wk => p(
+                0.4,
+                100.0,
+                Some(12.5),
+                Some((12.5, 0.63)),
+                Some((2.37, 0.91, 3.35, 0.91)),
+                1.0,
+            ),
             Weighting::Wd => p(0.4, 100.0, Some(2.0), Some((2.0, 0.63)), None, 1.0),
-            Weighting::Wf => p(0.08, 0.63, None, Some((0.25, 0.86)), Some((0.0625, 0.80, 0.10, 0.80)), 1.0),
+            Weighting::Wf => p(
+                0.08,
+                0.63,
+                None,
+                Some((0.25, 0.86)),
+                Some((0.0625, 0.80, 0.10, 0.80)),
+                1.0,
+            ),
             Weighting::Wc => p(0.4, 100.0, Some(8.0), Some((8.0, 0.63)), None, 1.0),
             Weighting::We => p(0.4, 100.0, Some(1.0), Some((1.0, 0.63)), None, 1.0),
             Weighting::Wj => p(0.4, 100.0, None, None, Some((3.75, 0.91, 5.32, 0.91)), 1.0),
-            Weighting::Wb => p(0.4, 100.0, Some(16.0), Some((16.0, 0.55)), Some((2.5, 0.9, 4.0, 0.95)), 1.024),
+            Weighting::Wb => p(
+                0.4,
+                100.0,
+                Some(16.0),
+                Some((16.0, 0.55)),
+                Some((2.5, 0.9, 4.0, 0.95)),
+                1.024,
+            ),
         }
     }
 
@@ -226,7 +247,10 @@ impl DiscreteWeighting {
         let g1 = self.step.column(n + 1).map(|v| Complex::new(v, 0.0));
         let m = DMatrix::<Complex<f64>>::identity(n, n) * z - phi;
         let rhs = g0 + g1 * ((z - 1.0) / self.dt_s);
-        let x = m.lu().solve(&rhs).expect("zI − Φ is regular on the unit circle");
+        let x = m
+            .lu()
+            .solve(&rhs)
+            .expect("zI − Φ is regular on the unit circle");
         let c = nalgebra::DVector::from_iterator(n, self.c.iter().map(|v| Complex::new(*v, 0.0)));
         let h = c.dot(&x) + self.d;
         let comp = (14.0 - 2.0 * wt.cos()) / 12.0;
@@ -297,7 +321,13 @@ impl WeightingFilter<'_> {
     }
 
     fn d_out(&self, v: f64) -> f64 {
-        self.w.c.iter().zip(&self.x).map(|(c, x)| c * x).sum::<f64>() + self.w.d * v
+        self.w
+            .c
+            .iter()
+            .zip(&self.x)
+            .map(|(c, x)| c * x)
+            .sum::<f64>()
+            + self.w.d * v
     }
 
     /// Feeds sample k; returns the weighted sample k − 1 (None for k = 0).
@@ -327,7 +357,10 @@ mod tests {
     use super::*;
 
     fn testdata() -> Vec<(String, f64, String)> {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/testdata/iso8041-weighting-factors.csv");
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../shared/testdata/iso8041-weighting-factors.csv"
+        );
         let text = std::fs::read_to_string(path).expect("shared/testdata is beside the repo");
         text.lines()
             .skip(1)
@@ -352,8 +385,14 @@ mod tests {
             let decimals = printed.split('.').nth(1).map_or(0, |d| d.len()) as i32;
             let tol = (0.005 * expected).max(0.5 * 10f64.powi(-decimals) * 1.0001);
             let exact_f = 10f64.powf((10.0 * f.log10()).round() / 10.0);
-            let err = (w.factor(f) - expected).abs().min((w.factor(exact_f) - expected).abs());
-            assert!(err <= tol, "{name} at {f} Hz: {} vs {expected}", w.factor(f));
+            let err = (w.factor(f) - expected)
+                .abs()
+                .min((w.factor(exact_f) - expected).abs());
+            assert!(
+                err <= tol,
+                "{name} at {f} Hz: {} vs {expected}",
+                w.factor(f)
+            );
         }
     }
 
@@ -381,13 +420,18 @@ mod tests {
             for f in [1.0, 4.0, 8.0, 31.5, 63.0] {
                 let amp = 2.0;
                 let n = 40_000;
-                let x: Vec<f64> = (0..n).map(|k| amp * (2.0 * PI * f * k as f64 * dt).sin()).collect();
+                let x: Vec<f64> = (0..n)
+                    .map(|k| amp * (2.0 * PI * f * k as f64 * dt).sin())
+                    .collect();
                 let y = d.apply(&x);
                 // RMS over the last 10 s (an integer number of periods).
                 let tail = &y[n - 10_000..];
                 let rms = (tail.iter().map(|v| v * v).sum::<f64>() / tail.len() as f64).sqrt();
                 let expect = w.factor(f) * amp / 2f64.sqrt();
-                assert!((rms / expect - 1.0).abs() < 2e-3, "{w:?} {f} Hz: {rms} vs {expect}");
+                assert!(
+                    (rms / expect - 1.0).abs() < 2e-3,
+                    "{w:?} {f} Hz: {rms} vs {expect}"
+                );
             }
         }
     }

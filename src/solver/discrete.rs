@@ -56,10 +56,8 @@ pub fn matvec(m: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
     debug_assert_eq!(x.len(), m.ncols());
     out.fill(0.0);
     for (col, &xj) in m.as_slice().chunks_exact(nr).zip(x) {
-        if xj != 0.0 {
-            for (o, &c) in out.iter_mut().zip(col) {
-                *o += c * xj;
-            }
+        for (o, &c) in out.iter_mut().zip(col) {
+            *o += c * xj;
         }
     }
 }

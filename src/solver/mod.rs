@@ -33,7 +33,10 @@ impl Compliance {
         match s {
             "switched" => Ok(Compliance::Switched),
             "series" => Ok(Compliance::Series),
-            _ => Err(Error::invalid(what, format!("expected 'switched' or 'series', got '{s}'"))),
+            _ => Err(Error::invalid(
+                what,
+                format!("expected 'switched' or 'series', got '{s}'"),
+            )),
         }
     }
     /// `switched` or `series`.
@@ -60,7 +63,10 @@ impl StepImpulse {
         match s {
             "include" => Ok(StepImpulse::Include),
             "neglect" => Ok(StepImpulse::Neglect),
-            _ => Err(Error::invalid(what, format!("expected 'include' or 'neglect', got '{s}'"))),
+            _ => Err(Error::invalid(
+                what,
+                format!("expected 'include' or 'neglect', got '{s}'"),
+            )),
         }
     }
     /// `include` or `neglect`.
@@ -115,7 +121,7 @@ pub struct Config {
 
 /// A vehicle prepared for simulation on a given roadway with a given `dt`:
 /// the systems of every contact configuration and their `dt` steps.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Model {
     /// The multibody description.
     pub multibody: Multibody,
@@ -124,6 +130,21 @@ pub struct Model {
     /// Output sampling interval, s.
     pub dt_s: f64,
     configs: Vec<Config>,
+    /// Partial steps (to and from breakpoint instants) by configuration and
+    /// length: repeated runs at one speed (a root search) reuse them.
+    partial: std::sync::Mutex<Vec<(usize, u64, std::sync::Arc<Step>)>>,
+}
+
+impl Clone for Model {
+    fn clone(&self) -> Self {
+        Model {
+            multibody: self.multibody.clone(),
+            roadway: self.roadway,
+            dt_s: self.dt_s,
+            configs: self.configs.clone(),
+            partial: std::sync::Mutex::new(Vec::new()),
+        }
+    }
 }
 
 /// `a·b` over equal-length slices.
@@ -146,19 +167,28 @@ impl Model {
                 let (contact, off) = match roadway.stiffness_n_m {
                     None => (Contact::Rigid, 0.0),
                     Some(k) => {
-                        let compliant =
-                            on_pavement || roadway.compliance == Compliance::Series;
+                        let compliant = on_pavement || roadway.compliance == Compliance::Series;
                         let contact = if !compliant {
                             Contact::Rigid
                         } else {
                             match roadway.damping_n_s_m {
-                                Some(c) if (c - k * t.c_n_s_m / t.k_n_m).abs() > 1e-9 * c.abs().max(1.0) => {
-                                    Contact::Node { k_n_m: k, c_n_s_m: c }
+                                Some(c)
+                                    if (c - k * t.c_n_s_m / t.k_n_m).abs()
+                                        > 1e-9 * c.abs().max(1.0) =>
+                                {
+                                    Contact::Node {
+                                        k_n_m: k,
+                                        c_n_s_m: c,
+                                    }
                                 }
                                 _ => Contact::Series { k_n_m: k },
                             }
                         };
-                        let off = if on_pavement { -t.static_load_n / k } else { 0.0 };
+                        let off = if on_pavement {
+                            -t.static_load_n / k
+                        } else {
+                            0.0
+                        };
                         (contact, off)
                     }
                 };
@@ -194,7 +224,23 @@ impl Model {
             roadway,
             dt_s,
             configs,
+            partial: std::sync::Mutex::new(Vec::new()),
         })
+    }
+
+    /// The exact step of length `h_s` in configuration `mask`, cached.
+    pub fn partial_step(&self, mask: usize, h_s: f64) -> std::sync::Arc<Step> {
+        let key = h_s.to_bits();
+        let mut cache = self.partial.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, _, s)) = cache.iter().find(|(m, k, _)| *m == mask && *k == key) {
+            return s.clone();
+        }
+        let s = std::sync::Arc::new(Step::new(&self.configs[mask].ss, h_s));
+        if cache.len() >= 64 {
+            cache.clear();
+        }
+        cache.push((mask, key, s.clone()));
+        s
     }
 
     /// The configuration with tires on the pavement given by `mask`.
@@ -204,7 +250,11 @@ impl Model {
 
     /// Static wheel loads, N, front to rear.
     pub fn static_loads_n(&self) -> Vec<f64> {
-        self.multibody.tires.iter().map(|t| t.static_load_n).collect()
+        self.multibody
+            .tires
+            .iter()
+            .map(|t| t.static_load_n)
+            .collect()
     }
 
     /// The number of tires.
@@ -250,7 +300,11 @@ impl Drive {
     /// The default record length: until the last wheel is 5 s past the last breakpoint.
     pub fn default_duration_s(&self, behind_m: &[f64]) -> f64 {
         let s0 = self.travel.breaks_s_m[0] - self.lead_in_m;
-        let last = *self.travel.breaks_s_m.last().expect("a profile has a breakpoint");
+        let last = *self
+            .travel
+            .breaks_s_m
+            .last()
+            .expect("a profile has a breakpoint");
         let l = behind_m.iter().copied().fold(0.0, f64::max);
         (last + l - s0) / self.speed_m_s + 5.0
     }
@@ -283,7 +337,11 @@ impl Drive {
                 .iter()
                 .filter(|&&sj| {
                     let tc = cross(i, sj);
-                    if strict { tc < t } else { tc <= t + 1e-12 * duration.max(1.0) }
+                    if strict {
+                        tc < t
+                    } else {
+                        tc <= t + 1e-12 * duration.max(1.0)
+                    }
                 })
                 .count()
         };
@@ -402,14 +460,21 @@ fn transfer_state(
 }
 
 fn node_count(c: &[Contact]) -> usize {
-    c.iter().filter(|c| matches!(c, Contact::Node { .. })).count()
+    c.iter()
+        .filter(|c| matches!(c, Contact::Node { .. }))
+        .count()
 }
 
 /// Simulates `model` on `drive`, handing every sample `t = k·dt`,
 /// `k = 0..=round(duration/dt)`, to `obs`. Samples at a breakpoint instant
 /// show the state just after it. Returns the number of samples.
 pub fn simulate(model: &Model, drive: &Drive, obs: &mut dyn Observer) -> Result<usize> {
-    let behind: Vec<f64> = model.multibody.tires.iter().map(|t| t.behind_front_m).collect();
+    let behind: Vec<f64> = model
+        .multibody
+        .tires
+        .iter()
+        .map(|t| t.behind_front_m)
+        .collect();
     let tl = drive.timeline(&behind)?;
     let dt = model.dt_s;
     let n_steps = (tl.duration_s / dt).round() as usize;
@@ -419,21 +484,37 @@ pub fn simulate(model: &Model, drive: &Drive, obs: &mut dyn Observer) -> Result<
     let mut xi = vec![0.0; nt];
     let mut rate = vec![0.0; nt];
     // Steady state just before t = 0.
-    let mask0 = road_inputs(model, drive, &tl, &tl.initial_segments, 0.0, &mut xi, &mut rate);
+    let mask0 = road_inputs(
+        model,
+        drive,
+        &tl,
+        &tl.initial_segments,
+        0.0,
+        &mut xi,
+        &mut rate,
+    );
     let mut cfg = model.config(mask0);
-    let mut z = cfg
-        .ss
-        .steady_state(&DVector::from_column_slice(&xi), &DVector::from_column_slice(&rate))?;
+    let mut z = cfg.ss.steady_state(
+        &DVector::from_column_slice(&xi),
+        &DVector::from_column_slice(&rate),
+    )?;
     let mut xi_prev = DVector::from_column_slice(&xi);
 
-    let max_nz = (0..(1 << nt)).map(|m| model.config(m).ss.nz()).max().unwrap_or(0);
+    let max_nz = (0..(1 << nt))
+        .map(|m| model.config(m).ss.nz())
+        .max()
+        .unwrap_or(0);
     let mut w = vec![0.0; max_nz + 2 * nt];
     let mut znext = vec![0.0; max_nz];
     let mut k = 0usize;
     let n_iv = tl.starts_s.len();
     for iv in 0..n_iv {
         let t0 = tl.starts_s[iv];
-        let t1 = if iv + 1 < n_iv { tl.starts_s[iv + 1] } else { tl.duration_s };
+        let t1 = if iv + 1 < n_iv {
+            tl.starts_s[iv + 1]
+        } else {
+            tl.duration_s
+        };
         let mask = road_inputs(model, drive, &tl, &tl.segments[iv], t0, &mut xi, &mut rate);
         let new_cfg = model.config(mask);
         let xi_new = DVector::from_column_slice(&xi);
@@ -475,7 +556,7 @@ pub fn simulate(model: &Model, drive: &Drive, obs: &mut dyn Observer) -> Result<
                 if (h - dt).abs() <= tol {
                     cfg.step.apply(w, znz);
                 } else {
-                    Step::new(&cfg.ss, h).apply(w, znz);
+                    model.partial_step(mask, h).apply(w, znz);
                 }
                 w[..nz].copy_from_slice(znz);
                 set_xi(w, tk);
@@ -492,7 +573,7 @@ pub fn simulate(model: &Model, drive: &Drive, obs: &mut dyn Observer) -> Result<
         let h = t1 - t;
         if !last && h > tol {
             let znz = &mut znext[..nz];
-            Step::new(&cfg.ss, h).apply(w, znz);
+            model.partial_step(mask, h).apply(w, znz);
             w[..nz].copy_from_slice(znz);
             set_xi(w, t1);
         }
@@ -553,7 +634,12 @@ impl Recorder {
     /// A recorder for `model`'s vehicle DOFs and tires.
     pub fn new(model: &Model) -> Recorder {
         let dofs = model.multibody.dof_names();
-        let tires: Vec<String> = model.multibody.tires.iter().map(|t| t.name.clone()).collect();
+        let tires: Vec<String> = model
+            .multibody
+            .tires
+            .iter()
+            .map(|t| t.name.clone())
+            .collect();
         let mut names = Vec::new();
         for d in &dofs {
             let (p, v, a) = dof_unit(d);

@@ -99,8 +99,14 @@ impl StateSpace {
             blk(&so.k, &massless, &massive),
             blk(&so.k, &massless, &massless),
         );
-        let (bk_m, bk_s) = (select(&so.bk, &massive, &all_u), select(&so.bk, &massless, &all_u));
-        let (bc_m, bc_s) = (select(&so.bc, &massive, &all_u), select(&so.bc, &massless, &all_u));
+        let (bk_m, bk_s) = (
+            select(&so.bk, &massive, &all_u),
+            select(&so.bk, &massless, &all_u),
+        );
+        let (bc_m, bc_s) = (
+            select(&so.bc, &massive, &all_u),
+            select(&so.bc, &massless, &all_u),
+        );
 
         // Selector rows on w = [q_m, v̂, ŝ, ξ, ξ̇].
         let sel = |start: usize, len: usize| {
@@ -181,7 +187,9 @@ impl StateSpace {
             }
         }
         enc_u.rows_mut(nm, nm).copy_from(&(-(&minv * &bc_m)));
-        enc_u.rows_mut(2 * nm, ns).copy_from(&(-(&c_ss_inv * &bc_s)));
+        enc_u
+            .rows_mut(2 * nm, ns)
+            .copy_from(&(-(&c_ss_inv * &bc_s)));
 
         Ok(StateSpace {
             a,
@@ -212,7 +220,12 @@ impl StateSpace {
 
     /// Encodes displacements `q` (all DOFs), massive-DOF velocities and road
     /// heights `xi` into the state vector.
-    pub fn encode(&self, q: &DVector<f64>, qdot_m: &DVector<f64>, xi: &DVector<f64>) -> DVector<f64> {
+    pub fn encode(
+        &self,
+        q: &DVector<f64>,
+        qdot_m: &DVector<f64>,
+        xi: &DVector<f64>,
+    ) -> DVector<f64> {
         &self.enc_q * q + &self.enc_v * qdot_m + &self.enc_u * xi
     }
 
@@ -227,7 +240,12 @@ impl StateSpace {
     }
 
     /// `w = [z; ξ; ξ̇]`.
-    pub fn extend(&self, z: &DVector<f64>, xi: &DVector<f64>, xi_rate: &DVector<f64>) -> DVector<f64> {
+    pub fn extend(
+        &self,
+        z: &DVector<f64>,
+        xi: &DVector<f64>,
+        xi_rate: &DVector<f64>,
+    ) -> DVector<f64> {
         let (nz, nu) = (self.nz(), self.nu());
         let mut w = DVector::zeros(nz + 2 * nu);
         w.rows_mut(0, nz).copy_from(z);
@@ -240,12 +258,12 @@ impl StateSpace {
     /// (a vehicle at rest, or moving steadily along a grade).
     pub fn steady_state(&self, xi0: &DVector<f64>, xi_rate: &DVector<f64>) -> Result<DVector<f64>> {
         let lu = self.a.clone().lu();
-        let z1 = -lu
-            .solve(&(&self.b * xi_rate))
-            .ok_or_else(|| Error::Model("the state matrix is singular (no static equilibrium)".into()))?;
-        let z0 = lu
-            .solve(&(&z1 - &self.b * xi0))
-            .ok_or_else(|| Error::Model("the state matrix is singular (no static equilibrium)".into()))?;
+        let z1 = -lu.solve(&(&self.b * xi_rate)).ok_or_else(|| {
+            Error::Model("the state matrix is singular (no static equilibrium)".into())
+        })?;
+        let z0 = lu.solve(&(&z1 - &self.b * xi0)).ok_or_else(|| {
+            Error::Model("the state matrix is singular (no static equilibrium)".into())
+        })?;
         Ok(z0)
     }
 

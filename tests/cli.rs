@@ -1,0 +1,253 @@
+//! End-to-end tests of the `bridgebump` binary: outputs and bad input.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_bridgebump"))
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bridgebump-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run_ok(args: &[&str]) -> String {
+    let out = bin().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Runs and expects a one-line error naming `needle`, non-zero exit, no panic.
+fn run_err(args: &[&str], needle: &str) {
+    let out = bin().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    assert!(
+        err.contains(needle),
+        "{args:?}: '{err}' should name {needle}"
+    );
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_str(&run_ok(args)).unwrap()
+}
+
+#[test]
+fn run_json_has_the_documented_fields() {
+    let v = json(&["run", "--json"]);
+    for key in [
+        "max_tire_force_n",
+        "tire_max_force_n",
+        "tire_min_force_n",
+        "tire_static_force_n",
+        "peak_rider_acceleration_m_s2",
+        "lift_off",
+        "duration_s",
+        "dt_s",
+        "mtvv_m_s2",
+        "frequency_hz",
+        "rms_m_s2",
+        "vdv_m_s1_75",
+        "crest_factor",
+        "comfort",
+        "weighting",
+        "inputs",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    // Static loads are SPEC §1's closed forms.
+    let front = 9.81 / 3.5 * (1.5 * (46.0 + 7885.0) + 0.5 * 46.0) + 480.0 * 9.81;
+    let got = v["tire_static_force_n"][0].as_f64().unwrap();
+    assert!((got - front).abs() < 1e-6 * front);
+    // Default duration: rear axle (3.5 m behind) 5 s past the joint at 33.33 m/s.
+    let d = v["duration_s"].as_f64().unwrap();
+    assert!((d - (3.5 / 33.33 + 5.0)).abs() < 1e-3, "{d}");
+    assert_eq!(v["lift_off"], false);
+}
+
+#[test]
+fn speed_kmh_and_scenario_file() {
+    let a = json(&["run", "--json", "--speed-kmh", "72"]);
+    assert!((a["inputs"]["speed_m_s"].as_f64().unwrap() - 20.0).abs() < 1e-12);
+    let dir = tmpdir("scen");
+    let f = dir.join("s.toml");
+    std::fs::write(&f, "speed_m_s = 20.0\n[set]\nJ = 1000\n").unwrap();
+    let b = json(&[
+        "run",
+        "--json",
+        "--scenario",
+        f.to_str().unwrap(),
+        "--set",
+        "m=7000",
+    ]);
+    assert_eq!(b["inputs"]["params"]["J"], 1000.0);
+    assert_eq!(b["inputs"]["params"]["m"], 7000.0);
+    std::fs::write(&f, "speed_ms = 20.0\n").unwrap();
+    run_err(&["run", "--scenario", f.to_str().unwrap()], "speed_m_s");
+}
+
+#[test]
+fn csv_history_has_units_and_matches_json() {
+    let dir = tmpdir("csv");
+    let f = dir.join("h.csv");
+    let v = json(&[
+        "run",
+        "--json",
+        "--csv",
+        f.to_str().unwrap(),
+        "--duration",
+        "2",
+    ]);
+    let text = std::fs::read_to_string(&f).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    for col in [
+        "time_s",
+        "y1_acc_m_s2",
+        "phi_rad",
+        "tire_force_front_n",
+        "road_rear_m",
+        "rider_acc_weighted_m_s2",
+        "running_rms_m_s2",
+    ] {
+        assert!(header.contains(&col), "missing column {col}");
+    }
+    assert_eq!(text.lines().count(), 2001 + 1);
+    // The largest running RMS in the file is the JSON MTVV.
+    let idx = header
+        .iter()
+        .position(|h| *h == "running_rms_m_s2")
+        .unwrap();
+    let max = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(idx).unwrap().parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    assert!((max - v["mtvv_m_s2"].as_f64().unwrap()).abs() < 1e-12);
+}
+
+#[test]
+fn modes_json() {
+    let v = json(&["modes", "--json", "--vehicle", "half-car"]);
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 4);
+    for m in modes {
+        assert!(m["undamped_frequency_hz"].as_f64().unwrap() > 0.0);
+        assert!(m.get("damped_frequency_hz").is_some() && m.get("dominant_dof").is_some());
+    }
+}
+
+#[test]
+fn weighting_table() {
+    let v = json(&[
+        "weighting",
+        "--name",
+        "Wk",
+        "--frequencies",
+        "1,4,8,16",
+        "--json",
+    ]);
+    let f: Vec<f64> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["factor"].as_f64().unwrap())
+        .collect();
+    // ISO 2631-1 Table 3: 0.482, 0.967, 1.036, 0.768 (at the exact centres).
+    for (got, want) in f.iter().zip([0.482, 0.967, 1.036, 0.768]) {
+        assert!((got - want).abs() < 0.006 * want, "{got} vs {want}");
+    }
+    run_err(&["weighting", "--name", "Wq"], "--name");
+    run_err(&["weighting", "--frequencies", "1,x"], "--frequencies");
+}
+
+#[test]
+fn comfort_of_a_measured_sine() {
+    // 20 s of a 4 Hz sine of amplitude 1 m/s²: Wk MTVV = |Wk(4)|/√2.
+    let dir = tmpdir("comfort");
+    let f = dir.join("seat.csv");
+    let mut s = String::from("time_s,az_m_s2\n");
+    for k in 0..20_000 {
+        let t = k as f64 * 1e-3;
+        s += &format!("{t},{}\n", (2.0 * std::f64::consts::PI * 4.0 * t).sin());
+    }
+    std::fs::write(&f, s).unwrap();
+    let v = json(&["comfort", "--input", f.to_str().unwrap(), "--json"]);
+    let want = bridgebump::comfort::Weighting::Wk.factor(4.0) / 2f64.sqrt();
+    let got = v["mtvv_m_s2"].as_f64().unwrap();
+    assert!((got - want).abs() < 0.01 * want, "{got} vs {want}");
+    assert!((v["frequency_hz"].as_f64().unwrap() - 4.0).abs() < 0.01);
+    // Bad records.
+    std::fs::write(&f, "time_s,az\n0,1\n0.001,2\n0.003,1\n").unwrap();
+    run_err(&["comfort", "--input", f.to_str().unwrap()], "line 4");
+    std::fs::write(&f, "time_s,az\n0,1\n0.001,x\n").unwrap();
+    run_err(&["comfort", "--input", f.to_str().unwrap()], "line 3");
+    std::fs::write(&f, "").unwrap();
+    run_err(&["comfort", "--input", f.to_str().unwrap()], "empty");
+    std::fs::write(&f, "time_s,az\n0,1\n0,2\n").unwrap();
+    run_err(
+        &["comfort", "--input", f.to_str().unwrap()],
+        "does not increase",
+    );
+}
+
+#[test]
+fn bad_input_is_refused_clearly() {
+    run_err(&["run", "--set", "k9=1"], "k9");
+    run_err(&["run", "--set", "m2=-5"], "m2");
+    run_err(&["run", "--set", "k3=0"], "k3");
+    run_err(&["run", "--set", "c2=-1"], "c2");
+    run_err(&["run", "--set", "J=nan"], "J");
+    run_err(&["run", "--speed", "0"], "--speed");
+    run_err(&["run", "--dt", "-0.001"], "--dt");
+    run_err(&["run", "--duration", "0"], "--duration");
+    run_err(&["run", "--step", "inf"], "--step");
+    run_err(&["run", "--vehicle", "five-dfo"], "five-dof");
+    run_err(&["run", "--approach", "ramp"], "--approach");
+    run_err(&["run", "--roadway-stiffness", "-1"], "--roadway-stiffness");
+    let dir = tmpdir("bad");
+    let p = dir.join("p.csv");
+    std::fs::write(&p, "x_m,z_m\n0,0\n5,0.01\n3,0\n").unwrap();
+    run_err(&["run", "--profile", p.to_str().unwrap()], "line 4");
+    std::fs::write(&p, "x_m,z_m\n0,0\n5,abc\n").unwrap();
+    run_err(&["run", "--profile", p.to_str().unwrap()], "line 3");
+    // A failed run leaves no output file behind.
+    let out = dir.join("never.csv");
+    run_err(
+        &["run", "--speed", "-3", "--csv", out.to_str().unwrap()],
+        "--speed",
+    );
+    assert!(!out.exists());
+    run_err(
+        &["run", "--csv", "/nonexistent-dir/x.csv"],
+        "does not exist",
+    );
+}
+
+#[test]
+fn surveyed_profile_matches_built_in_step() {
+    // A CSV with the same step as --step 0.01 gives the same forces.
+    let dir = tmpdir("prof");
+    let p = dir.join("p.csv");
+    // The profile is held level before its first point, as the built-in deck.
+    std::fs::write(&p, "x_m,z_m\n0,0.01\n0,0\n20,0\n").unwrap();
+    let a = json(&["run", "--json", "--duration", "3"]);
+    let b = json(&[
+        "run",
+        "--json",
+        "--duration",
+        "3",
+        "--profile",
+        p.to_str().unwrap(),
+    ]);
+    for key in ["max_tire_force_n", "peak_rider_acceleration_m_s2"] {
+        let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
+        assert!((x - y).abs() < 1e-9 * x.abs(), "{key}: {x} vs {y}");
+    }
+}
