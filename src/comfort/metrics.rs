@@ -295,8 +295,8 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
     let mut h = 0.5 * df;
     let mut y0 = dtft_mag2(x, mean, f0, dt_s).sqrt();
     // Parabolic refinement on the exact DTFT, the step shrinking 4× a round,
-    // until it is below 1e-4 Hz.
-    while h >= 1e-4 {
+    // until it is below 1e-3 Hz (the fit's own error is far smaller).
+    while h >= 1e-3 {
         let ym = dtft_mag2(x, mean, (f0 - h).max(0.0), dt_s).sqrt();
         let yp = dtft_mag2(x, mean, f0 + h, dt_s).sqrt();
         let denom = ym - 2.0 * y0 + yp;

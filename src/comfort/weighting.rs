@@ -13,7 +13,7 @@
 //! FIR looks one sample ahead, so the streaming filter answers one sample late.
 
 use crate::error::{Error, Result};
-use crate::solver::discrete::{Step, matvec};
+use crate::solver::discrete::{Rows, Step};
 use nalgebra::{Complex, DMatrix};
 use std::f64::consts::{PI, SQRT_2};
 
@@ -218,6 +218,7 @@ pub struct DiscreteWeighting {
     pub dt_s: f64,
     /// `[Φ | Γ0 | Γ1]` on `[x; v_k; (v_{k+1} − v_k)/dt]`.
     step: DMatrix<f64>,
+    rows: Rows,
     c: Vec<f64>,
     d: f64,
 }
@@ -230,6 +231,7 @@ impl DiscreteWeighting {
         DiscreteWeighting {
             weighting,
             dt_s,
+            rows: Rows::new(&step),
             step,
             c: c.iter().copied().collect(),
             d,
@@ -311,7 +313,7 @@ impl WeightingFilter<'_> {
                 self.buf[..n].copy_from_slice(&self.x);
                 self.buf[n] = vp;
                 self.buf[n + 1] = (v - vp) / self.w.dt_s;
-                matvec(&self.w.step, &self.buf, &mut self.next);
+                self.w.rows.apply(&self.buf, &mut self.next);
                 std::mem::swap(&mut self.x, &mut self.next);
                 self.d_out(v)
             }

@@ -14,8 +14,9 @@ use nalgebra::DMatrix;
 pub struct Step {
     /// Step length, s.
     pub h_s: f64,
-    /// `[Φ | Γ0 | Γ1]`, nz × (nz + 2·nu), column-major.
+    /// `[Φ | Γ0 | Γ1]`, nz × (nz + 2·nu).
     pub g: DMatrix<f64>,
+    rows: Rows,
 }
 
 impl Step {
@@ -38,28 +39,119 @@ impl Step {
         // h·[[A, B, 0], [0, 0, I], [0, 0, 0]] is the generator of (z, ξ, ξ̇)
         // with ξ̇ constant, so its exponential's top rows act on [z; ξ0; ξ̇].
         let g = e.rows(0, nz).into_owned();
-        Step { h_s, g }
+        let rows = Rows::new(&g);
+        Step { h_s, g, rows }
     }
 
     /// `out = G·w` (out has nz entries, w has nz + 2·nu).
     #[inline]
     pub fn apply(&self, w: &[f64], out: &mut [f64]) {
-        matvec(&self.g, w, out);
+        self.rows.apply(w, out);
     }
 }
 
-/// `out = m·x` for a column-major matrix, without allocation.
-#[inline]
-pub fn matvec(m: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
-    let nr = m.nrows();
-    debug_assert_eq!(out.len(), nr);
-    debug_assert_eq!(x.len(), m.ncols());
-    out.fill(0.0);
-    for (col, &xj) in m.as_slice().chunks_exact(nr).zip(x) {
-        for (o, &c) in out.iter_mut().zip(col) {
-            *o += c * xj;
+/// A dense matrix stored by columns padded to a multiple of 4 rows, for
+/// allocation-free, vectorized `m·x` in time loops (fixed-width kernels up
+/// to 24 rows, a plain loop beyond).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rows {
+    nrows: usize,
+    pad: usize,
+    data: Vec<f64>,
+}
+
+#[inline(always)]
+fn apply_padded<const P: usize>(data: &[f64], x: &[f64], out: &mut [f64]) {
+    let mut acc = [0.0f64; P];
+    for (col, &xj) in data.chunks_exact(P).zip(x) {
+        let col: &[f64; P] = col.try_into().expect("padded column");
+        for i in 0..P {
+            acc[i] += col[i] * xj;
         }
     }
+    for (o, a) in out.iter_mut().zip(acc) {
+        *o = a;
+    }
+}
+
+impl Rows {
+    /// Copies `m` into padded column-major storage.
+    pub fn new(m: &DMatrix<f64>) -> Rows {
+        let nrows = m.nrows();
+        let pad = nrows.div_ceil(4).max(1) * 4;
+        let mut data = vec![0.0; pad * m.ncols()];
+        for c in 0..m.ncols() {
+            for r in 0..nrows {
+                data[c * pad + r] = m[(r, c)];
+            }
+        }
+        Rows { nrows, pad, data }
+    }
+
+    /// `out = m·x` (`out` has the matrix's row count). Uses AVX2/FMA when the
+    /// processor has them (detected at run time), the baseline otherwise.
+    #[inline]
+    pub fn apply(&self, x: &[f64], out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
+                // SAFETY: the features this function is compiled for were just detected.
+                unsafe { self.apply_avx2(x, out) };
+                return;
+            }
+        }
+        self.apply_generic(x, out);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn apply_avx2(&self, x: &[f64], out: &mut [f64]) {
+        self.apply_generic(x, out);
+    }
+
+    #[inline(always)]
+    fn apply_generic(&self, x: &[f64], out: &mut [f64]) {
+        debug_assert_eq!(out.len(), self.nrows);
+        match self.pad {
+            4 => apply_padded::<4>(&self.data, x, out),
+            8 => apply_padded::<8>(&self.data, x, out),
+            12 => apply_padded::<12>(&self.data, x, out),
+            16 => apply_padded::<16>(&self.data, x, out),
+            20 => apply_padded::<20>(&self.data, x, out),
+            24 => apply_padded::<24>(&self.data, x, out),
+            p => {
+                out.fill(0.0);
+                for (col, &xj) in self.data.chunks_exact(p).zip(x) {
+                    for (o, &c) in out.iter_mut().zip(col) {
+                        *o += c * xj;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// `a·b` with four independent accumulators (vectorizes; same length slices).
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        acc[0] += x[0] * y[0];
+        acc[1] += x[1] * y[1];
+        acc[2] += x[2] * y[2];
+        acc[3] += x[3] * y[3];
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
 }
 
 #[cfg(test)]

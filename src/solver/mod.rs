@@ -147,11 +147,7 @@ impl Clone for Model {
     }
 }
 
-/// `a·b` over equal-length slices.
-#[inline]
-pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
+pub use discrete::dot;
 
 impl Model {
     /// Prepares `multibody` on `roadway` for sampling interval `dt_s`.
@@ -468,7 +464,7 @@ fn node_count(c: &[Contact]) -> usize {
 /// Simulates `model` on `drive`, handing every sample `t = k·dt`,
 /// `k = 0..=round(duration/dt)`, to `obs`. Samples at a breakpoint instant
 /// show the state just after it. Returns the number of samples.
-pub fn simulate(model: &Model, drive: &Drive, obs: &mut dyn Observer) -> Result<usize> {
+pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O) -> Result<usize> {
     let behind: Vec<f64> = model
         .multibody
         .tires
@@ -504,10 +500,14 @@ pub fn simulate(model: &Model, drive: &Drive, obs: &mut dyn Observer) -> Result<
         .map(|m| model.config(m).ss.nz())
         .max()
         .unwrap_or(0);
-    let mut w = vec![0.0; max_nz + 2 * nt];
-    let mut znext = vec![0.0; max_nz];
+    // Two buffers w = [z; ξ; ξ̇], alternated so that a step writes the next
+    // state straight into the other buffer (no copy per step).
+    let mut wa = vec![0.0; max_nz + 2 * nt];
+    let mut wb = vec![0.0; max_nz + 2 * nt];
     let mut k = 0usize;
     let n_iv = tl.starts_s.len();
+    let tol = 1e-9 * dt;
+    let mut nz;
     for iv in 0..n_iv {
         let t0 = tl.starts_s[iv];
         let t1 = if iv + 1 < n_iv {
@@ -526,57 +526,57 @@ pub fn simulate(model: &Model, drive: &Drive, obs: &mut dyn Observer) -> Result<
         };
         z = transfer_state(cfg, new_cfg, &z, &xi_prev, xi_enc);
         cfg = new_cfg;
-        let nz = cfg.ss.nz();
+        nz = cfg.ss.nz();
         let nw = nz + 2 * nt;
-        let w = &mut w[..nw];
-        w[..nz].copy_from_slice(z.as_slice());
-        w[nz + nt..].copy_from_slice(&rate);
-        let xi0 = xi.clone();
+        let (mut cur, mut nxt) = (&mut wa[..nw], &mut wb[..nw]);
+        cur[..nz].copy_from_slice(z.as_slice());
+        cur[nz + nt..].copy_from_slice(&rate);
+        nxt[nz + nt..].copy_from_slice(&rate);
         let set_xi = |w: &mut [f64], t: f64| {
             for i in 0..nt {
-                w[nz + i] = xi0[i] + rate[i] * (t - t0);
+                w[nz + i] = xi[i] + rate[i] * (t - t0);
             }
         };
-        set_xi(w, t0);
-        let mut t = t0;
-        let tol = 1e-9 * dt;
+        set_xi(cur, t0);
         let last = iv + 1 == n_iv;
-        loop {
-            if k > n_steps {
-                break;
-            }
+        let inside = |k: usize| {
             let tk = k as f64 * dt;
-            let inside = if last { tk <= t1 + tol } else { tk < t1 - tol };
-            if !inside {
-                break;
-            }
+            k <= n_steps && if last { tk <= t1 + tol } else { tk < t1 - tol }
+        };
+        let mut t = t0;
+        let mut first = true;
+        while inside(k) {
+            let tk = k as f64 * dt;
             let h = tk - t;
             if h > tol {
-                let znz = &mut znext[..nz];
-                if (h - dt).abs() <= tol {
-                    cfg.step.apply(w, znz);
+                let step = if !first || (h - dt).abs() <= tol {
+                    None
                 } else {
-                    model.partial_step(mask, h).apply(w, znz);
-                }
-                w[..nz].copy_from_slice(znz);
-                set_xi(w, tk);
+                    Some(model.partial_step(mask, h))
+                };
+                step.as_deref()
+                    .unwrap_or(&cfg.step)
+                    .apply(cur, &mut nxt[..nz]);
+                std::mem::swap(&mut cur, &mut nxt);
+                set_xi(cur, tk);
             }
+            first = false;
             t = tk;
             obs.sample(&Sample {
                 k,
                 t_s: tk,
-                w,
+                w: cur,
                 config: cfg,
             });
             k += 1;
         }
         let h = t1 - t;
         if !last && h > tol {
-            let znz = &mut znext[..nz];
-            model.partial_step(mask, h).apply(w, znz);
-            w[..nz].copy_from_slice(znz);
-            set_xi(w, t1);
+            model.partial_step(mask, h).apply(cur, &mut nxt[..nz]);
+            std::mem::swap(&mut cur, &mut nxt);
+            set_xi(cur, t1);
         }
+        let w = cur;
         z = DVector::from_column_slice(&w[..nz]);
         xi_prev = DVector::from_column_slice(&w[nz..nz + nt]);
     }
