@@ -6,11 +6,13 @@
 //! quantity: `SPEC.md` (shared design notes), summarised in the README.
 
 pub mod comfort;
+pub mod design;
 pub mod error;
 pub mod io;
 pub mod modes;
 pub mod paper;
 pub mod profile;
+pub mod report;
 pub mod ride;
 pub mod scenario;
 pub mod solver;

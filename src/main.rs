@@ -2,11 +2,17 @@
 
 use anyhow::{Context, Result, bail};
 use bridgebump::comfort::{self, Averaging, DiscreteWeighting, MetricsAccumulator, Weighting};
+use bridgebump::design::{
+    Allowable, Criteria, Governing, Grid, LimitCurve, MtvvLimit, Outcome, SearchOptions, Task,
+    parse_axis, run_sweep,
+};
 use bridgebump::modes::modes;
 use bridgebump::ride::{Evaluator, RunMetrics};
+use bridgebump::scenario::Approach;
 use bridgebump::scenario::{Case, Scenario};
 use bridgebump::solver::forced_response;
 use bridgebump::vehicle::Multibody;
+use bridgebump::vehicle::VehicleKind;
 use clap::{Args, Parser, Subcommand};
 use std::io::Write;
 use std::path::PathBuf;
@@ -40,6 +46,23 @@ enum Command {
         allow_negative_numbers = true
     )]
     Run(Box<RunCmd>),
+    /// The largest step (Case I) or slab slope (Case II) that meets the ride criteria.
+    #[command(
+        after_help = "Examples:\n  bridgebump allowable                                  # allowable step at MTVV 1.0 m/s²\n  \
+                            bridgebump allowable --approach slab --slab-length 10 --json\n  \
+                            bridgebump allowable --mtvv-limit-curve 1:0.8,4:1.2,8:1.5 --speed-kmh 80\n  \
+                            bridgebump allowable --max-dynamic-load-factor 1.3 --no-lift-off",
+        allow_negative_numbers = true
+    )]
+    Allowable(Box<AllowableCmd>),
+    /// A grid of cases (speeds, steps or slopes, slab lengths, vehicles) to CSV, optionally solved and charted.
+    #[command(
+        after_help = "Examples:\n  bridgebump sweep --speeds-kmh 40:120:9 --steps 0.01,0.02,0.03 --output runs.csv\n  \
+                            bridgebump sweep --allowable --approach slab --slab-lengths 5,10,15 --speeds-kmh 40:120:9 --plot chart.svg\n  \
+                            bridgebump sweep --allowable --vehicles five-dof,three-dof --speeds 10:35:6 --output a.csv --plot a.png",
+        allow_negative_numbers = true
+    )]
+    Sweep(Box<SweepCmd>),
     /// Natural frequencies, damping ratios and mode shapes of a vehicle.
     #[command(
         after_help = "Examples:\n  bridgebump modes\n  bridgebump modes --vehicle quarter-car --json"
@@ -153,6 +176,83 @@ struct RunCmd {
     /// Write the whole time history to this CSV (one column per signal, units in the header)
     #[arg(long, value_name = "FILE.csv")]
     csv: Option<PathBuf>,
+}
+
+/// Criteria of an allowable search (SPEC §4).
+#[derive(Args, Clone, Default)]
+struct CriteriaArgs {
+    /// MTVV limit, m/s² [default: 1.0]
+    #[arg(long, value_name = "M/S2")]
+    mtvv_limit: Option<f64>,
+    /// Frequency-dependent MTVV limit "f1:a1,f2:a2,…" (Hz:m/s², log–log interpolation, flat outside)
+    #[arg(long, value_name = "F:A,…")]
+    mtvv_limit_curve: Option<String>,
+    /// Limit on the largest tire force F_max, N
+    #[arg(long, value_name = "N")]
+    max_tire_force_n: Option<f64>,
+    /// Limit on the dynamic load factor F_max/P_static (largest over tires)
+    #[arg(long, value_name = "X")]
+    max_dynamic_load_factor: Option<f64>,
+    /// Require that no wheel lifts off (every tire force ≥ 0)
+    #[arg(long)]
+    no_lift_off: bool,
+}
+
+#[derive(Args)]
+struct AllowableCmd {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    #[command(flatten)]
+    road: RoadArgs,
+    #[command(flatten)]
+    comfort: ComfortArgs,
+    #[command(flatten)]
+    criteria: CriteriaArgs,
+    /// Print one JSON object on stdout
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct SweepCmd {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    #[command(flatten)]
+    road: RoadArgs,
+    #[command(flatten)]
+    comfort: ComfortArgs,
+    #[command(flatten)]
+    criteria: CriteriaArgs,
+    /// Speeds, m/s: START:STOP:COUNT or a,b,c
+    #[arg(long, value_name = "GRID")]
+    speeds: Option<String>,
+    /// Speeds, km/h: START:STOP:COUNT or a,b,c
+    #[arg(long, value_name = "GRID")]
+    speeds_kmh: Option<String>,
+    /// Step heights, m (Case I)
+    #[arg(long, value_name = "GRID")]
+    steps: Option<String>,
+    /// Slab slopes (Case II)
+    #[arg(long, value_name = "GRID")]
+    slab_slopes: Option<String>,
+    /// Slab lengths, m (Case II)
+    #[arg(long, value_name = "GRID")]
+    slab_lengths: Option<String>,
+    /// Vehicles, comma-separated (five-dof,half-car,three-dof,quarter-car)
+    #[arg(long, value_name = "LIST")]
+    vehicles: Option<String>,
+    /// Solve each grid point for its allowable value instead of simulating it
+    #[arg(long)]
+    allowable: bool,
+    /// Output CSV (stdout without it)
+    #[arg(long, value_name = "FILE.csv")]
+    output: Option<PathBuf>,
+    /// Draw a chart (.svg or .png): allowable value (or MTVV) against speed
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+    /// Worker threads [default: all cores]
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
 }
 
 #[derive(Args)]
@@ -504,10 +604,331 @@ fn cmd_weighting(c: WeightingCmd) -> Result<()> {
     Ok(())
 }
 
+fn criteria(c: &CriteriaArgs) -> Result<Criteria> {
+    use bridgebump::error::positive;
+    let mtvv = match (&c.mtvv_limit, &c.mtvv_limit_curve) {
+        (Some(_), Some(_)) => {
+            bail!("--mtvv-limit-curve: give either --mtvv-limit or --mtvv-limit-curve, not both")
+        }
+        (Some(a), None) => MtvvLimit::Constant(positive("--mtvv-limit", *a)?),
+        (None, Some(s)) => MtvvLimit::Curve(LimitCurve::parse("--mtvv-limit-curve", s)?),
+        (None, None) => MtvvLimit::Constant(1.0),
+    };
+    Ok(Criteria {
+        mtvv,
+        max_tire_force_n: c
+            .max_tire_force_n
+            .map(|v| positive("--max-tire-force-n", v))
+            .transpose()?,
+        max_dynamic_load_factor: c
+            .max_dynamic_load_factor
+            .map(|v| positive("--max-dynamic-load-factor", v))
+            .transpose()?,
+        no_lift_off: c.no_lift_off,
+    })
+}
+
+fn allowable_sentence(case: &Case, cr: &Criteria, a: &Allowable) -> String {
+    let veh = case.vehicle.name();
+    let speed = format!(
+        "{:.2} m/s ({:.0} km/h)",
+        case.speed_m_s,
+        case.speed_m_s * 3.6
+    );
+    let crit = criteria_text(cr);
+    let m = &a.metrics;
+    let gov = match a.governing {
+        Governing::Mtvv => format!(
+            "the MTVV limit governs (MTVV {:.3} m/s² at {:.2} Hz)",
+            m.mtvv_m_s2, m.frequency_hz
+        ),
+        Governing::MaxTireForce => format!(
+            "the tire-force limit governs (F_max {:.2} kN)",
+            m.max_tire_force_n / 1e3
+        ),
+        Governing::DynamicLoadFactor => format!(
+            "the dynamic-load-factor limit governs (F_max/P_static {:.3})",
+            bridgebump::design::allowable::dynamic_load_factor(m)
+        ),
+        Governing::LiftOff => "wheel lift-off governs".to_string(),
+    };
+    match (a.allowable_step_m, a.allowable_slope) {
+        (Some(u), _) => format!(
+            "For the {veh} vehicle driving {} at {speed}, the allowable step at the bridge joint is {:.1} mm ({crit}, {} weighting); {gov}. Found in {} simulations.",
+            case.direction.name(),
+            u * 1e3,
+            m.weighting,
+            a.simulations
+        ),
+        (None, Some(t)) => format!(
+            "For the {veh} vehicle driving {} at {speed}, the allowable approach-slab slope is {:.4} (1/{:.0}), i.e. a differential settlement of {:.1} mm over the {} m slab ({crit}, {} weighting); {gov}. Found in {} simulations.",
+            case.direction.name(),
+            t,
+            1.0 / t,
+            a.allowable_settlement_m.unwrap_or(f64::NAN) * 1e3,
+            match case.approach {
+                Approach::Slab { length_m, .. } => length_m,
+                _ => f64::NAN,
+            },
+            m.weighting,
+            a.simulations
+        ),
+        _ => "no allowable value".into(),
+    }
+}
+
+fn criteria_text(cr: &Criteria) -> String {
+    let mut parts = vec![cr.mtvv.describe()];
+    if let Some(f) = cr.max_tire_force_n {
+        parts.push(format!("F_max ≤ {:.1} kN", f / 1e3));
+    }
+    if let Some(x) = cr.max_dynamic_load_factor {
+        parts.push(format!("F_max/P_static ≤ {x}"));
+    }
+    if cr.no_lift_off {
+        parts.push("no wheel lift-off".into());
+    }
+    parts.join(", ")
+}
+
+fn cmd_allowable(c: AllowableCmd) -> Result<()> {
+    let case = scenario(&c.vehicle, &c.road, &c.comfort)?.resolve()?;
+    let cr = criteria(&c.criteria)?;
+    let mut ev = Evaluator::new(case.model()?, case.comfort)?;
+    let a = bridgebump::design::allowable(&case, &cr, &mut ev, SearchOptions::default())?;
+    if a.metrics.lift_off && !cr.no_lift_off {
+        eprintln!(
+            "warning: at the allowable value a wheel lifts off; the linear model no longer holds (add --no-lift-off)"
+        );
+    }
+    if c.json {
+        let mut v = serde_json::to_value(&a)?;
+        if let Some(o) = v.as_object_mut() {
+            o.insert("inputs".into(), case.inputs_json());
+            o.insert("criteria".into(), serde_json::json!(criteria_text(&cr)));
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        println!("{}", allowable_sentence(&case, &cr, &a));
+    }
+    Ok(())
+}
+
+fn cmd_sweep(c: SweepCmd) -> Result<()> {
+    use bridgebump::design::sweep::{header, row};
+    use std::io::IsTerminal;
+    if let Some(p) = &c.plot {
+        let ext = p
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        if ext != "svg" && ext != "png" {
+            bail!("--plot: {} must end in .svg or .png", p.display());
+        }
+    }
+    let base = scenario(&c.vehicle, &c.road, &c.comfort)?.resolve()?;
+    let axis = |flag: &str, v: &Option<String>| -> Result<Vec<f64>> {
+        Ok(match v {
+            Some(s) => parse_axis(flag, s)?,
+            None => Vec::new(),
+        })
+    };
+    let mut speeds = axis("--speeds", &c.speeds)?;
+    if let Some(s) = &c.speeds_kmh {
+        if !speeds.is_empty() {
+            bail!("--speeds-kmh: give either --speeds or --speeds-kmh, not both");
+        }
+        speeds = parse_axis("--speeds-kmh", s)?
+            .into_iter()
+            .map(|v| v / 3.6)
+            .collect();
+    }
+    let vehicles = match &c.vehicles {
+        Some(s) => s
+            .split(',')
+            .map(|v| Ok(VehicleKind::parse("--vehicles", v.trim())?))
+            .collect::<Result<Vec<_>>>()?,
+        None => Vec::new(),
+    };
+    let grid = Grid {
+        vehicles,
+        slab_lengths_m: axis("--slab-lengths", &c.slab_lengths)?,
+        steps_m: axis("--steps", &c.steps)?,
+        slab_slopes: axis("--slab-slopes", &c.slab_slopes)?,
+        speeds_m_s: speeds,
+    };
+    if c.allowable && (!grid.steps_m.is_empty() || !grid.slab_slopes.is_empty()) {
+        bail!(
+            "--allowable: the step or slab slope is what --allowable solves for; drop --steps/--slab-slopes"
+        );
+    }
+    let points = grid.points(&base)?;
+    let task = if c.allowable {
+        Task::Allowable(criteria(&c.criteria)?, SearchOptions::default())
+    } else {
+        Task::Simulate
+    };
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = c.threads {
+            if n == 0 {
+                bail!("--threads: must be at least 1");
+            }
+            b = b.num_threads(n);
+        }
+        b.build()?
+    };
+    let bar = if std::io::stderr().is_terminal() {
+        let b = indicatif::ProgressBar::new(points.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ETA {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let mut chart_rows: Vec<(String, f64, f64)> = Vec::new();
+    let mut write_rows = |w: &mut dyn Write| -> std::io::Result<()> {
+        let mut wr = csv::Writer::from_writer(w);
+        wr.write_record(header(c.allowable))?;
+        let res = {
+            run_sweep(
+                &points,
+                &task,
+                Some(&pool),
+                256,
+                |p, o| {
+                    wr.write_record(row(p, o))
+                        .map_err(|e| bridgebump::Error::Model(format!("CSV: {e}")))?;
+                    if c.plot.is_some() {
+                        let (label, y) = chart_point(p, o, c.allowable);
+                        chart_rows.push((label, p.case.speed_m_s * 3.6, y));
+                    }
+                    Ok(())
+                },
+                |n| {
+                    if let Some(b) = &bar {
+                        b.set_position(n as u64);
+                    }
+                },
+            )
+        };
+        wr.flush()?;
+        res.map_err(std::io::Error::other)
+    };
+    match &c.output {
+        Some(path) => bridgebump::io::write_atomic(path, |w| write_rows(w))?,
+        None => {
+            let stdout = std::io::stdout();
+            let mut lock = stdout.lock();
+            write_rows(&mut lock)?;
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    if let Some(path) = &c.plot {
+        let cr = criteria(&c.criteria)?;
+        let chart = sweep_chart(&base, &cr, c.allowable, &chart_rows);
+        bridgebump::report::plot::write_chart(path, &chart)?;
+    }
+    Ok(())
+}
+
+fn chart_point(p: &bridgebump::design::GridPoint, o: &Outcome, allowable: bool) -> (String, f64) {
+    let case = &p.case;
+    let mut label = case.vehicle.name().to_string();
+    if let Approach::Slab { length_m, slope } = case.approach {
+        label += &format!(", L' = {length_m} m");
+        if !allowable {
+            label += &format!(", θ = {slope}");
+        }
+    }
+    if let (Approach::Step { step_m }, false) = (&case.approach, allowable) {
+        label += &format!(", u = {:.1} mm", step_m * 1e3);
+    }
+    let y = match o {
+        Outcome::Run(m) => m.mtvv_m_s2,
+        Outcome::Allowable(a) => a
+            .allowable_step_m
+            .map(|u| u * 1e3)
+            .or(a.allowable_settlement_m.map(|s| s * 1e3))
+            .unwrap_or(f64::NAN),
+        Outcome::NoSolution(_) => f64::NAN,
+    };
+    (label, y)
+}
+
+fn sweep_chart(
+    base: &Case,
+    cr: &Criteria,
+    allowable: bool,
+    rows: &[(String, f64, f64)],
+) -> bridgebump::report::plot::Chart {
+    use bridgebump::report::plot::{Chart, Series};
+    let mut series: Vec<Series> = Vec::new();
+    for (label, x, y) in rows {
+        if !y.is_finite() {
+            continue;
+        }
+        match series.iter_mut().find(|s| &s.label == label) {
+            Some(s) => s.points.push((*x, *y)),
+            None => series.push(Series {
+                label: label.clone(),
+                points: vec![(*x, *y)],
+                markers: true,
+            }),
+        }
+    }
+    let slab = matches!(base.approach, Approach::Slab { .. });
+    let weighting = base.comfort.weighting.map_or("unweighted", |w| w.name());
+    let (title, y_label) = if allowable {
+        (
+            format!(
+                "Allowable {} vs speed — {} ({weighting})",
+                if slab {
+                    "settlement Δh = θ·L'"
+                } else {
+                    "step at the joint"
+                },
+                criteria_text(cr)
+            ),
+            if slab {
+                "allowable settlement Δh (mm)".to_string()
+            } else {
+                "allowable step u (mm)".to_string()
+            },
+        )
+    } else {
+        (
+            format!("MTVV vs speed ({weighting}, τ = {} s)", base.comfort.tau_s),
+            "MTVV (m/s²)".to_string(),
+        )
+    };
+    let h_lines = match (&cr.mtvv, allowable) {
+        (MtvvLimit::Constant(a), false) => vec![(format!("limit {a} m/s²"), *a)],
+        _ => Vec::new(),
+    };
+    Chart {
+        title,
+        x_label: "speed (km/h)".into(),
+        y_label,
+        series,
+        h_lines,
+        v_lines: Vec::new(),
+    }
+}
+
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(c) => cmd_run(*c),
+        Command::Allowable(c) => cmd_allowable(*c),
+        Command::Sweep(c) => cmd_sweep(*c),
         Command::Modes(c) => cmd_modes(c),
         Command::Comfort(c) => cmd_comfort(c),
         Command::Weighting(c) => cmd_weighting(c),

@@ -251,3 +251,92 @@ fn surveyed_profile_matches_built_in_step() {
         assert!((x - y).abs() < 1e-9 * x.abs(), "{key}: {x} vs {y}");
     }
 }
+
+#[test]
+fn allowable_json_and_sentence() {
+    let v = json(&["allowable", "--json"]);
+    assert!(v["allowable_step_m"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["governing"], "mtvv");
+    assert!(v["simulations"].as_u64().unwrap() >= 3);
+    let v = json(&[
+        "allowable",
+        "--json",
+        "--approach",
+        "slab",
+        "--slab-length",
+        "8",
+    ]);
+    let (t, dh) = (
+        v["allowable_slope"].as_f64().unwrap(),
+        v["allowable_settlement_m"].as_f64().unwrap(),
+    );
+    assert!((dh - 8.0 * t).abs() < 1e-12);
+    let s = run_ok(&["allowable"]);
+    assert!(s.contains("allowable step") && s.contains("mm"), "{s}");
+    run_err(&["allowable", "--mtvv-limit", "0"], "--mtvv-limit");
+    run_err(
+        &["allowable", "--mtvv-limit-curve", "1:2,0.5:1"],
+        "--mtvv-limit-curve",
+    );
+}
+
+#[test]
+fn sweep_csv_and_charts() {
+    let dir = tmpdir("sweep");
+    let csv = dir.join("s.csv");
+    let svg = dir.join("s.svg");
+    let png = dir.join("s.png");
+    run_ok(&[
+        "sweep",
+        "--speeds-kmh",
+        "40:120:3",
+        "--steps",
+        "0.01,0.02",
+        "--output",
+        csv.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 1 + 6);
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .starts_with("vehicle,speed_m_s,speed_kmh,step_m")
+    );
+    let s = std::fs::read_to_string(&svg).unwrap();
+    assert!(s.starts_with("<svg") && s.contains("speed (km/h)") && s.contains("MTVV"));
+    run_ok(&[
+        "sweep",
+        "--allowable",
+        "--approach",
+        "slab",
+        "--slab-lengths",
+        "5,10",
+        "--speeds",
+        "15,25",
+        "--plot",
+        png.to_str().unwrap(),
+        "--output",
+        csv.to_str().unwrap(),
+    ]);
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (900, 560));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.lines().nth(1).unwrap().contains("mtvv"));
+    // Bad grids.
+    run_err(&["sweep", "--speeds", "10:30:0"], "--speeds");
+    run_err(&["sweep", "--speeds", "30:10:3"], "--speeds");
+    run_err(&["sweep", "--speeds", "nan,3"], "--speeds");
+    run_err(
+        &["sweep", "--steps", "0.01", "--approach", "slab"],
+        "--steps",
+    );
+    run_err(&["sweep", "--allowable", "--steps", "0.01"], "--allowable");
+    run_err(&["sweep", "--vehicles", "five-dof,bus"], "--vehicles");
+    run_err(
+        &["sweep", "--plot", dir.join("x.jpg").to_str().unwrap()],
+        ".svg or .png",
+    );
+}

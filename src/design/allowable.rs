@@ -1,0 +1,423 @@
+//! Allowable differential settlement (SPEC §4): the largest step height u
+//! (Case I) or slab slope θ (Case II) for which every active criterion holds,
+//! found by bracketing and Brent's method on the full simulation.
+
+use crate::error::{Error, Result};
+use crate::ride::{Evaluator, RunMetrics};
+use crate::scenario::{Approach, Case};
+
+/// A frequency-dependent MTVV limit: points (f Hz, limit m/s²), interpolated
+/// linearly in log–log, held flat outside its range (SPEC §4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimitCurve {
+    /// Points sorted by frequency, all positive.
+    pub points: Vec<(f64, f64)>,
+}
+
+impl LimitCurve {
+    /// Parses `"f1:a1,f2:a2,…"`; `what` names the flag.
+    pub fn parse(what: &str, s: &str) -> Result<LimitCurve> {
+        let mut points = Vec::new();
+        for item in s.split(',') {
+            let (f, a) = item.split_once(':').ok_or_else(|| {
+                Error::invalid(
+                    what,
+                    format!("expected FREQ_HZ:LIMIT_M_S2 pairs, got '{item}'"),
+                )
+            })?;
+            let num = |v: &str| -> Result<f64> {
+                let x: f64 = v
+                    .trim()
+                    .parse()
+                    .map_err(|_| Error::invalid(what, format!("'{v}' is not a number")))?;
+                if !(x.is_finite() && x > 0.0) {
+                    return Err(Error::invalid(
+                        what,
+                        format!("{x} must be a positive number"),
+                    ));
+                }
+                Ok(x)
+            };
+            points.push((num(f)?, num(a)?));
+        }
+        for w in points.windows(2) {
+            if w[1].0 <= w[0].0 {
+                return Err(Error::invalid(what, "frequencies must increase"));
+            }
+        }
+        if points.is_empty() {
+            return Err(Error::invalid(what, "needs at least one FREQ:LIMIT pair"));
+        }
+        Ok(LimitCurve { points })
+    }
+
+    /// The limit at `frequency_hz`, m/s².
+    pub fn limit_at(&self, frequency_hz: f64) -> f64 {
+        let p = &self.points;
+        if frequency_hz <= p[0].0 || p.len() == 1 {
+            return p[0].1;
+        }
+        if frequency_hz >= p[p.len() - 1].0 {
+            return p[p.len() - 1].1;
+        }
+        let i = p.partition_point(|(f, _)| *f <= frequency_hz);
+        let ((f0, a0), (f1, a1)) = (p[i - 1], p[i]);
+        let t = (frequency_hz.ln() - f0.ln()) / (f1.ln() - f0.ln());
+        (a0.ln() + t * (a1.ln() - a0.ln())).exp()
+    }
+}
+
+/// The MTVV limit: a constant or a frequency-dependent curve.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MtvvLimit {
+    /// A fixed limit, m/s².
+    Constant(f64),
+    /// A limit depending on the vibration frequency.
+    Curve(LimitCurve),
+}
+
+impl MtvvLimit {
+    /// The limit at a vibration frequency, m/s².
+    pub fn at(&self, frequency_hz: f64) -> f64 {
+        match self {
+            MtvvLimit::Constant(a) => *a,
+            MtvvLimit::Curve(c) => c.limit_at(frequency_hz),
+        }
+    }
+
+    /// A short description for titles and notes.
+    pub fn describe(&self) -> String {
+        match self {
+            MtvvLimit::Constant(a) => format!("MTVV ≤ {a} m/s²"),
+            MtvvLimit::Curve(c) => format!(
+                "MTVV ≤ curve {}",
+                c.points
+                    .iter()
+                    .map(|(f, a)| format!("{f} Hz:{a} m/s²"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        }
+    }
+}
+
+/// The criteria of SPEC §4.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Criteria {
+    /// The MTVV limit (always active).
+    pub mtvv: MtvvLimit,
+    /// `F_max` ≤ this, N.
+    pub max_tire_force_n: Option<f64>,
+    /// `max_i F_max,i / P_static,i` ≤ this.
+    pub max_dynamic_load_factor: Option<f64>,
+    /// No wheel lift-off: every tire force ≥ 0.
+    pub no_lift_off: bool,
+}
+
+impl Default for Criteria {
+    fn default() -> Self {
+        Criteria {
+            mtvv: MtvvLimit::Constant(1.0),
+            max_tire_force_n: None,
+            max_dynamic_load_factor: None,
+            no_lift_off: false,
+        }
+    }
+}
+
+/// Which criterion binds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Governing {
+    /// The MTVV limit.
+    Mtvv,
+    /// The tire-force limit.
+    MaxTireForce,
+    /// The dynamic load factor limit.
+    DynamicLoadFactor,
+    /// Wheel lift-off.
+    LiftOff,
+}
+
+impl Governing {
+    /// The name written in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Governing::Mtvv => "mtvv",
+            Governing::MaxTireForce => "max_tire_force",
+            Governing::DynamicLoadFactor => "dynamic_load_factor",
+            Governing::LiftOff => "lift_off",
+        }
+    }
+}
+
+impl Criteria {
+    /// Normalised margins `value/limit − 1` of every active criterion (≤ 0:
+    /// satisfied), with the one that is largest.
+    pub fn margin(&self, m: &RunMetrics) -> (f64, Governing) {
+        let mut worst = (
+            m.mtvv_m_s2 / self.mtvv.at(m.frequency_hz) - 1.0,
+            Governing::Mtvv,
+        );
+        let mut consider = |v: f64, g: Governing| {
+            if v > worst.0 {
+                worst = (v, g);
+            }
+        };
+        if let Some(f) = self.max_tire_force_n {
+            consider(m.max_tire_force_n / f - 1.0, Governing::MaxTireForce);
+        }
+        if let Some(x) = self.max_dynamic_load_factor {
+            consider(
+                dynamic_load_factor(m) / x - 1.0,
+                Governing::DynamicLoadFactor,
+            );
+        }
+        if self.no_lift_off {
+            // (P_static − P_min)/P_static − 1 = −P_min/P_static: ≥ 0 once a tire unloads fully.
+            let v = m
+                .tire_min_force_n
+                .iter()
+                .zip(&m.tire_static_force_n)
+                .map(|(mn, st)| -mn / st)
+                .fold(f64::NEG_INFINITY, f64::max);
+            consider(v, Governing::LiftOff);
+        }
+        worst
+    }
+}
+
+/// `max_i F_max,i / P_static,i`.
+pub fn dynamic_load_factor(m: &RunMetrics) -> f64 {
+    m.tire_max_force_n
+        .iter()
+        .zip(&m.tire_static_force_n)
+        .map(|(a, b)| a / b)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The unknown of an allowable search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unknown {
+    /// Case I: the step height u, m.
+    Step,
+    /// Case II: the slab slope θ.
+    SlabSlope,
+}
+
+/// The answer of an allowable search.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Allowable {
+    /// Case I: allowable step height, m.
+    pub allowable_step_m: Option<f64>,
+    /// Case II: allowable slab slope.
+    pub allowable_slope: Option<f64>,
+    /// Case II: allowable settlement Δh = θ·L', m.
+    pub allowable_settlement_m: Option<f64>,
+    /// The binding criterion.
+    pub governing: Governing,
+    /// The metrics at the allowable value.
+    pub metrics: RunMetrics,
+    /// Number of simulations run.
+    pub simulations: usize,
+}
+
+/// Settings of the root search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchOptions {
+    /// Relative tolerance on the unknown.
+    pub rel_tol: f64,
+    /// Most simulations before giving up.
+    pub max_simulations: usize,
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        SearchOptions {
+            rel_tol: 1e-4,
+            max_simulations: 100,
+        }
+    }
+}
+
+fn with_unknown(case: &Case, unknown: Unknown, x: f64) -> Case {
+    let mut c = case.clone();
+    c.approach = match (unknown, &case.approach) {
+        (Unknown::Step, _) => Approach::Step { step_m: x },
+        (Unknown::SlabSlope, Approach::Slab { length_m, .. }) => Approach::Slab {
+            slope: x,
+            length_m: *length_m,
+        },
+        (Unknown::SlabSlope, _) => Approach::Slab {
+            slope: x,
+            length_m: 10.0,
+        },
+    };
+    c
+}
+
+/// The unknown implied by a case's approach.
+pub fn unknown_of(case: &Case) -> Result<Unknown> {
+    match case.approach {
+        Approach::Step { .. } => Ok(Unknown::Step),
+        Approach::Slab { .. } => Ok(Unknown::SlabSlope),
+        Approach::Profile(..) => Err(Error::invalid(
+            "--profile",
+            "an allowable search needs --approach step or slab (a surveyed profile has no single unknown)",
+        )),
+    }
+}
+
+/// Finds the allowable step (Case I) or slab slope (Case II) of `case`
+/// under `criteria`, using `ev` (built from `case.model()`) for every trial.
+///
+/// The margin g(x) = max over criteria of (value/limit − 1) is bracketed by
+/// doubling from a first trial (10 mm, or slope 0.005) up to a bound (1 m, or
+/// slope 0.5), then Brent's method finds g = 0 to `opts.rel_tol`.
+pub fn allowable(
+    case: &Case,
+    criteria: &Criteria,
+    ev: &mut Evaluator,
+    opts: SearchOptions,
+) -> Result<Allowable> {
+    let unknown = unknown_of(case)?;
+    let (first, bound, what) = match unknown {
+        Unknown::Step => (0.01, 1.0, "step"),
+        Unknown::SlabSlope => (0.005, 0.5, "slab slope"),
+    };
+    let mut sims = 0usize;
+    let mut memo: Vec<(f64, Governing, RunMetrics)> = Vec::new();
+    let mut eval = |x: f64| -> Result<(f64, Governing, RunMetrics)> {
+        if let Some((_, g, m)) = memo.iter().find(|(mx, _, _)| *mx == x) {
+            let (gv, _) = criteria.margin(m);
+            return Ok((gv, *g, m.clone()));
+        }
+        if sims >= opts.max_simulations {
+            return Err(Error::NoSolution(format!(
+                "no convergence within {} simulations",
+                opts.max_simulations
+            )));
+        }
+        sims += 1;
+        let c = with_unknown(case, unknown, x);
+        let m = ev.evaluate(&c.drive())?;
+        let (g, gov) = criteria.margin(&m);
+        memo.push((x, gov, m.clone()));
+        Ok((g, gov, m))
+    };
+    // At zero settlement the criteria must hold, or nothing is allowable.
+    let (g0, gov0, _) = eval(0.0)?;
+    if g0 >= 0.0 {
+        return Err(Error::NoSolution(format!(
+            "even with no {what} the {} criterion is not met (the deck slope or roadway alone exceeds the limit)",
+            gov0.name()
+        )));
+    }
+    let (mut lo, mut g_lo) = (0.0, g0);
+    let mut hi = first;
+    let (mut g_hi, _, _) = eval(hi)?;
+    while g_hi < 0.0 {
+        lo = hi;
+        g_lo = g_hi;
+        hi *= 2.0;
+        if hi > bound {
+            return Err(Error::NoSolution(format!(
+                "no {what} up to {bound} reaches the limit ({}); the criteria never bind",
+                criteria.mtvv.describe()
+            )));
+        }
+        g_hi = eval(hi)?.0;
+    }
+    // Brent's method (zeroin) on [lo, hi] with g(lo) < 0 ≤ g(hi).
+    let (mut a, mut fa, mut b, mut fb) = (lo, g_lo, hi, g_hi);
+    let (mut c, mut fc) = (a, fa);
+    let (mut d, mut e) = (b - a, b - a);
+    loop {
+        if fb.signum() == fc.signum() && fb != 0.0 {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol = 0.5 * opts.rel_tol * b.abs().max(1e-12);
+        let m = 0.5 * (c - b);
+        if m.abs() <= tol || fb == 0.0 {
+            break;
+        }
+        if e.abs() >= tol && fa.abs() > fb.abs() {
+            let s = fb / fa;
+            let (mut p, mut q);
+            if a == c {
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {
+                let qq = fa / fc;
+                let r = fb / fc;
+                p = s * (2.0 * m * qq * (qq - r) - (b - a) * (r - 1.0));
+                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if p > 0.0 {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = m;
+            }
+        } else {
+            d = m;
+            e = m;
+        }
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol { d } else { tol * m.signum() };
+        fb = eval(b)?.0;
+    }
+    // Report the satisfied side of the bracket: the largest x found with g ≤ 0.
+    let x = if fb <= 0.0 { b } else { c };
+    let (_, governing, metrics) = eval(x)?;
+    let (step, slope, settlement) = match (unknown, &case.approach) {
+        (Unknown::Step, _) => (Some(x), None, None),
+        (Unknown::SlabSlope, Approach::Slab { length_m, .. }) => {
+            (None, Some(x), Some(x * length_m))
+        }
+        (Unknown::SlabSlope, _) => (None, Some(x), None),
+    };
+    Ok(Allowable {
+        allowable_step_m: step,
+        allowable_slope: slope,
+        allowable_settlement_m: settlement,
+        governing,
+        metrics,
+        simulations: sims,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn curve_interpolates_log_log_and_holds_flat() {
+        let c = LimitCurve::parse("--mtvv-limit-curve", "1:0.5,4:2").unwrap();
+        assert_eq!(c.limit_at(0.5), 0.5);
+        assert_eq!(c.limit_at(10.0), 2.0);
+        // Log-log midpoint of (1, 0.5)–(4, 2) is (2, 1).
+        assert!((c.limit_at(2.0) - 1.0).abs() < 1e-12);
+        assert!(LimitCurve::parse("x", "4:1,2:1").is_err());
+        assert!(LimitCurve::parse("x", "4:-1").is_err());
+        assert!(LimitCurve::parse("x", "abc").is_err());
+    }
+}

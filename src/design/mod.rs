@@ -1,0 +1,9 @@
+//! Design questions (SPEC §4): the allowable settlement and sweeps over designs.
+
+pub mod allowable;
+pub mod sweep;
+
+pub use allowable::{
+    Allowable, Criteria, Governing, LimitCurve, MtvvLimit, SearchOptions, allowable,
+};
+pub use sweep::{Grid, GridPoint, Outcome, Task, parse_axis, run_sweep};

@@ -1,0 +1,365 @@
+//! Design sweeps (issue 4): a grid of speeds, steps or slab slopes, slab
+//! lengths and vehicles; each grid point simulated, or solved for its
+//! allowable value, in parallel, rows streamed out in grid order.
+
+use super::allowable::{Allowable, Criteria, SearchOptions, allowable, dynamic_load_factor};
+use crate::error::{Error, Result};
+use crate::ride::{Evaluator, RunMetrics};
+use crate::scenario::{Approach, Case};
+use crate::vehicle::VehicleKind;
+use rayon::prelude::*;
+
+/// Parses a grid axis: `START:STOP:COUNT` (COUNT evenly spaced values,
+/// inclusive) or a comma-separated list; `what` names the flag.
+pub fn parse_axis(what: &str, s: &str) -> Result<Vec<f64>> {
+    let num = |v: &str| -> Result<f64> {
+        let x: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| Error::invalid(what, format!("'{v}' is not a number")))?;
+        if !x.is_finite() {
+            return Err(Error::invalid(what, format!("{x} is not finite")));
+        }
+        Ok(x)
+    };
+    let parts: Vec<&str> = s.split(':').collect();
+    match parts.len() {
+        1 => s.split(',').map(num).collect(),
+        3 => {
+            let (start, stop) = (num(parts[0])?, num(parts[1])?);
+            let count: usize = parts[2].trim().parse().map_err(|_| {
+                Error::invalid(
+                    what,
+                    format!("COUNT '{}' must be a whole number ≥ 1", parts[2]),
+                )
+            })?;
+            if count == 0 {
+                return Err(Error::invalid(what, "COUNT must be at least 1"));
+            }
+            if stop < start {
+                return Err(Error::invalid(
+                    what,
+                    format!("STOP {stop} is less than START {start}"),
+                ));
+            }
+            if count == 1 {
+                if stop != start {
+                    return Err(Error::invalid(what, "COUNT 1 needs START = STOP"));
+                }
+                return Ok(vec![start]);
+            }
+            Ok((0..count)
+                .map(|i| start + (stop - start) * i as f64 / (count - 1) as f64)
+                .collect())
+        }
+        _ => Err(Error::invalid(
+            what,
+            format!("expected START:STOP:COUNT or a list a,b,c; got '{s}'"),
+        )),
+    }
+}
+
+/// The grid of a sweep; an empty axis keeps the base case's value.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Grid {
+    /// Vehicles (outermost loop).
+    pub vehicles: Vec<VehicleKind>,
+    /// Slab lengths, m.
+    pub slab_lengths_m: Vec<f64>,
+    /// Step heights, m (Case I, simulation sweeps).
+    pub steps_m: Vec<f64>,
+    /// Slab slopes (Case II, simulation sweeps).
+    pub slab_slopes: Vec<f64>,
+    /// Speeds, m/s (innermost loop).
+    pub speeds_m_s: Vec<f64>,
+}
+
+/// One grid point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridPoint {
+    /// Row number in grid order.
+    pub index: usize,
+    /// The resolved case.
+    pub case: Case,
+}
+
+impl Grid {
+    /// Expands the grid over `base` in order vehicle → slab length →
+    /// step/slope → speed (speed varies fastest).
+    pub fn points(&self, base: &Case) -> Result<Vec<GridPoint>> {
+        let or = |v: &Vec<f64>, d: f64| if v.is_empty() { vec![d] } else { v.clone() };
+        let vehicles = if self.vehicles.is_empty() {
+            vec![base.vehicle]
+        } else {
+            self.vehicles.clone()
+        };
+        let (is_slab, slope0, len0, step0) = match base.approach {
+            Approach::Step { step_m } => (false, 0.0, 0.0, step_m),
+            Approach::Slab { slope, length_m } => (true, slope, length_m, 0.0),
+            Approach::Profile(..) => {
+                return Err(Error::invalid(
+                    "--profile",
+                    "a sweep needs --approach step or slab",
+                ));
+            }
+        };
+        if is_slab && !self.steps_m.is_empty() {
+            return Err(Error::invalid(
+                "--steps",
+                "a slab sweep varies --slab-slopes, not --steps",
+            ));
+        }
+        if !is_slab && (!self.slab_slopes.is_empty() || !self.slab_lengths_m.is_empty()) {
+            return Err(Error::invalid(
+                "--slab-slopes",
+                "a step sweep has no slab: give --approach slab to vary slab slopes or lengths",
+            ));
+        }
+        for &v in &self.speeds_m_s {
+            crate::error::positive("--speeds", v)?;
+        }
+        for &l in &self.slab_lengths_m {
+            crate::error::positive("--slab-lengths", l)?;
+        }
+        let lengths = or(&self.slab_lengths_m, len0);
+        let amounts = if is_slab {
+            or(&self.slab_slopes, slope0)
+        } else {
+            or(&self.steps_m, step0)
+        };
+        let speeds = or(&self.speeds_m_s, base.speed_m_s);
+        let mut out =
+            Vec::with_capacity(vehicles.len() * lengths.len() * amounts.len() * speeds.len());
+        for &veh in &vehicles {
+            for &len in &lengths {
+                for &amt in &amounts {
+                    for &v in &speeds {
+                        let mut c = base.clone();
+                        c.vehicle = veh;
+                        c.params.validate(veh)?;
+                        c.speed_m_s = v;
+                        c.approach = if is_slab {
+                            Approach::Slab {
+                                slope: amt,
+                                length_m: len,
+                            }
+                        } else {
+                            Approach::Step { step_m: amt }
+                        };
+                        out.push(GridPoint {
+                            index: out.len(),
+                            case: c,
+                        });
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The result of one grid point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// A simulation's metrics.
+    Run(RunMetrics),
+    /// An allowable search's answer.
+    Allowable(Allowable),
+    /// The search found no answer (the message says why).
+    NoSolution(String),
+}
+
+/// CSV header of a sweep.
+pub fn header(allowable: bool) -> Vec<&'static str> {
+    let mut h = vec![
+        "vehicle",
+        "speed_m_s",
+        "speed_kmh",
+        "step_m",
+        "slab_slope",
+        "slab_length_m",
+        "settlement_m",
+    ];
+    if allowable {
+        h.extend([
+            "allowable_step_m",
+            "allowable_slope",
+            "allowable_settlement_m",
+            "governing",
+            "mtvv_m_s2",
+            "frequency_hz",
+            "max_tire_force_n",
+            "dynamic_load_factor",
+            "simulations",
+            "note",
+        ]);
+    } else {
+        h.extend([
+            "mtvv_m_s2",
+            "frequency_hz",
+            "max_tire_force_n",
+            "dynamic_load_factor",
+            "peak_rider_acceleration_m_s2",
+            "rms_m_s2",
+            "vdv_m_s1_75",
+            "crest_factor",
+            "lift_off",
+            "comfort",
+        ]);
+    }
+    h
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map(|x| format!("{x}")).unwrap_or_default()
+}
+
+/// The CSV row of a grid point.
+pub fn row(p: &GridPoint, o: &Outcome) -> Vec<String> {
+    let c = &p.case;
+    let (step, slope, len, settle) = match c.approach {
+        Approach::Step { step_m } => (Some(step_m), None, None, Some(step_m)),
+        Approach::Slab { slope, length_m } => {
+            (None, Some(slope), Some(length_m), Some(slope * length_m))
+        }
+        Approach::Profile(..) => (None, None, None, None),
+    };
+    let mut r = vec![
+        c.vehicle.name().to_string(),
+        format!("{}", c.speed_m_s),
+        format!("{}", c.speed_m_s * 3.6),
+    ];
+    match o {
+        Outcome::Run(m) => {
+            r.extend([opt(step), opt(slope), opt(len), opt(settle)]);
+            r.extend([
+                format!("{}", m.mtvv_m_s2),
+                format!("{}", m.frequency_hz),
+                format!("{}", m.max_tire_force_n),
+                format!("{}", dynamic_load_factor(m)),
+                format!("{}", m.peak_rider_acceleration_m_s2),
+                format!("{}", m.rms_m_s2),
+                format!("{}", m.vdv_m_s1_75),
+                format!("{}", m.crest_factor),
+                format!("{}", m.lift_off),
+                m.comfort.clone(),
+            ]);
+        }
+        Outcome::Allowable(a) => {
+            // The unknown's own input column is blank: it is the answer.
+            r.extend([String::new(), String::new(), opt(len), String::new()]);
+            r.extend([
+                opt(a.allowable_step_m),
+                opt(a.allowable_slope),
+                opt(a.allowable_settlement_m),
+                a.governing.name().to_string(),
+                format!("{}", a.metrics.mtvv_m_s2),
+                format!("{}", a.metrics.frequency_hz),
+                format!("{}", a.metrics.max_tire_force_n),
+                format!("{}", dynamic_load_factor(&a.metrics)),
+                format!("{}", a.simulations),
+                String::new(),
+            ]);
+        }
+        Outcome::NoSolution(msg) => {
+            r.extend([String::new(), String::new(), opt(len), String::new()]);
+            r.extend(std::iter::repeat_n(String::new(), 9));
+            r.push(msg.clone());
+        }
+    }
+    r
+}
+
+/// What a sweep does at each grid point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Task {
+    /// Simulate and report the metrics.
+    Simulate,
+    /// Solve for the allowable value under these criteria.
+    Allowable(Criteria, SearchOptions),
+}
+
+/// Runs `points` in parallel on `pool` (the global rayon pool without one),
+/// handing outcomes to `sink` in grid order, `block` points at a time
+/// (memory stays flat in the number of points). `progress` is called with
+/// the number done.
+pub fn run_sweep(
+    points: &[GridPoint],
+    task: &Task,
+    pool: Option<&rayon::ThreadPool>,
+    block: usize,
+    mut sink: impl FnMut(&GridPoint, &Outcome) -> Result<()>,
+    mut progress: impl FnMut(usize),
+) -> Result<()> {
+    // One evaluator per thread and vehicle, reused across points.
+    let block = block.max(1);
+    let mut done = 0;
+    for chunk in points.chunks(block) {
+        let solve = || -> Vec<Result<Outcome>> {
+            chunk
+                .par_iter()
+                .map_init(
+                    Vec::<Evaluator>::new,
+                    |evs, p| {
+                        let c = &p.case;
+                        let pos = evs.iter().position(|e| {
+                            e.model.multibody
+                                == crate::vehicle::Multibody::preset(c.vehicle, &c.params)
+                        });
+                        let i = match pos {
+                            Some(i) => i,
+                            None => {
+                                evs.push(Evaluator::new(
+                                    c.model()?,
+                                    crate::ride::ComfortOptions {
+                                        msdv: false,
+                                        ..c.comfort
+                                    },
+                                )?);
+                                evs.len() - 1
+                            }
+                        };
+                        let ev = &mut evs[i];
+                        match task {
+                            Task::Simulate => Ok(Outcome::Run(ev.evaluate(&c.drive())?)),
+                            Task::Allowable(cr, opts) => match allowable(c, cr, ev, *opts) {
+                                Ok(a) => Ok(Outcome::Allowable(a)),
+                                Err(Error::NoSolution(m)) => Ok(Outcome::NoSolution(m)),
+                                Err(e) => Err(e),
+                            },
+                        }
+                    },
+                )
+                .collect()
+        };
+        let outcomes = match pool {
+            Some(p) => p.install(solve),
+            None => solve(),
+        };
+        for (p, o) in chunk.iter().zip(outcomes) {
+            sink(p, &o?)?;
+        }
+        done += chunk.len();
+        progress(done);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axes() {
+        assert_eq!(
+            parse_axis("--speeds", "10:30:3").unwrap(),
+            vec![10.0, 20.0, 30.0]
+        );
+        assert_eq!(parse_axis("--speeds", "5,7").unwrap(), vec![5.0, 7.0]);
+        assert_eq!(parse_axis("--speeds", "4:4:1").unwrap(), vec![4.0]);
+        for bad in ["10:30:0", "30:10:3", "nan:3:2", "1:2", "1:2:x", "1:2:-1"] {
+            let e = parse_axis("--speeds", bad).unwrap_err().to_string();
+            assert!(e.contains("--speeds"), "{bad}: {e}");
+        }
+    }
+}

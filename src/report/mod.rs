@@ -1,0 +1,3 @@
+//! Reports: charts (SVG, PNG) and, later, HTML pages an engineer can hand on.
+
+pub mod plot;

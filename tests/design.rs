@@ -1,0 +1,258 @@
+//! Allowable-settlement search and sweeps (issue 4).
+
+use bridgebump::design::allowable::dynamic_load_factor;
+use bridgebump::design::{
+    Criteria, Governing, Grid, LimitCurve, MtvvLimit, Outcome, SearchOptions, Task, allowable,
+    run_sweep,
+};
+use bridgebump::paper;
+use bridgebump::ride::{ComfortOptions, Evaluator};
+use bridgebump::scenario::{Approach, Case, Scenario};
+
+fn evaluator(case: &Case) -> Evaluator {
+    Evaluator::new(
+        case.model().unwrap(),
+        ComfortOptions {
+            msdv: false,
+            ..case.comfort
+        },
+    )
+    .unwrap()
+}
+
+fn with_step(case: &Case, u: f64) -> Case {
+    let mut c = case.clone();
+    c.approach = Approach::Step { step_m: u };
+    c
+}
+
+/// Independent bisection on MTVV(u) − limit, to 1e-7 relative.
+fn bisect_step(case: &Case, limit: f64, mut lo: f64, mut hi: f64) -> f64 {
+    let mut ev = evaluator(case);
+    while hi - lo > 1e-7 * hi {
+        let mid = 0.5 * (lo + hi);
+        let m = ev.evaluate(&with_step(case, mid).drive()).unwrap();
+        if m.mtvv_m_s2 > limit {
+            hi = mid
+        } else {
+            lo = mid
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn rigid_level_allowable_is_the_linear_prediction() {
+    // On a rigid road and a level deck MTVV ∝ u, so u* = u0·limit/MTVV(u0).
+    let case = paper::case_one_step_rigid().resolve().unwrap();
+    let mut ev = evaluator(&case);
+    let m0 = ev.evaluate(&case.drive()).unwrap();
+    let predicted = 0.01 * 1.0 / m0.mtvv_m_s2;
+    let a = allowable(
+        &case,
+        &Criteria::default(),
+        &mut ev,
+        SearchOptions::default(),
+    )
+    .unwrap();
+    let got = a.allowable_step_m.unwrap();
+    assert!((got / predicted - 1.0).abs() < 2e-4, "{got} vs {predicted}");
+    assert_eq!(a.governing, Governing::Mtvv);
+}
+
+#[test]
+fn compliant_roadway_meets_the_tolerance() {
+    // With k = 6e6 N/m the drop is u + P/k: MTVV is affine, not proportional, in u.
+    let case = paper::case_one_step().resolve().unwrap();
+    let mut ev = evaluator(&case);
+    let m1 = ev
+        .evaluate(&with_step(&case, 0.01).drive())
+        .unwrap()
+        .mtvv_m_s2;
+    let m2 = ev
+        .evaluate(&with_step(&case, 0.02).drive())
+        .unwrap()
+        .mtvv_m_s2;
+    assert!(
+        (m2 / m1 - 2.0).abs() > 0.01,
+        "MTVV should not be proportional: {m1} {m2}"
+    );
+    let a = allowable(
+        &case,
+        &Criteria::default(),
+        &mut ev,
+        SearchOptions::default(),
+    )
+    .unwrap();
+    let got = a.allowable_step_m.unwrap();
+    let exact = bisect_step(&case, 1.0, 0.0, 0.5);
+    assert!(
+        (got / exact - 1.0).abs() < 1e-4,
+        "{got} vs bisection {exact}"
+    );
+}
+
+#[test]
+fn frequency_dependent_limit() {
+    let mut case = paper::case_one_step_rigid().resolve().unwrap();
+    case.speed_m_s = 20.0;
+    let curve = LimitCurve::parse("--mtvv-limit-curve", "0.5:0.6,2:1.2,8:2").unwrap();
+    let cr = Criteria {
+        mtvv: MtvvLimit::Curve(curve.clone()),
+        ..Default::default()
+    };
+    let mut ev = evaluator(&case);
+    let a = allowable(&case, &cr, &mut ev, SearchOptions::default()).unwrap();
+    let m = &a.metrics;
+    let limit = curve.limit_at(m.frequency_hz);
+    assert!(
+        (m.mtvv_m_s2 / limit - 1.0).abs() < 2e-4,
+        "{} vs {limit}",
+        m.mtvv_m_s2
+    );
+    // The limit used is not the 1.0 default: the curve moved the answer.
+    let plain = allowable(
+        &case,
+        &Criteria::default(),
+        &mut ev,
+        SearchOptions::default(),
+    )
+    .unwrap();
+    assert!((a.allowable_step_m.unwrap() / plain.allowable_step_m.unwrap() - limit).abs() < 1e-3);
+}
+
+#[test]
+fn force_criteria_and_lift_off_govern_when_built_to() {
+    let case = paper::case_one_step_rigid().resolve().unwrap();
+    let mut ev = evaluator(&case);
+    let statics = ev.model.static_loads_n();
+    let rear = statics[1];
+    // A tire-force limit 5 % over the rear static load binds long before MTVV 1.0.
+    let cr = Criteria {
+        max_tire_force_n: Some(1.05 * rear),
+        ..Default::default()
+    };
+    let a = allowable(&case, &cr, &mut ev, SearchOptions::default()).unwrap();
+    assert_eq!(a.governing, Governing::MaxTireForce);
+    assert!((a.metrics.max_tire_force_n / (1.05 * rear) - 1.0).abs() < 2e-4);
+    // Dynamic load factor 1.05.
+    let cr = Criteria {
+        max_dynamic_load_factor: Some(1.05),
+        ..Default::default()
+    };
+    let a = allowable(&case, &cr, &mut ev, SearchOptions::default()).unwrap();
+    assert_eq!(a.governing, Governing::DynamicLoadFactor);
+    assert!((dynamic_load_factor(&a.metrics) / 1.05 - 1.0).abs() < 2e-4);
+    // Lift-off with a very loose MTVV limit.
+    let cr = Criteria {
+        mtvv: MtvvLimit::Constant(50.0),
+        no_lift_off: true,
+        ..Default::default()
+    };
+    let a = allowable(&case, &cr, &mut ev, SearchOptions::default()).unwrap();
+    assert_eq!(a.governing, Governing::LiftOff);
+    let min = a
+        .metrics
+        .tire_min_force_n
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        min >= 0.0 && min < 1e-3 * rear,
+        "min tire force at the allowable step: {min}"
+    );
+}
+
+#[test]
+fn no_bracket_is_said_clearly() {
+    let case = paper::case_one_step_rigid().resolve().unwrap();
+    let mut ev = evaluator(&case);
+    // A limit no step up to 1 m reaches.
+    let cr = Criteria {
+        mtvv: MtvvLimit::Constant(1e6),
+        ..Default::default()
+    };
+    let e = allowable(&case, &cr, &mut ev, SearchOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("never bind"), "{e}");
+    // A deck slope that alone violates a tiny limit.
+    let mut sloped = Scenario {
+        deck_slope: Some(0.05),
+        ..paper::case_one_step_rigid()
+    }
+    .resolve()
+    .unwrap();
+    sloped.duration_s = Some(3.0);
+    let mut ev = evaluator(&sloped);
+    let cr = Criteria {
+        max_tire_force_n: Some(1.0),
+        ..Default::default()
+    };
+    let e = allowable(&sloped, &cr, &mut ev, SearchOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("even with no step"), "{e}");
+}
+
+#[test]
+fn allowable_slab_reports_settlement() {
+    let case = paper::case_two_slab().resolve().unwrap();
+    let mut ev = evaluator(&case);
+    let a = allowable(
+        &case,
+        &Criteria::default(),
+        &mut ev,
+        SearchOptions::default(),
+    )
+    .unwrap();
+    let t = a.allowable_slope.unwrap();
+    assert!((a.allowable_settlement_m.unwrap() - 10.0 * t).abs() < 1e-15);
+    assert!((a.metrics.mtvv_m_s2 - 1.0).abs() < 2e-4);
+}
+
+fn sweep_rows(threads: usize, task: &Task) -> Vec<String> {
+    let base = paper::case_two_slab().resolve().unwrap();
+    let grid = Grid {
+        slab_lengths_m: vec![6.0, 12.0],
+        speeds_m_s: vec![12.0, 20.0, 28.0],
+        ..Default::default()
+    };
+    let points = grid.points(&base).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let mut out = Vec::new();
+    run_sweep(
+        &points,
+        task,
+        Some(&pool),
+        4,
+        |p, o| {
+            out.push(bridgebump::design::sweep::row(p, o).join(","));
+            if let Outcome::NoSolution(m) = o {
+                panic!("{m}");
+            }
+            Ok(())
+        },
+        |_| {},
+    )
+    .unwrap();
+    out
+}
+
+#[test]
+fn sweep_rows_identical_with_one_and_two_threads() {
+    for task in [
+        Task::Simulate,
+        Task::Allowable(Criteria::default(), SearchOptions::default()),
+    ] {
+        let a = sweep_rows(1, &task);
+        let b = sweep_rows(2, &task);
+        assert_eq!(a.len(), 6);
+        assert_eq!(a, b);
+        // Grid order: slab length outer, speed inner.
+        assert!(a[0].contains(",12,") && a[1].contains(",20,"), "{a:?}");
+    }
+}
