@@ -231,26 +231,17 @@ pub struct SpectrumWorkspace {
     scratch: Vec<Complex<f64>>,
 }
 
+/// |DTFT|² of `x − mean` at `f_hz`, by the Goertzel recurrence.
 fn dtft_mag2(x: &[f64], mean: f64, f_hz: f64, dt_s: f64) -> f64 {
     let w = 2.0 * std::f64::consts::PI * f_hz * dt_s;
-    let (s, c) = w.sin_cos();
-    // Phasor recurrence e^{−jωn}, renormalised every 1024 samples.
-    let (mut pr, mut pi) = (1.0_f64, 0.0_f64);
-    let (mut re, mut im) = (0.0, 0.0);
-    for (n, &v) in x.iter().enumerate() {
-        let v = v - mean;
-        re += v * pr;
-        im += v * pi;
-        let npr = pr * c + pi * s;
-        pi = pi * c - pr * s;
-        pr = npr;
-        if n % 1024 == 1023 {
-            let r = (pr * pr + pi * pi).sqrt();
-            pr /= r;
-            pi /= r;
-        }
+    let coeff = 2.0 * w.cos();
+    let (mut s1, mut s2) = (0.0_f64, 0.0_f64);
+    for &v in x {
+        let s0 = (v - mean) + coeff * s1 - s2;
+        s2 = s1;
+        s1 = s0;
     }
-    re * re + im * im
+    (s1 * s1 + s2 * s2 - coeff * s1 * s2).max(0.0)
 }
 
 /// The vibration frequency (SPEC §3): the frequency of the largest peak of

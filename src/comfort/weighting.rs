@@ -218,6 +218,7 @@ pub struct DiscreteWeighting {
     pub dt_s: f64,
     /// `[Φ | Γ0 | Γ1]` on `[x; v_k; (v_{k+1} − v_k)/dt]`.
     step: DMatrix<f64>,
+    /// The step with the output row `C·[Φ | Γ0 | Γ1]` appended.
     rows: Rows,
     c: Vec<f64>,
     d: f64,
@@ -228,10 +229,14 @@ impl DiscreteWeighting {
     pub fn new(weighting: Weighting, dt_s: f64) -> DiscreteWeighting {
         let (a, b, c, d) = weighting.state_space();
         let step = Step::from_matrices(&a, &b, dt_s).g;
+        let n = a.nrows();
+        let mut aug = DMatrix::zeros(n + 1, n + 2);
+        aug.rows_mut(0, n).copy_from(&step);
+        aug.row_mut(n).copy_from(&(&c * &step));
         DiscreteWeighting {
             weighting,
             dt_s,
-            rows: Rows::new(&step),
+            rows: Rows::new(&aug),
             step,
             c: c.iter().copied().collect(),
             d,
@@ -264,9 +269,8 @@ impl DiscreteWeighting {
         let n = self.c.len();
         WeightingFilter {
             w: self,
-            x: vec![0.0; n],
-            buf: vec![0.0; n + 2],
-            next: vec![0.0; n],
+            cur: vec![0.0; n + 2],
+            nxt: vec![0.0; n + 2],
             u_prev: 0.0,
             u_cur: None,
             v_prev: None,
@@ -292,9 +296,9 @@ impl DiscreteWeighting {
 #[derive(Debug, Clone)]
 pub struct WeightingFilter<'a> {
     w: &'a DiscreteWeighting,
-    x: Vec<f64>,
-    buf: Vec<f64>,
-    next: Vec<f64>,
+    /// `[x_k; v_k; (v_{k+1} − v_k)/dt]`, and the buffer the next state goes to.
+    cur: Vec<f64>,
+    nxt: Vec<f64>,
     u_prev: f64,
     u_cur: Option<f64>,
     v_prev: Option<f64>,
@@ -302,34 +306,23 @@ pub struct WeightingFilter<'a> {
 
 impl WeightingFilter<'_> {
     /// Advances with the compensated input `v` for the current sample; returns its output.
+    #[inline]
     fn advance(&mut self, v: f64) -> f64 {
-        let n = self.x.len();
+        let n = self.cur.len() - 2;
         let y = match self.v_prev {
-            None => {
-                // First sample: the state is at rest at t = 0.
-                self.d_out(v)
-            }
+            // First sample: the state is at rest at t = 0, C·x = 0.
+            None => self.w.d * v,
             Some(vp) => {
-                self.buf[..n].copy_from_slice(&self.x);
-                self.buf[n] = vp;
-                self.buf[n + 1] = (v - vp) / self.w.dt_s;
-                self.w.rows.apply(&self.buf, &mut self.next);
-                std::mem::swap(&mut self.x, &mut self.next);
-                self.d_out(v)
+                self.cur[n + 1] = (v - vp) / self.w.dt_s;
+                // Rows [Φ | Γ0 | Γ1] and C·[Φ | Γ0 | Γ1]: x_{k+1} and C·x_{k+1} at once.
+                self.w.rows.apply(&self.cur, &mut self.nxt[..n + 1]);
+                std::mem::swap(&mut self.cur, &mut self.nxt);
+                self.cur[n] + self.w.d * v
             }
         };
+        self.cur[n] = v;
         self.v_prev = Some(v);
         y
-    }
-
-    fn d_out(&self, v: f64) -> f64 {
-        self.w
-            .c
-            .iter()
-            .zip(&self.x)
-            .map(|(c, x)| c * x)
-            .sum::<f64>()
-            + self.w.d * v
     }
 
     /// Feeds sample k; returns the weighted sample k − 1 (None for k = 0).

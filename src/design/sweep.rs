@@ -298,38 +298,34 @@ pub fn run_sweep(
         let solve = || -> Vec<Result<Outcome>> {
             chunk
                 .par_iter()
-                .map_init(
-                    Vec::<Evaluator>::new,
-                    |evs, p| {
-                        let c = &p.case;
-                        let pos = evs.iter().position(|e| {
-                            e.model.multibody
-                                == crate::vehicle::Multibody::preset(c.vehicle, &c.params)
-                        });
-                        let i = match pos {
-                            Some(i) => i,
-                            None => {
-                                evs.push(Evaluator::new(
-                                    c.model()?,
-                                    crate::ride::ComfortOptions {
-                                        msdv: false,
-                                        ..c.comfort
-                                    },
-                                )?);
-                                evs.len() - 1
-                            }
-                        };
-                        let ev = &mut evs[i];
-                        match task {
-                            Task::Simulate => Ok(Outcome::Run(ev.evaluate(&c.drive())?)),
-                            Task::Allowable(cr, opts) => match allowable(c, cr, ev, *opts) {
-                                Ok(a) => Ok(Outcome::Allowable(a)),
-                                Err(Error::NoSolution(m)) => Ok(Outcome::NoSolution(m)),
-                                Err(e) => Err(e),
-                            },
+                .map_init(Vec::<Evaluator>::new, |evs, p| {
+                    let c = &p.case;
+                    let pos = evs.iter().position(|e| {
+                        e.model.multibody == crate::vehicle::Multibody::preset(c.vehicle, &c.params)
+                    });
+                    let i = match pos {
+                        Some(i) => i,
+                        None => {
+                            evs.push(Evaluator::new(
+                                c.model()?,
+                                crate::ride::ComfortOptions {
+                                    msdv: false,
+                                    ..c.comfort
+                                },
+                            )?);
+                            evs.len() - 1
                         }
-                    },
-                )
+                    };
+                    let ev = &mut evs[i];
+                    match task {
+                        Task::Simulate => Ok(Outcome::Run(ev.evaluate(&c.drive())?)),
+                        Task::Allowable(cr, opts) => match allowable(c, cr, ev, *opts) {
+                            Ok(a) => Ok(Outcome::Allowable(a)),
+                            Err(Error::NoSolution(m)) => Ok(Outcome::NoSolution(m)),
+                            Err(e) => Err(e),
+                        },
+                    }
+                })
                 .collect()
         };
         let outcomes = match pool {

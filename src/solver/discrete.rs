@@ -74,6 +74,35 @@ fn apply_padded<const P: usize>(data: &[f64], x: &[f64], out: &mut [f64]) {
     }
 }
 
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use std::arch::x86_64::*;
+
+    /// `out = m·x` for columns of `4·G` doubles, with `G` AVX accumulators.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn apply<const G: usize>(data: &[f64], x: &[f64], out: &mut [f64]) {
+        let p = 4 * G;
+        assert!(data.len() >= p * x.len() && out.len() <= p);
+        let mut acc = [_mm256_setzero_pd(); G];
+        let base = data.as_ptr();
+        for (j, &xj) in x.iter().enumerate() {
+            let xv = _mm256_set1_pd(xj);
+            for (g, a) in acc.iter_mut().enumerate() {
+                // SAFETY: j·p + 4g + 3 < p·x.len() <= data.len() (asserted above).
+                let c = unsafe { _mm256_loadu_pd(base.add(j * p + 4 * g)) };
+                *a = _mm256_fmadd_pd(c, xv, *a);
+            }
+        }
+        let mut buf = [0.0f64; 24];
+        for (g, a) in acc.iter().enumerate() {
+            // SAFETY: 4g + 3 < 4G <= 24.
+            unsafe { _mm256_storeu_pd(buf.as_mut_ptr().add(4 * g), *a) };
+        }
+        out.copy_from_slice(&buf[..out.len()]);
+    }
+}
+
 impl Rows {
     /// Copies `m` into padded column-major storage.
     pub fn new(m: &DMatrix<f64>) -> Rows {
@@ -108,7 +137,15 @@ impl Rows {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn apply_avx2(&self, x: &[f64], out: &mut [f64]) {
-        self.apply_generic(x, out);
+        match self.pad {
+            4 => avx::apply::<1>(&self.data, x, out),
+            8 => avx::apply::<2>(&self.data, x, out),
+            12 => avx::apply::<3>(&self.data, x, out),
+            16 => avx::apply::<4>(&self.data, x, out),
+            20 => avx::apply::<5>(&self.data, x, out),
+            24 => avx::apply::<6>(&self.data, x, out),
+            _ => self.apply_generic(x, out),
+        }
     }
 
     #[inline(always)]

@@ -111,10 +111,9 @@ pub struct Config {
     pub ss: StateSpace,
     /// The exact step of length `dt`.
     pub step: Step,
-    /// Rider acceleration row, m/s².
-    pub rider_acc: Vec<f64>,
-    /// Dynamic tire-force rows, N.
-    pub tire_force: Vec<Vec<f64>>,
+    /// The outputs every sample carries, as rows on w: rider acceleration
+    /// (m/s²), then the dynamic force of each tire (N).
+    pub outputs: discrete::Rows,
     /// Road offset per tire, m: `−P_static/k` on a compliant pavement.
     pub offset_m: Vec<f64>,
 }
@@ -201,17 +200,18 @@ impl Model {
             let so = multibody.assemble(&contacts);
             let ss = StateSpace::new(&so)?;
             let step = Step::new(&ss, dt_s);
-            let rider_acc = ss.rider_acc.iter().copied().collect();
-            let tire_force = (0..nt)
-                .map(|i| ss.tire_force.row(i).iter().copied().collect())
-                .collect();
+            let mut out_rows = nalgebra::DMatrix::zeros(1 + nt, ss.nz() + 2 * nt);
+            out_rows.row_mut(0).copy_from(&ss.rider_acc.transpose());
+            for t in 0..nt {
+                out_rows.row_mut(1 + t).copy_from(&ss.tire_force.row(t));
+            }
+            let outputs = discrete::Rows::new(&out_rows);
             configs.push(Config {
                 mask,
                 contacts,
                 ss,
                 step,
-                rider_acc,
-                tire_force,
+                outputs,
                 offset_m,
             });
         }
@@ -365,6 +365,8 @@ pub struct Sample<'a> {
     pub t_s: f64,
     /// `w = [z; ξ; ξ̇]` of the configuration in force.
     pub w: &'a [f64],
+    /// Rider acceleration (m/s²), then each tire's dynamic force (N).
+    pub out: &'a [f64],
     /// The configuration in force.
     pub config: &'a Config,
 }
@@ -373,12 +375,12 @@ impl Sample<'_> {
     /// Rider (seat point) vertical acceleration, m/s².
     #[inline]
     pub fn rider_acc_m_s2(&self) -> f64 {
-        dot(&self.config.rider_acc, self.w)
+        self.out[0]
     }
     /// Dynamic part of tire i's force, N (add the static load for the total).
     #[inline]
     pub fn tire_force_dynamic_n(&self, i: usize) -> f64 {
-        dot(&self.config.tire_force[i], self.w)
+        self.out[1 + i]
     }
     /// Road height under tire i as the solver sees it (with the compliant offset), m.
     #[inline]
@@ -504,6 +506,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
     // state straight into the other buffer (no copy per step).
     let mut wa = vec![0.0; max_nz + 2 * nt];
     let mut wb = vec![0.0; max_nz + 2 * nt];
+    let mut out = vec![0.0; 1 + nt];
     let mut k = 0usize;
     let n_iv = tl.starts_s.len();
     let tol = 1e-9 * dt;
@@ -562,10 +565,12 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             }
             first = false;
             t = tk;
+            cfg.outputs.apply(cur, &mut out);
             obs.sample(&Sample {
                 k,
                 t_s: tk,
                 w: cur,
+                out: &out,
                 config: cfg,
             });
             k += 1;
