@@ -5,11 +5,26 @@ use crate::error::{Error, Result};
 use std::io::Write;
 use std::path::Path;
 
-/// Writes `path` atomically with what `fill` writes.
+/// Writes `path` atomically with what `fill` writes. A target that exists
+/// and is not a regular file (`/dev/null`, a pipe) is written in place.
 pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<()> {
+    if let Ok(meta) = std::fs::metadata(path)
+        && !meta.is_file()
+    {
+        if meta.is_dir() {
+            return Err(Error::file(path, "is a folder, not a file"));
+        }
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(|e| Error::file(path, e))?;
+        return fill(&mut f)
+            .and_then(|_| f.flush())
+            .map_err(|e| Error::file(path, e));
+    }
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -38,4 +53,34 @@ pub fn write_atomic(
         return Err(Error::file(path, e));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn special_files_are_written_in_place() {
+        write_atomic(Path::new("/dev/null"), |w| w.write_all(b"x")).unwrap();
+        let m = std::fs::metadata("/dev/null").unwrap();
+        assert!(!m.is_file(), "/dev/null must stay a device");
+    }
+
+    #[test]
+    fn failed_fill_leaves_nothing() {
+        let dir = std::env::temp_dir().join(format!("bridgebump-io-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("out.csv");
+        let r = write_atomic(&p, |w| {
+            w.write_all(b"half")?;
+            Err(std::io::Error::other("boom"))
+        });
+        assert!(r.is_err());
+        assert!(!p.exists());
+        assert_eq!(
+            std::fs::read_dir(&dir).unwrap().count(),
+            0,
+            "no temporary left behind"
+        );
+    }
 }

@@ -10,7 +10,6 @@ use bridgebump::modes::modes;
 use bridgebump::ride::{Evaluator, RunMetrics};
 use bridgebump::scenario::Approach;
 use bridgebump::scenario::{Case, Scenario};
-use bridgebump::solver::forced_response;
 use bridgebump::vehicle::Multibody;
 use bridgebump::vehicle::VehicleKind;
 use clap::{Args, Parser, Subcommand};
@@ -63,6 +62,19 @@ enum Command {
         allow_negative_numbers = true
     )]
     Sweep(Box<SweepCmd>),
+    /// Recompute every number the reference paper prints, with figures and a report.
+    #[command(
+        after_help = "Examples:\n  bridgebump paper                 # writes paper-output/ (paper.json, figures, report.html)\n  \
+                            bridgebump paper --out results/paper"
+    )]
+    Paper(PaperCmd),
+    /// One self-contained HTML report of a scenario (inputs, road, metrics, modes, figures, allowable).
+    #[command(
+        after_help = "Examples:\n  bridgebump report --out report.html\n  \
+                            bridgebump report --approach slab --slab-slope 0.004 --mtvv-limit 0.8 --out slab.html",
+        allow_negative_numbers = true
+    )]
+    Report(Box<ReportCmd>),
     /// Natural frequencies, damping ratios and mode shapes of a vehicle.
     #[command(
         after_help = "Examples:\n  bridgebump modes\n  bridgebump modes --vehicle quarter-car --json"
@@ -256,6 +268,31 @@ struct SweepCmd {
 }
 
 #[derive(Args)]
+struct PaperCmd {
+    /// Output folder (created if missing)
+    #[arg(long, value_name = "DIR", default_value = "paper-output")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct ReportCmd {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    #[command(flatten)]
+    road: RoadArgs,
+    #[command(flatten)]
+    comfort: ComfortArgs,
+    #[command(flatten)]
+    criteria: CriteriaArgs,
+    /// Also solve for the allowable value with the criteria flags (default MTVV ≤ 1.0 m/s²)
+    #[arg(long)]
+    allowable: bool,
+    /// Output HTML file
+    #[arg(long, value_name = "FILE.html")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
 struct ModesCmd {
     #[command(flatten)]
     vehicle: VehicleArgs,
@@ -418,25 +455,23 @@ fn cmd_run(c: RunCmd) -> Result<()> {
         );
     }
     if let Some(path) = &c.csv {
-        let resp = forced_response(&ev.model, &drive)?;
-        let weighted = ev.weighted_acceleration().to_vec();
-        let running = ev.running_rms();
+        let rec = bridgebump::report::figures::record_run(&case)?;
         bridgebump::io::write_atomic(path, |w| {
             let mut wr = csv::Writer::from_writer(w);
             let mut header = vec!["time_s".to_string()];
-            header.extend(resp.signals.iter().map(|s| s.name.clone()));
+            header.extend(rec.response.signals.iter().map(|s| s.name.clone()));
             header.push("rider_acc_weighted_m_s2".into());
             header.push("running_rms_m_s2".into());
             wr.write_record(&header)?;
             let mut row = Vec::with_capacity(header.len());
-            for k in 0..resp.time_s.len() {
+            for k in 0..rec.response.time_s.len() {
                 row.clear();
-                row.push(format!("{}", resp.time_s[k]));
-                for s in &resp.signals {
+                row.push(format!("{}", rec.response.time_s[k]));
+                for s in &rec.response.signals {
                     row.push(format!("{}", s.values[k]));
                 }
-                row.push(format!("{}", weighted[k]));
-                row.push(format!("{}", running[k]));
+                row.push(format!("{}", rec.weighted_m_s2[k]));
+                row.push(format!("{}", rec.running_rms_m_s2[k]));
                 wr.write_record(&row)?;
             }
             wr.flush()?;
@@ -678,17 +713,7 @@ fn allowable_sentence(case: &Case, cr: &Criteria, a: &Allowable) -> String {
 }
 
 fn criteria_text(cr: &Criteria) -> String {
-    let mut parts = vec![cr.mtvv.describe()];
-    if let Some(f) = cr.max_tire_force_n {
-        parts.push(format!("F_max ≤ {:.1} kN", f / 1e3));
-    }
-    if let Some(x) = cr.max_dynamic_load_factor {
-        parts.push(format!("F_max/P_static ≤ {x}"));
-    }
-    if cr.no_lift_off {
-        parts.push("no wheel lift-off".into());
-    }
-    parts.join(", ")
+    bridgebump::report::html::criteria_summary(cr)
 }
 
 fn cmd_allowable(c: AllowableCmd) -> Result<()> {
@@ -923,12 +948,163 @@ fn sweep_chart(
     }
 }
 
+fn rigid_modes(case: &Case) -> Result<Vec<bridgebump::modes::Mode>> {
+    let mb = Multibody::preset(case.vehicle, &case.params);
+    let so = mb.assemble(&vec![bridgebump::vehicle::Contact::Rigid; mb.tires.len()]);
+    Ok(modes(&bridgebump::solver::StateSpace::new(&so)?, &so))
+}
+
+fn cmd_report(c: ReportCmd) -> Result<()> {
+    let case = scenario(&c.vehicle, &c.road, &c.comfort)?.resolve()?;
+    let rec = bridgebump::report::figures::record_run(&case)?;
+    let ms = rigid_modes(&case)?;
+    let given = c.allowable
+        || c.criteria.mtvv_limit.is_some()
+        || c.criteria.mtvv_limit_curve.is_some()
+        || c.criteria.max_tire_force_n.is_some()
+        || c.criteria.max_dynamic_load_factor.is_some()
+        || c.criteria.no_lift_off;
+    let cr = criteria(&c.criteria)?;
+    let allow = if given {
+        let mut ev = Evaluator::new(case.model()?, case.comfort)?;
+        Some(bridgebump::design::allowable(
+            &case,
+            &cr,
+            &mut ev,
+            SearchOptions::default(),
+        )?)
+    } else {
+        None
+    };
+    let title = format!(
+        "bridgebump report — {} at {:.1} km/h",
+        case.vehicle.name(),
+        case.speed_m_s * 3.6
+    );
+    let html =
+        bridgebump::report::html::render(&rec, &ms, allow.as_ref().map(|a| (&cr, a)), &title)?;
+    bridgebump::io::write_atomic(&c.out, |w| w.write_all(html.as_bytes()))?;
+    println!("report written to {}", c.out.display());
+    Ok(())
+}
+
+fn cmd_paper(c: PaperCmd) -> Result<()> {
+    use bridgebump::paper;
+    use bridgebump::report::figures::{acceleration_chart, record_run, tire_force_chart};
+    use bridgebump::report::plot::write_chart;
+    std::fs::create_dir_all(&c.out)
+        .with_context(|| format!("--out: cannot create {}", c.out.display()))?;
+    let rows = paper::reproduce()?;
+    let discussion = paper::discussion(&rows);
+    println!(
+        "{:<8} {:<34} {:<22} {:>9} {:>10} {:>8}  {:>9} {:>10} {:>9} {:>9}",
+        "table",
+        "case",
+        "quantity",
+        "paper",
+        "ours",
+        "diff",
+        "Wd",
+        "unweighted",
+        "neglect",
+        "series"
+    );
+    for r in &rows {
+        let alt = |n: &str| {
+            r.alternatives
+                .get(n)
+                .map_or("—".to_string(), |v| format!("{v:.4}"))
+        };
+        println!(
+            "{:<8} {:<34} {:<22} {:>9.4} {:>10.4} {:>7.1}%  {:>9} {:>10} {:>9} {:>9}",
+            r.table,
+            r.case,
+            format!("{} ({})", r.quantity, r.unit),
+            r.paper,
+            r.ours,
+            100.0 * r.relative_difference,
+            alt("Wd"),
+            alt("unweighted"),
+            alt("neglect_impulse"),
+            alt("series")
+        );
+    }
+    println!("\n{discussion}");
+    let json = serde_json::json!({
+        "definitions": "ours: SPEC definitions (Wk weighting, linear running RMS with tau = 1 s, step impulse included, switched compliance); alternatives: Wd, unweighted, the paper's step assumption (neglect_impulse), the paper's new tires throughout (series)",
+        "rows": rows,
+        "discussion": discussion,
+    });
+    let json_path = c.out.join("paper.json");
+    bridgebump::io::write_atomic(&json_path, |w| {
+        w.write_all(serde_json::to_string_pretty(&json)?.as_bytes())
+    })?;
+    let mut written = vec![json_path.display().to_string()];
+    // Figures like the paper's Figs. 4–7, for the five-dof and three-dof models.
+    for (vehicle, tag) in [("five-dof", "five_dof"), ("three-dof", "three_dof")] {
+        for (sc, slope, figs) in [
+            (
+                paper::case_one_step(),
+                "without relative slope",
+                ("fig4", "fig5"),
+            ),
+            (
+                paper::case_two_slab(),
+                "with relative slope",
+                ("fig6", "fig7"),
+            ),
+        ] {
+            let case = Scenario {
+                vehicle: Some(vehicle.into()),
+                ..sc
+            }
+            .resolve()?;
+            let rec = record_run(&case)?;
+            for (name, chart) in [
+                (
+                    figs.0,
+                    acceleration_chart(&rec, &format!("Rider acceleration {slope} ({vehicle})")),
+                ),
+                (
+                    figs.1,
+                    tire_force_chart(&rec, &format!("Tire forces {slope} ({vehicle})")),
+                ),
+            ] {
+                for ext in ["svg", "png"] {
+                    let p = c.out.join(format!("{name}_{tag}.{ext}"));
+                    write_chart(&p, &chart)?;
+                    written.push(p.display().to_string());
+                }
+            }
+        }
+    }
+    // The report of the worked example (Case I), with its allowable step.
+    let case = paper::case_one_step().resolve()?;
+    let rec = record_run(&case)?;
+    let cr = Criteria::default();
+    let mut ev = Evaluator::new(case.model()?, case.comfort)?;
+    let a = bridgebump::design::allowable(&case, &cr, &mut ev, SearchOptions::default())?;
+    let html = bridgebump::report::html::render(
+        &rec,
+        &rigid_modes(&case)?,
+        Some((&cr, &a)),
+        "The paper's worked example, Case I (10 mm step, k = 6e6 N/m)",
+    )?;
+    let report = c.out.join("report.html");
+    bridgebump::io::write_atomic(&report, |w| w.write_all(html.as_bytes()))?;
+    written.push(report.display().to_string());
+    println!("written to {}: {} files", c.out.display(), written.len());
+    Ok(())
+}
+
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(c) => cmd_run(*c),
         Command::Allowable(c) => cmd_allowable(*c),
         Command::Sweep(c) => cmd_sweep(*c),
+        Command::Paper(c) => cmd_paper(c),
+        Command::Report(c) => cmd_report(*c),
         Command::Modes(c) => cmd_modes(c),
         Command::Comfort(c) => cmd_comfort(c),
         Command::Weighting(c) => cmd_weighting(c),

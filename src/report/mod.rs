@@ -1,3 +1,5 @@
 //! Reports: charts (SVG, PNG) and, later, HTML pages an engineer can hand on.
 
+pub mod figures;
+pub mod html;
 pub mod plot;

@@ -1,0 +1,169 @@
+//! Time-history figures of one run, like the paper's Figs. 4–7: the rider's
+//! acceleration (with the weighted acceleration, the running RMS and the MTVV
+//! marked), the tire forces (static loads marked), and the road under each
+//! wheel.
+
+use super::plot::{Chart, Series};
+use crate::error::Result;
+use crate::ride::{Evaluator, RunMetrics};
+use crate::scenario::Case;
+use crate::solver::{TimeResponse, forced_response};
+
+/// Everything recorded of one run: inputs, metrics, the whole time history.
+#[derive(Debug, Clone)]
+pub struct RunRecord {
+    /// The resolved case.
+    pub case: Case,
+    /// Its metrics.
+    pub metrics: RunMetrics,
+    /// Every signal of the solver.
+    pub response: TimeResponse,
+    /// Weighted rider acceleration, m/s².
+    pub weighted_m_s2: Vec<f64>,
+    /// Running RMS of the weighted acceleration, m/s².
+    pub running_rms_m_s2: Vec<f64>,
+}
+
+/// Runs `case` and records it.
+pub fn record_run(case: &Case) -> Result<RunRecord> {
+    let model = case.model()?;
+    let drive = case.drive();
+    let mut ev = Evaluator::new(model, case.comfort)?;
+    let metrics = ev.evaluate(&drive)?;
+    let response = forced_response(&ev.model, &drive)?;
+    Ok(RunRecord {
+        case: case.clone(),
+        metrics,
+        response,
+        weighted_m_s2: ev.weighted_acceleration().to_vec(),
+        running_rms_m_s2: ev.running_rms(),
+    })
+}
+
+/// Keeps at most about `max_points` points of (t, y), preserving each
+/// bucket's minimum and maximum so that peaks survive.
+pub fn decimate(t: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
+    let n = t.len().min(y.len());
+    let buckets = (max_points / 2).max(1);
+    if n <= max_points {
+        return t.iter().copied().zip(y.iter().copied()).take(n).collect();
+    }
+    let per = n.div_ceil(buckets);
+    let mut out = Vec::with_capacity(2 * buckets);
+    for start in (0..n).step_by(per) {
+        let end = (start + per).min(n);
+        let (mut imin, mut imax) = (start, start);
+        for i in start..end {
+            if y[i] < y[imin] {
+                imin = i;
+            }
+            if y[i] > y[imax] {
+                imax = i;
+            }
+        }
+        let (a, b) = if imin <= imax {
+            (imin, imax)
+        } else {
+            (imax, imin)
+        };
+        out.push((t[a], y[a]));
+        if b != a {
+            out.push((t[b], y[b]));
+        }
+    }
+    out
+}
+
+fn line(label: &str, t: &[f64], y: &[f64]) -> Series {
+    Series {
+        label: label.to_string(),
+        points: decimate(t, y, 3000),
+        markers: false,
+    }
+}
+
+/// The rider's acceleration: unweighted, weighted, running RMS; the MTVV marked.
+pub fn acceleration_chart(r: &RunRecord, title: &str) -> Chart {
+    let t = &r.response.time_s;
+    let m = &r.metrics;
+    let raw = r.response.get("rider_acc_m_s2").unwrap_or(&[]);
+    Chart {
+        title: title.to_string(),
+        x_label: "time (s)".into(),
+        y_label: "rider acceleration (m/s²)".into(),
+        series: vec![
+            line("unweighted", t, raw),
+            line(&format!("weighted ({})", m.weighting), t, &r.weighted_m_s2),
+            line(
+                &format!("running RMS (τ = {} s)", r.case.comfort.tau_s),
+                t,
+                &r.running_rms_m_s2,
+            ),
+        ],
+        h_lines: vec![(format!("MTVV = {:.3} m/s²", m.mtvv_m_s2), m.mtvv_m_s2)],
+        v_lines: vec![(format!("MTVV at t = {:.3} s", m.mtvv_time_s), m.mtvv_time_s)],
+    }
+}
+
+/// Tire forces with the static loads marked, kN.
+pub fn tire_force_chart(r: &RunRecord, title: &str) -> Chart {
+    let t = &r.response.time_s;
+    let mut series = Vec::new();
+    let mut h_lines = Vec::new();
+    for (i, name) in ["front", "rear"]
+        .iter()
+        .enumerate()
+        .take(r.metrics.tire_static_force_n.len())
+    {
+        if let Some(f) = r.response.get(&format!("tire_force_{name}_n")) {
+            let kn: Vec<f64> = f.iter().map(|v| v / 1e3).collect();
+            series.push(line(&format!("{name} tire"), t, &kn));
+            let st = r.metrics.tire_static_force_n[i] / 1e3;
+            h_lines.push((format!("{name} static {st:.2} kN"), st));
+        }
+    }
+    Chart {
+        title: title.to_string(),
+        x_label: "time (s)".into(),
+        y_label: "tire force (kN)".into(),
+        series,
+        h_lines,
+        v_lines: Vec::new(),
+    }
+}
+
+/// The road height under each wheel, mm.
+pub fn road_chart(r: &RunRecord, title: &str) -> Chart {
+    let t = &r.response.time_s;
+    let mut series = Vec::new();
+    for name in ["front", "rear"] {
+        if let Some(z) = r.response.get(&format!("road_{name}_m")) {
+            let mm: Vec<f64> = z.iter().map(|v| v * 1e3).collect();
+            series.push(line(&format!("under the {name} wheel"), t, &mm));
+        }
+    }
+    Chart {
+        title: title.to_string(),
+        x_label: "time (s)".into(),
+        y_label: "road height (mm)".into(),
+        series,
+        h_lines: Vec::new(),
+        v_lines: Vec::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_extremes() {
+        let t: Vec<f64> = (0..10_000).map(|i| i as f64).collect();
+        let mut y = vec![0.0; 10_000];
+        y[4321] = 5.0;
+        y[777] = -3.0;
+        let d = decimate(&t, &y, 200);
+        assert!(d.len() <= 200);
+        assert!(d.contains(&(4321.0, 5.0)) && d.contains(&(777.0, -3.0)));
+    }
+}

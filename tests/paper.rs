@@ -1,0 +1,179 @@
+//! `bridgebump paper` and `bridgebump report` (issue 5).
+
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_bridgebump"))
+}
+
+fn outdir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("bridgebump-paper-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Every number the paper prints, typed from the paper: (table, quantity, value).
+const PRINTED: &[(&str, &str, f64)] = &[
+    ("example", "frequency", 1.39),
+    ("example", "mtvv", 0.74),
+    ("example", "f_max", 103.67),
+    ("example", "frequency", 1.35),
+    ("example", "mtvv", 1.20),
+    ("example", "f_max", 60.57),
+    ("example", "allowable_step", 0.020),
+    ("example", "allowable_slope", 0.0042),
+    ("table1", "mtvv", 0.61),
+    ("table1", "mtvv", 0.61),
+    ("table1", "frequency", 5.55),
+    ("table1", "frequency", 1.16),
+    ("table1", "f_max", 74.79),
+    ("table1", "f_max", 63.89),
+    ("table1", "mtvv", 0.46),
+    ("table1", "mtvv", 0.55),
+    ("table1", "frequency", 4.55),
+    ("table1", "frequency", 1.04),
+    ("table1", "f_max", 75.28),
+    ("table1", "f_max", 64.17),
+    ("table1", "mtvv", 0.35),
+    ("table1", "mtvv", 1.20),
+    ("table1", "frequency", 1.39),
+    ("table1", "frequency", 1.35),
+    ("table1", "f_max", 72.10),
+    ("table1", "f_max", 60.57),
+    ("table2", "mtvv", 0.56),
+    ("table2", "mtvv", 1.94),
+    ("table2", "frequency", 1.47),
+    ("table2", "frequency", 1.47),
+    ("table2", "f_max", 45.95),
+    ("table2", "f_max", 48.49),
+    ("table2", "mtvv", 0.28),
+    ("table2", "mtvv", 0.61),
+    ("table2", "frequency", 5.55),
+    ("table2", "frequency", 1.16),
+    ("table2", "f_max", 42.92),
+    ("table2", "f_max", 63.89),
+];
+
+#[test]
+fn paper_writes_every_printed_number_figures_and_report() {
+    let dir = outdir("all");
+    let out = bin()
+        .args(["paper", "--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(stdout.contains("paper") && stdout.contains("ours") && stdout.contains("diff"));
+
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("paper.json")).unwrap()).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    // Each printed number appears once per place it is printed.
+    let mut used = vec![false; rows.len()];
+    for (table, quantity, value) in PRINTED {
+        let hit = rows.iter().enumerate().position(|(i, r)| {
+            !used[i]
+                && r["table"] == *table
+                && r["quantity"] == *quantity
+                && (r["paper"].as_f64().unwrap() - value).abs() < 1e-12
+        });
+        let i = hit.unwrap_or_else(|| panic!("{table} {quantity} {value} missing from paper.json"));
+        used[i] = true;
+    }
+    for r in rows {
+        let (p, o, d) = (
+            r["paper"].as_f64().unwrap(),
+            r["ours"].as_f64().unwrap(),
+            r["relative_difference"].as_f64().unwrap(),
+        );
+        assert!(o.is_finite() && o > 0.0, "{r}");
+        assert!((d - (o - p) / p).abs() < 1e-12);
+        for key in ["table", "case", "quantity", "unit"] {
+            assert!(r.get(key).is_some());
+        }
+    }
+    // MTVV rows carry the other weightings and the paper's step assumption.
+    let m = rows.iter().find(|r| r["quantity"] == "mtvv").unwrap();
+    for alt in ["Wd", "unweighted", "neglect_impulse"] {
+        assert!(m["alternatives"][alt].as_f64().is_some(), "missing {alt}");
+    }
+    assert!(v["discussion"].as_str().unwrap().len() > 200);
+
+    // Figures: SVGs parse as SVG, PNGs decode.
+    for fig in ["fig4", "fig5", "fig6", "fig7"] {
+        for veh in ["five_dof", "three_dof"] {
+            let svg = std::fs::read_to_string(dir.join(format!("{fig}_{veh}.svg"))).unwrap();
+            let doc = roxmltree::Document::parse(&svg).unwrap();
+            assert_eq!(doc.root_element().tag_name().name(), "svg");
+            let img = image::open(dir.join(format!("{fig}_{veh}.png"))).unwrap();
+            assert!(img.width() > 100 && img.height() > 100);
+        }
+    }
+    // The report is self-contained and holds its figures.
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    check_self_contained(&html);
+    assert!(html.contains("Allowable differential settlement"));
+}
+
+fn check_self_contained(html: &str) {
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    let without_ns = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
+    for bad in ["http://", "https://", "<script", "<link", "<img", "url("] {
+        assert!(
+            !without_ns.contains(bad),
+            "report refers outside itself: {bad}"
+        );
+    }
+    assert_eq!(html.matches("<svg").count(), 3, "three inline figures");
+    for part in ["Inputs", "Ride metrics", "Vibration modes", "comfort"] {
+        assert!(html.contains(part), "missing {part}");
+    }
+    // The inline SVGs parse on their own.
+    for chunk in html.split("<svg").skip(1) {
+        let end = chunk.find("</svg>").unwrap();
+        let svg = format!("<svg{}</svg>", &chunk[..end]);
+        roxmltree::Document::parse(&svg).unwrap();
+    }
+}
+
+#[test]
+fn report_of_a_scenario() {
+    let dir = outdir("report");
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("r.html");
+    let out = bin()
+        .args([
+            "report",
+            "--approach",
+            "slab",
+            "--slab-slope",
+            "0.004",
+            "--mtvv-limit",
+            "0.8",
+            "--out",
+            f.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(&f).unwrap();
+    check_self_contained(&html);
+    assert!(html.contains("allowable slab slope"));
+    // Without criteria there is no allowable section.
+    let out = bin()
+        .args(["report", "--out", f.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let html = std::fs::read_to_string(&f).unwrap();
+    check_self_contained(&html);
+    assert!(!html.contains("Allowable differential settlement"));
+}
