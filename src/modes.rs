@@ -32,7 +32,9 @@ pub struct Mode {
     pub real_part_1_s: f64,
 }
 
-fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f64>> {
+/// An eigenvector of `a` for eigenvalue `lambda`, by inverse iteration on a
+/// slightly shifted `A − λI` (unit norm).
+pub fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f64>> {
     let n = a.nrows();
     let shift = lambda + Complex::new(1e-9 * lambda.norm().max(1.0), 1e-9 * lambda.norm().max(1.0));
     let m = a.map(|v| Complex::new(v, 0.0)) - DMatrix::<Complex<f64>>::identity(n, n) * shift;

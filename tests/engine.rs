@@ -552,3 +552,90 @@ fn proportional_roadway_damping_equals_series_formula() {
         assert!(d < 1e-5, "{sig}: {d:e}");
     }
 }
+
+/// Collects the per-sample outputs; `dense` forces the dense path.
+struct Outs {
+    dense: bool,
+    v: Vec<f64>,
+}
+
+impl bridgebump::solver::Observer for Outs {
+    fn wants_state(&self) -> bool {
+        self.dense
+    }
+    fn sample(&mut self, s: &bridgebump::solver::Sample<'_>) {
+        self.v.extend_from_slice(s.out);
+        self.v.extend_from_slice(s.xi);
+    }
+}
+
+#[test]
+fn modal_stepping_equals_dense_stepping() {
+    use bridgebump::solver::simulate;
+    let mut pj0 = VehicleParams::paper_truck();
+    pj0.j = 0.0;
+    let roadways = [
+        Roadway::default(),
+        Roadway {
+            stiffness_n_m: Some(6e6),
+            damping_n_s_m: None,
+            compliance: Compliance::Switched,
+        },
+        Roadway {
+            stiffness_n_m: Some(6e6),
+            damping_n_s_m: Some(5e4),
+            compliance: Compliance::Switched,
+        },
+        Roadway {
+            stiffness_n_m: Some(6e6),
+            damping_n_s_m: Some(5e4),
+            compliance: Compliance::Series,
+        },
+    ];
+    let mut modal_used = 0;
+    for kind in VehicleKind::ALL {
+        for p in [VehicleParams::paper_truck(), pj0] {
+            for roadway in roadways {
+                for (profile, dir) in [
+                    (Profile::step(0.02, 0.003), Direction::Down),
+                    (Profile::slab(0.005, 10.0, 0.0), Direction::Up),
+                ] {
+                    let model = Model::new(Multibody::preset(kind, &p), roadway, 1e-3).unwrap();
+                    modal_used += (0..(1 << model.n_tires()))
+                        .filter(|&m| model.config(m).modal.is_some())
+                        .count();
+                    let drive = Drive {
+                        travel: profile.travel(dir),
+                        speed_m_s: 25.0,
+                        lead_in_m: 1.3,
+                        duration_s: Some(3.0),
+                        step_impulse: StepImpulse::Include,
+                    };
+                    let mut a = Outs {
+                        dense: true,
+                        v: Vec::new(),
+                    };
+                    let mut b = Outs {
+                        dense: false,
+                        v: Vec::new(),
+                    };
+                    simulate(&model, &drive, &mut a).unwrap();
+                    simulate(&model, &drive, &mut b).unwrap();
+                    assert_eq!(a.v.len(), b.v.len());
+                    let scale = a.v.iter().map(|x| x.abs()).fold(0.0, f64::max);
+                    let d =
+                        a.v.iter()
+                            .zip(&b.v)
+                            .map(|(x, y)| (x - y).abs())
+                            .fold(0.0, f64::max);
+                    assert!(
+                        d <= 1e-9 * scale,
+                        "{kind:?} J={} {roadway:?}: {d:e} of {scale:e}",
+                        p.j
+                    );
+                }
+            }
+        }
+    }
+    assert!(modal_used > 0, "the modal path was never taken");
+}

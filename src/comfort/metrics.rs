@@ -231,17 +231,35 @@ pub struct SpectrumWorkspace {
     scratch: Vec<Complex<f64>>,
 }
 
-/// |DTFT|² of `x − mean` at `f_hz`, by the Goertzel recurrence.
-fn dtft_mag2(x: &[f64], mean: f64, f_hz: f64, dt_s: f64) -> f64 {
-    let w = 2.0 * std::f64::consts::PI * f_hz * dt_s;
-    let coeff = 2.0 * w.cos();
-    let (mut s1, mut s2) = (0.0_f64, 0.0_f64);
+/// |DTFT| of `x − mean` at three frequencies in one pass (three interleaved
+/// Goertzel recurrences, so that their latency chains overlap).
+fn dtft_mag3(x: &[f64], mean: f64, f_hz: [f64; 3], dt_s: f64) -> [f64; 3] {
+    let c: [f64; 3] = f_hz.map(|f| 2.0 * (2.0 * std::f64::consts::PI * f * dt_s).cos());
+    let (mut s1, mut s2) = ([0.0_f64; 3], [0.0_f64; 3]);
     for &v in x {
-        let s0 = (v - mean) + coeff * s1 - s2;
-        s2 = s1;
-        s1 = s0;
+        let u = v - mean;
+        for i in 0..3 {
+            let s0 = u + c[i] * s1[i] - s2[i];
+            s2[i] = s1[i];
+            s1[i] = s0;
+        }
     }
-    (s1 * s1 + s2 * s2 - coeff * s1 * s2).max(0.0)
+    [0, 1, 2].map(|i| {
+        (s1[i] * s1[i] + s2[i] * s2[i] - c[i] * s1[i] * s2[i])
+            .max(0.0)
+            .sqrt()
+    })
+}
+
+/// The vertex of the parabola through (−h, ym), (0, y0), (h, yp), as a
+/// shift in units of h, clamped to ±1 (0 when not a maximum).
+fn vertex(ym: f64, y0: f64, yp: f64) -> f64 {
+    let d = ym - 2.0 * y0 + yp;
+    if d < 0.0 {
+        (0.5 * (ym - yp) / d).clamp(-1.0, 1.0)
+    } else {
+        0.0
+    }
 }
 
 /// The vibration frequency (SPEC §3): the frequency of the largest peak of
@@ -282,25 +300,17 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
         return 0.0;
     }
     let df = 1.0 / (nfft as f64 * dt_s);
-    let mut f0 = kmax as f64 * df;
-    let mut h = 0.5 * df;
-    let mut y0 = dtft_mag2(x, mean, f0, dt_s).sqrt();
-    // Parabolic refinement on the exact DTFT, the step shrinking 4× a round,
-    // until it is below 1e-3 Hz (the fit's own error is far smaller).
-    while h >= 1e-3 {
-        let ym = dtft_mag2(x, mean, (f0 - h).max(0.0), dt_s).sqrt();
-        let yp = dtft_mag2(x, mean, f0 + h, dt_s).sqrt();
-        let denom = ym - 2.0 * y0 + yp;
-        let shift = if denom < 0.0 {
-            (0.5 * (ym - yp) / denom).clamp(-1.0, 1.0)
-        } else {
-            0.0
-        };
-        if shift != 0.0 {
-            f0 = (f0 + shift * h).max(0.0);
-            y0 = dtft_mag2(x, mean, f0, dt_s).sqrt();
-        }
-        h *= 0.25;
+    // Parabolic interpolation on the FFT bins, then two rounds on the exact
+    // DTFT at ±df/4 and ±df/32: the location error falls far below 1e-3 Hz.
+    let mag = |k: usize| ws.output.get(k).map_or(0.0, |c| c.norm());
+    let mut f0 = if kmax >= 1 && kmax + 1 < ws.output.len() {
+        (kmax as f64 + vertex(mag(kmax - 1), mag(kmax), mag(kmax + 1))) * df
+    } else {
+        kmax as f64 * df
+    };
+    for h in [0.25 * df, df / 32.0] {
+        let [ym, y0, yp] = dtft_mag3(x, mean, [(f0 - h).max(0.0), f0, f0 + h], dt_s);
+        f0 = (f0 + vertex(ym, y0, yp) * h).max(0.0);
     }
     f0
 }

@@ -14,6 +14,16 @@
 
 use crate::error::{Error, Result};
 use crate::solver::discrete::{Rows, Step};
+use crate::solver::modal::{Modal, ModalStep, filter_step};
+
+/// A weighting's exact step in real modal coordinates.
+#[derive(Debug, Clone)]
+struct ModalFilter {
+    step: ModalStep,
+    g0: Vec<f64>,
+    g1: Vec<f64>,
+    c: Vec<f64>,
+}
 use nalgebra::{Complex, DMatrix};
 use std::f64::consts::{PI, SQRT_2};
 
@@ -220,6 +230,8 @@ pub struct DiscreteWeighting {
     step: DMatrix<f64>,
     /// The step with the output row `C·[Φ | Γ0 | Γ1]` appended.
     rows: Rows,
+    /// The same step in real modal form (O(n) a sample), when well conditioned.
+    modal: Option<ModalFilter>,
     c: Vec<f64>,
     d: f64,
 }
@@ -233,9 +245,19 @@ impl DiscreteWeighting {
         let mut aug = DMatrix::zeros(n + 1, n + 2);
         aug.rows_mut(0, n).copy_from(&step);
         aug.row_mut(n).copy_from(&(&c * &step));
+        let modal = Modal::new(&a).map(|m| {
+            let st = ModalStep::new(&m, &b, dt_s);
+            ModalFilter {
+                g0: st.g0.column(0).iter().copied().collect(),
+                g1: st.g1.column(0).iter().copied().collect(),
+                c: (&c * &m.v).iter().copied().collect(),
+                step: st,
+            }
+        });
         DiscreteWeighting {
             weighting,
             dt_s,
+            modal,
             rows: Rows::new(&aug),
             step,
             c: c.iter().copied().collect(),
@@ -267,10 +289,12 @@ impl DiscreteWeighting {
     /// A streaming filter at rest, input zero before the record.
     pub fn filter(&self) -> WeightingFilter<'_> {
         let n = self.c.len();
+        let np = self.modal.as_ref().map_or(0, |m| m.c.len());
         WeightingFilter {
             w: self,
             cur: vec![0.0; n + 2],
             nxt: vec![0.0; n + 2],
+            zeta: vec![0.0; np],
             u_prev: 0.0,
             u_cur: None,
             v_prev: None,
@@ -299,6 +323,8 @@ pub struct WeightingFilter<'a> {
     /// `[x_k; v_k; (v_{k+1} − v_k)/dt]`, and the buffer the next state goes to.
     cur: Vec<f64>,
     nxt: Vec<f64>,
+    /// Modal state (when the weighting has a modal form).
+    zeta: Vec<f64>,
     u_prev: f64,
     u_cur: Option<f64>,
     v_prev: Option<f64>,
@@ -312,6 +338,11 @@ impl WeightingFilter<'_> {
         let y = match self.v_prev {
             // First sample: the state is at rest at t = 0, C·x = 0.
             None => self.w.d * v,
+            Some(vp) if self.w.modal.is_some() => {
+                let m = self.w.modal.as_ref().expect("checked");
+                let dv = (v - vp) / self.w.dt_s;
+                filter_step(&m.step, &m.g0, &m.g1, &m.c, &mut self.zeta, vp, dv) + self.w.d * v
+            }
             Some(vp) => {
                 self.cur[n + 1] = (v - vp) / self.w.dt_s;
                 // Rows [Φ | Γ0 | Γ1] and C·[Φ | Γ0 | Γ1]: x_{k+1} and C·x_{k+1} at once.

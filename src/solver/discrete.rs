@@ -58,6 +58,24 @@ pub struct Rows {
     nrows: usize,
     pad: usize,
     data: Vec<f64>,
+    avx: bool,
+}
+
+/// Whether this processor has AVX2 and FMA (detected once).
+#[inline]
+pub fn has_avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static HAS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *HAS.get_or_init(|| {
+            std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+        })
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 #[inline(always)]
@@ -114,7 +132,12 @@ impl Rows {
                 data[c * pad + r] = m[(r, c)];
             }
         }
-        Rows { nrows, pad, data }
+        Rows {
+            nrows,
+            pad,
+            data,
+            avx: has_avx2_fma(),
+        }
     }
 
     /// `out = m·x` (`out` has the matrix's row count). Uses AVX2/FMA when the
@@ -122,14 +145,10 @@ impl Rows {
     #[inline]
     pub fn apply(&self, x: &[f64], out: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2")
-                && std::arch::is_x86_feature_detected!("fma")
-            {
-                // SAFETY: the features this function is compiled for were just detected.
-                unsafe { self.apply_avx2(x, out) };
-                return;
-            }
+        if self.avx {
+            // SAFETY: `avx` is set only where the processor has AVX2 and FMA.
+            unsafe { self.apply_avx2(x, out) };
+            return;
         }
         self.apply_generic(x, out);
     }

@@ -9,6 +9,7 @@
 //! signals.
 
 pub mod discrete;
+pub mod modal;
 pub mod state_space;
 
 use crate::error::{Error, Result};
@@ -116,6 +117,21 @@ pub struct Config {
     pub outputs: discrete::Rows,
     /// Road offset per tire, m: `−P_static/k` on a compliant pavement.
     pub offset_m: Vec<f64>,
+    /// The output rows as a matrix (1 + tires) × nw.
+    pub out_matrix: nalgebra::DMatrix<f64>,
+    /// The modal form of this configuration's `dt` step, when well conditioned.
+    pub modal: Option<ModalData>,
+}
+
+/// A configuration's `dt` step and outputs in real modal coordinates.
+#[derive(Debug, Clone)]
+pub struct ModalData {
+    /// The basis.
+    pub basis: modal::Modal,
+    /// The exact `dt` step.
+    pub step: modal::ModalStep,
+    /// Output rows on ζ (outputs × np).
+    pub out_z: modal::ModalOutputs,
 }
 
 /// A vehicle prepared for simulation on a given roadway with a given `dt`:
@@ -206,6 +222,11 @@ impl Model {
                 out_rows.row_mut(1 + t).copy_from(&ss.tire_force.row(t));
             }
             let outputs = discrete::Rows::new(&out_rows);
+            let modal = modal::Modal::new(&ss.a).map(|basis| {
+                let step = modal::ModalStep::new(&basis, &ss.b, dt_s);
+                let out_z = modal::ModalOutputs::new(&(out_rows.columns(0, ss.nz()) * &basis.v));
+                ModalData { basis, step, out_z }
+            });
             configs.push(Config {
                 mask,
                 contacts,
@@ -213,6 +234,8 @@ impl Model {
                 step,
                 outputs,
                 offset_m,
+                out_matrix: out_rows,
+                modal,
             });
         }
         Ok(Model {
@@ -363,8 +386,12 @@ pub struct Sample<'a> {
     pub k: usize,
     /// Time, s.
     pub t_s: f64,
-    /// `w = [z; ξ; ξ̇]` of the configuration in force.
-    pub w: &'a [f64],
+    /// `w = [z; ξ; ξ̇]` of the configuration in force, for observers that
+    /// ask for it ([`Observer::wants_state`]); `None` otherwise.
+    pub w: Option<&'a [f64]>,
+    /// Road heights under the tires as the solver sees them (with the
+    /// compliant offset), m.
+    pub xi: &'a [f64],
     /// Rider acceleration (m/s²), then each tire's dynamic force (N).
     pub out: &'a [f64],
     /// The configuration in force.
@@ -385,7 +412,7 @@ impl Sample<'_> {
     /// Road height under tire i as the solver sees it (with the compliant offset), m.
     #[inline]
     pub fn road_m(&self, i: usize) -> f64 {
-        self.w[self.config.ss.nz() + i]
+        self.xi[i]
     }
 }
 
@@ -395,6 +422,11 @@ pub trait Observer {
     fn start(&mut self, _n_samples: usize, _dt_s: f64) {}
     /// Called for each sample.
     fn sample(&mut self, s: &Sample<'_>);
+    /// Whether samples must carry the whole state `w` (slower: the solver
+    /// then steps densely instead of in modal form).
+    fn wants_state(&self) -> bool {
+        false
+    }
 }
 
 /// Road inputs of interval `iv`: heights at time `t0` and rates, per wheel.
@@ -507,6 +539,13 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
     let mut wa = vec![0.0; max_nz + 2 * nt];
     let mut wb = vec![0.0; max_nz + 2 * nt];
     let mut out = vec![0.0; 1 + nt];
+    let use_modal = !obs.wants_state();
+    let max_np = (0..(1 << nt))
+        .filter_map(|m| model.config(m).modal.as_ref().map(|d| d.basis.np))
+        .max()
+        .unwrap_or(0);
+    let (mut zeta, mut s_a, mut ds) = (Vec::with_capacity(max_np), Vec::new(), Vec::new());
+    let mut sj = vec![0.0; max_np];
     let mut k = 0usize;
     let n_iv = tl.starts_s.len();
     let tol = 1e-9 * dt;
@@ -569,11 +608,81 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             obs.sample(&Sample {
                 k,
                 t_s: tk,
-                w: cur,
+                w: Some(cur),
+                xi: &cur[nz..nz + nt],
                 out: &out,
                 config: cfg,
             });
             k += 1;
+            if use_modal && inside(k) {
+                break;
+            }
+        }
+        // Full dt steps in modal form: O(n) a step.
+        if let (true, Some(md)) = (use_modal && inside(k) && k > 0, cfg.modal.as_ref()) {
+            let np = md.basis.np;
+            let zeta_v = &md.basis.vinv * nalgebra::DVector::from_column_slice(&cur[..nz]);
+            zeta.clear();
+            zeta.extend(zeta_v.iter());
+            let xi_a: Vec<f64> = cur[nz..nz + nt].to_vec();
+            // Input term of step j (from sample a + j − 1): s_a + (j − 1)·ds.
+            s_a.clear();
+            s_a.resize(np, 0.0);
+            ds.clear();
+            ds.resize(np, 0.0);
+            for i in 0..nt {
+                for p in 0..np {
+                    s_a[p] += md.step.g0[(p, i)] * xi_a[i] + md.step.g1[(p, i)] * rate[i];
+                    ds[p] += md.step.g0[(p, i)] * rate[i] * dt;
+                }
+            }
+            let n_out = 1 + nt;
+            let mut o_a = vec![0.0; n_out];
+            let mut d_o = vec![0.0; n_out];
+            for r in 0..n_out {
+                for i in 0..nt {
+                    let (cu, cv) = (
+                        cfg.out_matrix[(r, nz + i)],
+                        cfg.out_matrix[(r, nz + nt + i)],
+                    );
+                    o_a[r] += cu * xi_a[i] + cv * rate[i];
+                    d_o[r] += cu * rate[i] * dt;
+                }
+            }
+            let mut xi_k = xi_a.clone();
+            let dxi: Vec<f64> = rate.iter().map(|r| r * dt).collect();
+            sj[..np].copy_from_slice(&s_a);
+            let mut o = o_a;
+            while inside(k) {
+                md.step.advance(&mut zeta, &sj[..np]);
+                for (s, d) in sj[..np].iter_mut().zip(&ds) {
+                    *s += *d;
+                }
+                for (oi, d) in o.iter_mut().zip(&d_o) {
+                    *oi += *d;
+                }
+                for (x, d) in xi_k.iter_mut().zip(&dxi) {
+                    *x += *d;
+                }
+                md.out_z.apply(&zeta, &mut out);
+                for (y, oi) in out.iter_mut().zip(&o) {
+                    *y += *oi;
+                }
+                let tk = k as f64 * dt;
+                obs.sample(&Sample {
+                    k,
+                    t_s: tk,
+                    w: None,
+                    xi: &xi_k,
+                    out: &out,
+                    config: cfg,
+                });
+                t = tk;
+                k += 1;
+            }
+            let z_back = &md.basis.v * nalgebra::DVector::from_column_slice(&zeta);
+            cur[..nz].copy_from_slice(z_back.as_slice());
+            set_xi(cur, t);
         }
         let h = t1 - t;
         if !last && h > tol {
@@ -683,6 +792,10 @@ impl Recorder {
 }
 
 impl Observer for Recorder {
+    fn wants_state(&self) -> bool {
+        true
+    }
+
     fn start(&mut self, n: usize, _dt: f64) {
         self.response.time_s.reserve(n);
         for s in &mut self.response.signals {
@@ -695,9 +808,10 @@ impl Observer for Recorder {
         let ss = &s.config.ss;
         let sig = &mut self.response.signals;
         let mut c = 0;
+        let w = s.w.expect("the recorder asks for the state");
         for d in 0..self.n_vehicle_dofs {
             for m in [&ss.pos, &ss.vel, &ss.acc] {
-                let v: f64 = m.row(d).iter().zip(s.w).map(|(a, b)| a * b).sum();
+                let v: f64 = m.row(d).iter().zip(w).map(|(a, b)| a * b).sum();
                 sig[c].values.push(v);
                 c += 1;
             }
