@@ -154,15 +154,7 @@ impl Evaluator {
         let c = &self.collector;
         self.weighted.clear();
         match &self.weighting {
-            Some(w) => {
-                let mut f = w.filter();
-                for &a in &c.rider {
-                    if let Some(y) = f.push(a) {
-                        self.weighted.push(y);
-                    }
-                }
-                self.weighted.extend(f.finish());
-            }
+            Some(w) => w.apply_into(&c.rider, &mut self.weighted),
             None => self.weighted.extend_from_slice(&c.rider),
         }
         self.acc.reset();

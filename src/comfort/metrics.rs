@@ -231,20 +231,20 @@ pub struct SpectrumWorkspace {
     scratch: Vec<Complex<f64>>,
 }
 
-/// |DTFT| of `x − mean` at three frequencies in one pass (three interleaved
+/// |DTFT| of `x − mean` at `N` frequencies in one pass (interleaved
 /// Goertzel recurrences, so that their latency chains overlap).
-fn dtft_mag3(x: &[f64], mean: f64, f_hz: [f64; 3], dt_s: f64) -> [f64; 3] {
-    let c: [f64; 3] = f_hz.map(|f| 2.0 * (2.0 * std::f64::consts::PI * f * dt_s).cos());
-    let (mut s1, mut s2) = ([0.0_f64; 3], [0.0_f64; 3]);
+fn dtft_mag<const N: usize>(x: &[f64], mean: f64, f_hz: [f64; N], dt_s: f64) -> [f64; N] {
+    let c: [f64; N] = f_hz.map(|f| 2.0 * (2.0 * std::f64::consts::PI * f * dt_s).cos());
+    let (mut s1, mut s2) = ([0.0_f64; N], [0.0_f64; N]);
     for &v in x {
         let u = v - mean;
-        for i in 0..3 {
+        for i in 0..N {
             let s0 = u + c[i] * s1[i] - s2[i];
             s2[i] = s1[i];
             s1[i] = s0;
         }
     }
-    [0, 1, 2].map(|i| {
+    std::array::from_fn(|i| {
         (s1[i] * s1[i] + s2[i] * s2[i] - c[i] * s1[i] * s2[i])
             .max(0.0)
             .sqrt()
@@ -264,7 +264,7 @@ fn vertex(ym: f64, y0: f64, yp: f64) -> f64 {
 
 /// The vibration frequency (SPEC §3): the frequency of the largest peak of
 /// the amplitude spectrum of `x` (mean removed), Hz. The peak is located on a
-/// 2×-zero-padded FFT and refined on the exact DTFT by successive parabolic
+/// zero-padded FFT (to a power of two) and refined on the exact DTFT by successive parabolic
 /// fits to better than 1e-4 Hz. Returns 0 for a constant record.
 pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
     let n = x.len();
@@ -272,7 +272,7 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
         return 0.0;
     }
     let mean = x.iter().sum::<f64>() / n as f64;
-    let nfft = (2 * n).next_power_of_two();
+    let nfft = n.next_power_of_two();
     let fft = ws.planner.plan_fft_forward(nfft);
     ws.input.clear();
     ws.input.extend(x.iter().map(|v| v - mean));
@@ -300,18 +300,24 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
         return 0.0;
     }
     let df = 1.0 / (nfft as f64 * dt_s);
-    // Parabolic interpolation on the FFT bins, then two rounds on the exact
-    // DTFT at ±df/4 and ±df/32: the location error falls far below 1e-3 Hz.
+    // Parabolic interpolation on the FFT bins; then one pass of the exact
+    // DTFT on 12 points df/8 apart around it (the largest and a parabola
+    // through its neighbours), then one pass at ±df/64: the location error
+    // falls far below 1e-3 Hz.
     let mag = |k: usize| ws.output.get(k).map_or(0.0, |c| c.norm());
     let mut f0 = if kmax >= 1 && kmax + 1 < ws.output.len() {
         (kmax as f64 + vertex(mag(kmax - 1), mag(kmax), mag(kmax + 1))) * df
     } else {
         kmax as f64 * df
     };
-    for h in [0.25 * df, df / 32.0] {
-        let [ym, y0, yp] = dtft_mag3(x, mean, [(f0 - h).max(0.0), f0, f0 + h], dt_s);
-        f0 = (f0 + vertex(ym, y0, yp) * h).max(0.0);
-    }
+    let h = df / 8.0;
+    let grid: [f64; 12] = std::array::from_fn(|i| (f0 + (i as f64 - 5.5) * h).max(0.0));
+    let y = dtft_mag(x, mean, grid, dt_s);
+    let best = (1..11).max_by(|&a, &b| y[a].total_cmp(&y[b])).unwrap_or(5);
+    f0 = (grid[best] + vertex(y[best - 1], y[best], y[best + 1]) * h).max(0.0);
+    let h = df / 64.0;
+    let [ym, y0, yp] = dtft_mag(x, mean, [(f0 - h).max(0.0), f0, f0 + h], dt_s);
+    f0 = (f0 + vertex(ym, y0, yp) * h).max(0.0);
     f0
 }
 

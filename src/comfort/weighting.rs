@@ -14,7 +14,7 @@
 
 use crate::error::{Error, Result};
 use crate::solver::discrete::{Rows, Step};
-use crate::solver::modal::{Modal, ModalStep, filter_step};
+use crate::solver::modal::{Modal, ModalStep, filter_run, filter_step};
 
 /// A weighting's exact step in real modal coordinates.
 #[derive(Debug, Clone)]
@@ -303,15 +303,55 @@ impl DiscreteWeighting {
 
     /// Filters a whole record (same length out as in).
     pub fn apply(&self, input: &[f64]) -> Vec<f64> {
-        let mut f = self.filter();
         let mut out = Vec::with_capacity(input.len());
-        for &u in input {
-            if let Some(y) = f.push(u) {
-                out.push(y);
-            }
-        }
-        out.extend(f.finish());
+        self.apply_into(input, &mut out);
         out
+    }
+
+    /// Filters a whole record into `out` (cleared first): the same numbers
+    /// as the streaming [`WeightingFilter`], in one tight loop.
+    pub fn apply_into(&self, input: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        let Some(m) = &self.modal else {
+            let mut f = self.filter();
+            for &u in input {
+                if let Some(y) = f.push(u) {
+                    out.push(y);
+                }
+            }
+            out.extend(f.finish());
+            return;
+        };
+        let n = input.len();
+        if n == 0 {
+            return;
+        }
+        // Compensated input v_k = (14 u_k − u_{k−1} − u_{k+1})/12, u_{−1} = 0,
+        // u_n = 2u_{n−1} − u_{n−2} (linear extrapolation), as in the streaming filter.
+        let u = |k: isize| -> f64 {
+            if k < 0 {
+                0.0
+            } else if (k as usize) < n {
+                input[k as usize]
+            } else if n >= 2 {
+                2.0 * input[n - 1] - input[n - 2]
+            } else {
+                input[0]
+            }
+        };
+        let v = |k: usize| (14.0 * u(k as isize) - u(k as isize - 1) - u(k as isize + 1)) / 12.0;
+        let mut vs = Vec::with_capacity(n);
+        vs.extend((0..n).map(v));
+        filter_run(
+            &m.step,
+            &m.g0,
+            &m.g1,
+            &m.c,
+            self.d,
+            &vs,
+            1.0 / self.dt_s,
+            out,
+        );
     }
 }
 
@@ -433,6 +473,28 @@ mod tests {
                 let (a, b) = (w.factor(f), d.response(f).norm());
                 assert!((b / a - 1.0).abs() < 1e-3, "{w:?} at {f} Hz: {b} vs {a}");
                 f *= 1.05;
+            }
+        }
+    }
+
+    /// The bulk filter gives the streaming filter's numbers.
+    #[test]
+    fn bulk_equals_streaming() {
+        for w in Weighting::ALL {
+            let d = DiscreteWeighting::new(w, 1e-3);
+            let x: Vec<f64> = (0..3000)
+                .map(|k| ((k as f64) * 0.013).sin() + if k > 1000 { 0.5 } else { 0.0 })
+                .collect();
+            let bulk = d.apply(&x);
+            let mut f = d.filter();
+            let mut stream: Vec<f64> = x.iter().filter_map(|&u| f.push(u)).collect();
+            stream.extend(f.finish());
+            assert_eq!(bulk.len(), stream.len());
+            for (a, b) in bulk.iter().zip(&stream) {
+                assert!(
+                    (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                    "{w:?}: {a} vs {b}"
+                );
             }
         }
     }

@@ -132,6 +132,36 @@ pub struct ModalData {
     pub step: modal::ModalStep,
     /// Output rows on ζ (outputs × np).
     pub out_z: modal::ModalOutputs,
+    /// B in modal coordinates (np × nu), for closed-form partial steps.
+    pub b_modal: nalgebra::DMatrix<f64>,
+}
+
+impl Config {
+    /// Advances `w = [z; ξ0; ξ̇]` by a step of `h_s` (≤ dt, to or from a
+    /// breakpoint instant) into `z_out`: in modal form by closed forms when
+    /// the basis exists, else with the model's cached dense exponential.
+    pub fn partial_step(&self, model: &Model, h_s: f64, w: &[f64], z_out: &mut [f64]) {
+        let nz = self.ss.nz();
+        let nu = self.ss.nu();
+        match &self.modal {
+            Some(md) => {
+                let st = modal::ModalStep::analytic(&md.basis, &md.b_modal, h_s);
+                let z = nalgebra::DVector::from_column_slice(&w[..nz]);
+                let mut zeta: Vec<f64> = (&md.basis.vinv * z).iter().copied().collect();
+                let s: Vec<f64> = (0..md.basis.np)
+                    .map(|p| {
+                        (0..nu)
+                            .map(|u| st.g0[(p, u)] * w[nz + u] + st.g1[(p, u)] * w[nz + nu + u])
+                            .sum()
+                    })
+                    .collect();
+                st.advance(&mut zeta, &s);
+                let back = &md.basis.v * nalgebra::DVector::from_vec(zeta);
+                z_out.copy_from_slice(back.as_slice());
+            }
+            None => model.partial_step(self.mask, h_s).apply(w, z_out),
+        }
+    }
 }
 
 /// A vehicle prepared for simulation on a given roadway with a given `dt`:
@@ -225,7 +255,13 @@ impl Model {
             let modal = modal::Modal::new(&ss.a).map(|basis| {
                 let step = modal::ModalStep::new(&basis, &ss.b, dt_s);
                 let out_z = modal::ModalOutputs::new(&(out_rows.columns(0, ss.nz()) * &basis.v));
-                ModalData { basis, step, out_z }
+                let b_modal = &basis.vinv * &ss.b;
+                ModalData {
+                    basis,
+                    step,
+                    out_z,
+                    b_modal,
+                }
             });
             configs.push(Config {
                 mask,
@@ -591,14 +627,11 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             let tk = k as f64 * dt;
             let h = tk - t;
             if h > tol {
-                let step = if !first || (h - dt).abs() <= tol {
-                    None
+                if first && (h - dt).abs() > tol {
+                    cfg.partial_step(model, h, cur, &mut nxt[..nz]);
                 } else {
-                    Some(model.partial_step(mask, h))
-                };
-                step.as_deref()
-                    .unwrap_or(&cfg.step)
-                    .apply(cur, &mut nxt[..nz]);
+                    cfg.step.apply(cur, &mut nxt[..nz]);
+                }
                 std::mem::swap(&mut cur, &mut nxt);
                 set_xi(cur, tk);
             }
@@ -650,43 +683,48 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 }
             }
             let mut xi_k = xi_a.clone();
-            let dxi: Vec<f64> = rate.iter().map(|r| r * dt).collect();
             sj[..np].copy_from_slice(&s_a);
-            let mut o = o_a;
-            while inside(k) {
-                md.step.advance(&mut zeta, &sj[..np]);
-                for (s, d) in sj[..np].iter_mut().zip(&ds) {
-                    *s += *d;
-                }
-                for (oi, d) in o.iter_mut().zip(&d_o) {
-                    *oi += *d;
-                }
-                for (x, d) in xi_k.iter_mut().zip(&dxi) {
-                    *x += *d;
-                }
-                md.out_z.apply(&zeta, &mut out);
-                for (y, oi) in out.iter_mut().zip(&o) {
-                    *y += *oi;
-                }
-                let tk = k as f64 * dt;
-                obs.sample(&Sample {
-                    k,
-                    t_s: tk,
-                    w: None,
-                    xi: &xi_k,
-                    out: &out,
-                    config: cfg,
-                });
-                t = tk;
-                k += 1;
+            let mut n_steps = 0;
+            while inside(k + n_steps) {
+                n_steps += 1;
             }
+            let k0 = k;
+            modal::run(
+                &md.step,
+                &md.out_z,
+                &mut zeta,
+                &mut sj[..np],
+                &ds,
+                n_out,
+                n_steps,
+                |j, y| {
+                    let jj = (j + 1) as f64;
+                    for r in 0..n_out {
+                        out[r] = y[r] + o_a[r] + jj * d_o[r];
+                    }
+                    for i in 0..nt {
+                        xi_k[i] = xi_a[i] + jj * dt * rate[i];
+                    }
+                    let kk = k0 + j;
+                    obs.sample(&Sample {
+                        k: kk,
+                        t_s: kk as f64 * dt,
+                        w: None,
+                        xi: &xi_k,
+                        out: &out,
+                        config: cfg,
+                    });
+                },
+            );
+            k += n_steps;
+            t = (k - 1) as f64 * dt;
             let z_back = &md.basis.v * nalgebra::DVector::from_column_slice(&zeta);
             cur[..nz].copy_from_slice(z_back.as_slice());
             set_xi(cur, t);
         }
         let h = t1 - t;
         if !last && h > tol {
-            model.partial_step(mask, h).apply(cur, &mut nxt[..nz]);
+            cfg.partial_step(model, h, cur, &mut nxt[..nz]);
             std::mem::swap(&mut cur, &mut nxt);
             set_xi(cur, t1);
         }

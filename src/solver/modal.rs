@@ -28,6 +28,10 @@ pub struct Modal {
     pub vinv: DMatrix<f64>,
     /// The exact block-diagonal modal state matrix (np × np).
     pub lambda: DMatrix<f64>,
+    /// Complex pairs (σ, ω), at indices (2i, 2i + 1).
+    pub pairs: Vec<(f64, f64)>,
+    /// Real eigenvalues, after the pairs.
+    pub reals: Vec<f64>,
 }
 
 impl Modal {
@@ -105,6 +109,8 @@ impl Modal {
             v: vm,
             vinv,
             lambda,
+            pairs: blocks,
+            reals,
         })
     }
 }
@@ -147,6 +153,72 @@ impl ModalStep {
         }
     }
 
+    /// The step of length `h_s` from closed forms: each 2×2 block acts on
+    /// ζ = x + jy as multiplication by μ = σ − jω, so with modal input rows
+    /// b = bx + j·by, `e^{μh}`, `(e^{μh} − 1)/μ·b` and `(e^{μh} − 1 − μh)/μ²·b`
+    /// are the step, Γ0 and Γ1 (a real mode is the same with real μ). Costs a
+    /// few hundred flops: partial steps at breakpoints use it.
+    /// `bm` is B in modal coordinates (np × nu).
+    pub fn analytic(m: &Modal, bm: &DMatrix<f64>, h_s: f64) -> ModalStep {
+        let np = m.np;
+        let nu = bm.ncols();
+        let mut alpha = vec![0.0; np];
+        let mut beta = vec![0.0; np];
+        let mut g0 = DMatrix::zeros(np, nu);
+        let mut g1 = DMatrix::zeros(np, nu);
+        // φ1(z) = (e^z − 1)/z and φ2(z) = (e^z − 1 − z)/z², by series near 0.
+        let phis = |z: Complex<f64>| -> (Complex<f64>, Complex<f64>, Complex<f64>) {
+            let ez = z.exp();
+            if z.norm() < 1e-2 {
+                let (z2, z3, z4) = (z * z, z * z * z, z * z * z * z);
+                let p1 = 1.0 + z / 2.0 + z2 / 6.0 + z3 / 24.0 + z4 / 120.0;
+                let p2 = 0.5 + z / 6.0 + z2 / 24.0 + z3 / 120.0 + z4 / 720.0;
+                (ez, p1, p2)
+            } else {
+                let em1 = Complex::new(
+                    z.re.exp_m1() * z.im.cos() - 2.0 * (0.5 * z.im).sin().powi(2),
+                    z.re.exp() * z.im.sin(),
+                );
+                let p1 = em1 / z;
+                (ez, p1, (p1 - 1.0) / z)
+            }
+        };
+        for (i, &(s, w)) in m.pairs.iter().enumerate() {
+            let (p, q) = (2 * i, 2 * i + 1);
+            let mu = Complex::new(s, -w);
+            let (ez, p1, p2) = phis(mu * h_s);
+            // Multiplication by e = a + jb on (x, y): x' = a x − b y, y' = b x + a y.
+            alpha[p] = ez.re;
+            beta[p] = -ez.im;
+            alpha[q] = ez.re;
+            beta[q] = ez.im;
+            for u in 0..nu {
+                let b = Complex::new(bm[(p, u)], bm[(q, u)]);
+                let c0 = p1 * b * h_s;
+                let c1 = p2 * b * h_s * h_s;
+                g0[(p, u)] = c0.re;
+                g0[(q, u)] = c0.im;
+                g1[(p, u)] = c1.re;
+                g1[(q, u)] = c1.im;
+            }
+        }
+        for (k, &r) in m.reals.iter().enumerate() {
+            let i = 2 * m.pairs.len() + k;
+            let (ez, p1, p2) = phis(Complex::new(r * h_s, 0.0));
+            alpha[i] = ez.re;
+            for u in 0..nu {
+                g0[(i, u)] = p1.re * h_s * bm[(i, u)];
+                g1[(i, u)] = p2.re * h_s * h_s * bm[(i, u)];
+            }
+        }
+        ModalStep {
+            alpha,
+            beta,
+            g0,
+            g1,
+        }
+    }
+
     /// `ζ ← α⊙ζ + β⊙swap(ζ) + s`, in place (`zeta` and `s` have np entries).
     #[inline]
     pub fn advance(&self, zeta: &mut [f64], s: &[f64]) {
@@ -160,6 +232,197 @@ impl ModalStep {
             let (a, b) = (zeta[p], zeta[p + 1]);
             zeta[p] = self.alpha[p] * a + self.beta[p] * b + s[p];
             zeta[p + 1] = self.alpha[p + 1] * b + self.beta[p + 1] * a + s[p + 1];
+        }
+    }
+}
+
+/// One sample of a simulation in modal form, fused: `ζ ← α⊙ζ + β⊙swap(ζ) + s`,
+/// then `s ← s + ds` (the input term of the next step), then the outputs
+/// `out[r] = c_r·ζ`.
+#[inline]
+pub fn tick(
+    st: &ModalStep,
+    zeta: &mut [f64],
+    s: &mut [f64],
+    ds: &[f64],
+    outs: &ModalOutputs,
+    out: &mut [f64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if super::discrete::has_avx2_fma() && zeta.len().is_multiple_of(4) && outs.np == zeta.len() {
+        // SAFETY: the features were detected; lengths are checked inside.
+        unsafe { avx_tick(&st.alpha, &st.beta, zeta, s, ds, &outs.rows, out) };
+        return;
+    }
+    st.advance(zeta, s);
+    for (x, d) in s.iter_mut().zip(ds) {
+        *x += *d;
+    }
+    outs.apply(zeta, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn avx_tick(
+    alpha: &[f64],
+    beta: &[f64],
+    zeta: &mut [f64],
+    s: &mut [f64],
+    ds: &[f64],
+    rows: &[f64],
+    out: &mut [f64],
+) {
+    use std::arch::x86_64::*;
+    let n = zeta.len();
+    let n_out = out.len();
+    assert!(n.is_multiple_of(4) && n <= 32);
+    assert!(
+        alpha.len() >= n
+            && beta.len() >= n
+            && s.len() >= n
+            && ds.len() >= n
+            && rows.len() >= n * n_out
+    );
+    let mut z_new = [_mm256_setzero_pd(); 8];
+    for (gi, g) in (0..n).step_by(4).enumerate() {
+        // SAFETY: g + 3 < n and every slice holds at least n entries (asserted).
+        unsafe {
+            let z = _mm256_loadu_pd(zeta.as_ptr().add(g));
+            let zs = _mm256_permute_pd(z, 0b0101);
+            let sv = _mm256_loadu_pd(s.as_ptr().add(g));
+            let r = _mm256_fmadd_pd(
+                _mm256_loadu_pd(alpha.as_ptr().add(g)),
+                z,
+                _mm256_fmadd_pd(_mm256_loadu_pd(beta.as_ptr().add(g)), zs, sv),
+            );
+            _mm256_storeu_pd(zeta.as_mut_ptr().add(g), r);
+            _mm256_storeu_pd(
+                s.as_mut_ptr().add(g),
+                _mm256_add_pd(sv, _mm256_loadu_pd(ds.as_ptr().add(g))),
+            );
+            z_new[gi] = r;
+        }
+    }
+    for (r, o) in out.iter_mut().enumerate() {
+        let mut acc = _mm256_setzero_pd();
+        for (gi, g) in (0..n).step_by(4).enumerate() {
+            // SAFETY: r·n + g + 3 < n_out·n <= rows.len() (asserted).
+            unsafe {
+                acc = _mm256_fmadd_pd(
+                    _mm256_loadu_pd(rows.as_ptr().add(r * n + g)),
+                    z_new[gi],
+                    acc,
+                );
+            }
+        }
+        let hi = _mm256_extractf128_pd(acc, 1);
+        let lo = _mm256_castpd256_pd128(acc);
+        let sum = _mm_add_pd(hi, lo);
+        *o = _mm_cvtsd_f64(_mm_add_sd(sum, _mm_unpackhi_pd(sum, sum)));
+    }
+}
+
+/// `n_steps` samples of [`tick`] with the state held in registers: after each
+/// step, `f(j, y)` receives the step number (0-based) and the outputs
+/// `y_r = c_r·ζ`. `zeta` and `s` are updated in place.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn run<F: FnMut(usize, &[f64])>(
+    st: &ModalStep,
+    outs: &ModalOutputs,
+    zeta: &mut [f64],
+    s: &mut [f64],
+    ds: &[f64],
+    n_out: usize,
+    n_steps: usize,
+    mut f: F,
+) {
+    let np = zeta.len();
+    #[cfg(target_arch = "x86_64")]
+    if super::discrete::has_avx2_fma()
+        && np.is_multiple_of(4)
+        && np <= 16
+        && n_out <= 4
+        && outs.np == np
+    {
+        // SAFETY: the features were detected; sizes are checked inside.
+        match np / 4 {
+            1 => unsafe { avx_run::<1, F>(st, &outs.rows, zeta, s, ds, n_out, n_steps, f) },
+            2 => unsafe { avx_run::<2, F>(st, &outs.rows, zeta, s, ds, n_out, n_steps, f) },
+            3 => unsafe { avx_run::<3, F>(st, &outs.rows, zeta, s, ds, n_out, n_steps, f) },
+            _ => unsafe { avx_run::<4, F>(st, &outs.rows, zeta, s, ds, n_out, n_steps, f) },
+        }
+        return;
+    }
+    let mut out = vec![0.0; n_out];
+    for j in 0..n_steps {
+        tick(st, zeta, s, ds, outs, &mut out);
+        f(j, &out);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[allow(clippy::too_many_arguments)]
+fn avx_run<const G: usize, F: FnMut(usize, &[f64])>(
+    st: &ModalStep,
+    rows: &[f64],
+    zeta: &mut [f64],
+    s: &mut [f64],
+    ds: &[f64],
+    n_out: usize,
+    n_steps: usize,
+    mut f: F,
+) {
+    use std::arch::x86_64::*;
+    let n = 4 * G;
+    assert!(n_out <= 4 && rows.len() >= n * n_out);
+    assert!(
+        [st.alpha.len(), st.beta.len(), zeta.len(), s.len(), ds.len()]
+            .iter()
+            .all(|&l| l >= n)
+    );
+    let load = |v: &[f64], i: usize| -> __m256d {
+        // SAFETY: every index used is < n·n_out <= len or < n <= len (asserted).
+        unsafe { _mm256_loadu_pd(v.as_ptr().add(i)) }
+    };
+    let a: [__m256d; G] = std::array::from_fn(|g| load(&st.alpha, 4 * g));
+    let b: [__m256d; G] = std::array::from_fn(|g| load(&st.beta, 4 * g));
+    let d: [__m256d; G] = std::array::from_fn(|g| load(ds, 4 * g));
+    let mut z: [__m256d; G] = std::array::from_fn(|g| load(zeta, 4 * g));
+    let mut sv: [__m256d; G] = std::array::from_fn(|g| load(s, 4 * g));
+    let c: [[__m256d; G]; 4] = std::array::from_fn(|r| {
+        std::array::from_fn(|g| {
+            if r < n_out {
+                load(rows, r * n + 4 * g)
+            } else {
+                _mm256_setzero_pd()
+            }
+        })
+    });
+    let mut y = [0.0f64; 4];
+    for j in 0..n_steps {
+        for g in 0..G {
+            let zs = _mm256_permute_pd(z[g], 0b0101);
+            z[g] = _mm256_fmadd_pd(a[g], z[g], _mm256_fmadd_pd(b[g], zs, sv[g]));
+            sv[g] = _mm256_add_pd(sv[g], d[g]);
+        }
+        for r in 0..n_out {
+            let mut acc = _mm256_mul_pd(c[r][0], z[0]);
+            for g in 1..G {
+                acc = _mm256_fmadd_pd(c[r][g], z[g], acc);
+            }
+            let hi = _mm256_extractf128_pd(acc, 1);
+            let sum = _mm_add_pd(hi, _mm256_castpd256_pd128(acc));
+            y[r] = _mm_cvtsd_f64(_mm_add_sd(sum, _mm_unpackhi_pd(sum, sum)));
+        }
+        f(j, &y[..n_out]);
+    }
+    for g in 0..G {
+        // SAFETY: 4g + 3 < n <= zeta.len(), s.len() (asserted).
+        unsafe {
+            _mm256_storeu_pd(zeta.as_mut_ptr().add(4 * g), z[g]);
+            _mm256_storeu_pd(s.as_mut_ptr().add(4 * g), sv[g]);
         }
     }
 }
@@ -225,6 +488,102 @@ fn avx_dot(a: &[f64], b: &[f64]) -> f64 {
     let s = _mm_add_pd(hi, lo);
     let s = _mm_add_sd(s, _mm_unpackhi_pd(s, s));
     _mm_cvtsd_f64(s)
+}
+
+/// A whole record through a modal filter: `y_k = c·ζ_k + d·v_k` with
+/// `ζ_k = α⊙ζ_{k−1} + β⊙swap(ζ_{k−1}) + g0·v_{k−1} + g1·(v_k − v_{k−1})/dt`,
+/// ζ_0 = 0. The state stays in registers for up to 16 states.
+#[allow(clippy::too_many_arguments)]
+pub fn filter_run(
+    st: &ModalStep,
+    g0: &[f64],
+    g1: &[f64],
+    c: &[f64],
+    d: f64,
+    v: &[f64],
+    inv_dt: f64,
+    out: &mut Vec<f64>,
+) {
+    out.clear();
+    if v.is_empty() {
+        return;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if super::discrete::has_avx2_fma() && c.len().is_multiple_of(4) && c.len() <= 16 {
+        out.resize(v.len(), 0.0);
+        // SAFETY: the features were detected; lengths are checked inside.
+        match c.len() / 4 {
+            1 => unsafe { avx_filter_run::<1>(st, g0, g1, c, d, v, inv_dt, out) },
+            2 => unsafe { avx_filter_run::<2>(st, g0, g1, c, d, v, inv_dt, out) },
+            3 => unsafe { avx_filter_run::<3>(st, g0, g1, c, d, v, inv_dt, out) },
+            _ => unsafe { avx_filter_run::<4>(st, g0, g1, c, d, v, inv_dt, out) },
+        }
+        return;
+    }
+    let mut zeta = vec![0.0; c.len()];
+    out.push(d * v[0]);
+    for k in 1..v.len() {
+        let y = filter_step(
+            st,
+            g0,
+            g1,
+            c,
+            &mut zeta,
+            v[k - 1],
+            (v[k] - v[k - 1]) * inv_dt,
+        );
+        out.push(y + d * v[k]);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[allow(clippy::too_many_arguments)]
+fn avx_filter_run<const G: usize>(
+    st: &ModalStep,
+    g0: &[f64],
+    g1: &[f64],
+    c: &[f64],
+    d: f64,
+    v: &[f64],
+    inv_dt: f64,
+    out: &mut [f64],
+) {
+    use std::arch::x86_64::*;
+    let n = 4 * G;
+    assert!(
+        [st.alpha.len(), st.beta.len(), g0.len(), g1.len(), c.len()]
+            .iter()
+            .all(|&l| l >= n)
+    );
+    assert!(out.len() == v.len());
+    let load = |s: &[f64], g: usize| -> __m256d {
+        // SAFETY: 4g + 3 < n <= s.len() (asserted above).
+        unsafe { _mm256_loadu_pd(s.as_ptr().add(4 * g)) }
+    };
+    let a: [__m256d; G] = std::array::from_fn(|g| load(&st.alpha, g));
+    let b: [__m256d; G] = std::array::from_fn(|g| load(&st.beta, g));
+    let p0: [__m256d; G] = std::array::from_fn(|g| load(g0, g));
+    let p1: [__m256d; G] = std::array::from_fn(|g| load(g1, g));
+    let cc: [__m256d; G] = std::array::from_fn(|g| load(c, g));
+    let mut z = [_mm256_setzero_pd(); G];
+    out[0] = d * v[0];
+    for k in 1..v.len() {
+        let (vp, vk) = (v[k - 1], v[k]);
+        let u0 = _mm256_set1_pd(vp);
+        let u1 = _mm256_set1_pd((vk - vp) * inv_dt);
+        let mut acc = _mm256_setzero_pd();
+        for g in 0..G {
+            let zs = _mm256_permute_pd(z[g], 0b0101);
+            let s = _mm256_fmadd_pd(p0[g], u0, _mm256_mul_pd(p1[g], u1));
+            z[g] = _mm256_fmadd_pd(a[g], z[g], _mm256_fmadd_pd(b[g], zs, s));
+            acc = _mm256_fmadd_pd(cc[g], z[g], acc);
+        }
+        let hi = _mm256_extractf128_pd(acc, 1);
+        let lo = _mm256_castpd256_pd128(acc);
+        let sum = _mm_add_pd(hi, lo);
+        out[k] = _mm_cvtsd_f64(_mm_add_sd(sum, _mm_unpackhi_pd(sum, sum))) + d * vk;
+    }
 }
 
 /// One filter step fused: `ζ ← α⊙ζ + β⊙swap(ζ) + g0·u0 + g1·u1`, returns `c·ζ`.
@@ -349,6 +708,34 @@ mod tests {
         let z1 = &m.v * nalgebra::DVector::from_vec(zeta);
         for i in 0..3 {
             assert!((z1[i] - out[i]).abs() < 1e-13, "{} vs {}", z1[i], out[i]);
+        }
+    }
+
+    /// The closed-form step equals the matrix-exponential one.
+    #[test]
+    fn analytic_step_equals_exponential() {
+        let a = DMatrix::from_row_slice(3, 3, &[-0.5, 4.0, 0.0, -4.0, -0.5, 1.0, 0.2, 0.0, -2.0]);
+        let b = DMatrix::from_row_slice(3, 2, &[0.0, 1.0, 1.0, 0.3, 0.5, -2.0]);
+        let m = Modal::new(&a).unwrap();
+        for h in [1e-6, 3e-4, 0.01, 0.5] {
+            let e = ModalStep::new(&m, &b, h);
+            let an = ModalStep::analytic(&m, &(&m.vinv * &b), h);
+            for i in 0..3 {
+                assert!((e.alpha[i] - an.alpha[i]).abs() < 1e-13, "h {h} alpha {i}");
+                assert!((e.beta[i] - an.beta[i]).abs() < 1e-13, "h {h} beta {i}");
+                for u in 0..2 {
+                    let s0 = e.g0[(i, u)].abs().max(1e-300);
+                    assert!(
+                        (e.g0[(i, u)] - an.g0[(i, u)]).abs() < 1e-11 * s0.max(h),
+                        "h {h} g0"
+                    );
+                    assert!(
+                        (e.g1[(i, u)] - an.g1[(i, u)]).abs()
+                            < 1e-11 * e.g1[(i, u)].abs().max(h * h),
+                        "h {h} g1"
+                    );
+                }
+            }
         }
     }
 
