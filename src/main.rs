@@ -16,6 +16,19 @@ use clap::{Args, Parser, Subcommand};
 use std::io::Write;
 use std::path::PathBuf;
 
+/// `println!` that ends the program quietly when stdout is closed
+/// (`bridgebump sweep | head`) instead of panicking.
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($t)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+        }
+    }};
+}
+
 #[derive(Parser)]
 #[command(
     name = "bridgebump",
@@ -398,14 +411,14 @@ fn print_summary(case: &Case, m: &RunMetrics) {
         ),
         bridgebump::scenario::Approach::Profile(p, _) => format!("the profile {}", p.display()),
     };
-    println!(
+    outln!(
         "{} at {:.2} m/s ({:.1} km/h), driving {} over {what}:",
         case.vehicle.name(),
         case.speed_m_s,
         case.speed_m_s * 3.6,
         case.direction.name()
     );
-    println!(
+    outln!(
         "  MTVV ({}, τ = {} s, {}): {:.3} m/s² at t = {:.3} s — {}",
         m.weighting,
         case.comfort.tau_s,
@@ -414,25 +427,27 @@ fn print_summary(case: &Case, m: &RunMetrics) {
         m.mtvv_time_s,
         m.comfort
     );
-    println!("  vibration frequency:          {:.3} Hz", m.frequency_hz);
-    println!(
+    outln!("  vibration frequency:          {:.3} Hz", m.frequency_hz);
+    outln!(
         "  peak rider acceleration:      {:.3} m/s² (unweighted)",
         m.peak_rider_acceleration_m_s2
     );
-    println!(
+    outln!(
         "  weighted RMS / VDV / crest:   {:.3} m/s² / {:.3} m/s^1.75 / {:.2}",
-        m.rms_m_s2, m.vdv_m_s1_75, m.crest_factor
+        m.rms_m_s2,
+        m.vdv_m_s1_75,
+        m.crest_factor
     );
     if let Some(msdv) = m.msdv_m_s1_5 {
-        println!("  MSDV (Wf):                    {msdv:.4} m/s^1.5");
+        outln!("  MSDV (Wf):                    {msdv:.4} m/s^1.5");
     }
-    println!(
+    outln!(
         "  max tire force F_max:         {:.2} kN",
         m.max_tire_force_n / 1e3
     );
     let names = ["front", "rear"];
     for i in 0..m.tire_max_force_n.len() {
-        println!(
+        outln!(
             "  {:<5} tire: static {:.2} kN, min {:.2} kN, max {:.2} kN",
             names.get(i).copied().unwrap_or("tire"),
             m.tire_static_force_n[i] / 1e3,
@@ -440,7 +455,7 @@ fn print_summary(case: &Case, m: &RunMetrics) {
             m.tire_max_force_n[i] / 1e3
         );
     }
-    println!("  record: {:.3} s at dt = {} s", m.duration_s, m.dt_s);
+    outln!("  record: {:.3} s at dt = {} s", m.duration_s, m.dt_s);
 }
 
 fn cmd_run(c: RunCmd) -> Result<()> {
@@ -479,14 +494,14 @@ fn cmd_run(c: RunCmd) -> Result<()> {
         })?;
     }
     if c.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&metrics_json(&case, &m))?
         );
     } else {
         print_summary(&case, &m);
         if let Some(p) = &c.csv {
-            println!("  time history written to {}", p.display());
+            outln!("  time history written to {}", p.display());
         }
     }
     Ok(())
@@ -500,7 +515,7 @@ fn cmd_modes(c: ModesCmd) -> Result<()> {
     let ss = bridgebump::solver::StateSpace::new(&so)?;
     let ms = modes(&ss, &so);
     if c.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(
                 &serde_json::json!({ "vehicle": case.vehicle.name(), "modes": ms })
@@ -508,10 +523,13 @@ fn cmd_modes(c: ModesCmd) -> Result<()> {
         );
         return Ok(());
     }
-    println!("Modes of {} on a rigid road:", case.vehicle.name());
-    println!(
+    outln!("Modes of {} on a rigid road:", case.vehicle.name());
+    outln!(
         "  {:>10} {:>10} {:>9}  {:<8} note",
-        "f_d (Hz)", "f_n (Hz)", "ζ", "DOF"
+        "f_d (Hz)",
+        "f_n (Hz)",
+        "ζ",
+        "DOF"
     );
     for m in ms {
         let (z, note) = match (m.damping_ratio, m.time_constant_s) {
@@ -519,9 +537,12 @@ fn cmd_modes(c: ModesCmd) -> Result<()> {
             (None, Some(tc)) => ("—".into(), format!("overdamped, time constant {tc:.5} s")),
             _ => ("—".into(), String::new()),
         };
-        println!(
+        outln!(
             "  {:>10.4} {:>10.4} {:>9}  {:<8} {note}",
-            m.damped_frequency_hz, m.undamped_frequency_hz, z, m.dominant_dof
+            m.damped_frequency_hz,
+            m.undamped_frequency_hz,
+            z,
+            m.dominant_dof
         );
     }
     Ok(())
@@ -572,9 +593,9 @@ fn cmd_comfort(c: ComfortCmd) -> Result<()> {
             "msdv_m_s1_5": msdv,
             "comfort": comfort::comfort_band(wm.mtvv_m_s2),
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        println!(
+        outln!(
             "{} column '{}': {} samples at {} Hz ({:.2} s)",
             c.input.display(),
             rec.column,
@@ -582,18 +603,20 @@ fn cmd_comfort(c: ComfortCmd) -> Result<()> {
             1.0 / rec.dt_s,
             rec.samples.len() as f64 * rec.dt_s
         );
-        println!(
+        outln!(
             "  MTVV ({wname}, τ = {tau} s, {}): {:.4} m/s² at t = {:.3} s — {}",
             averaging.name(),
             wm.mtvv_m_s2,
             wm.mtvv_time_s,
             comfort::comfort_band(wm.mtvv_m_s2)
         );
-        println!(
+        outln!(
             "  overall RMS: {:.4} m/s², VDV: {:.4} m/s^1.75, crest factor: {:.2}",
-            wm.rms_m_s2, wm.vdv_m_s1_75, wm.crest_factor
+            wm.rms_m_s2,
+            wm.vdv_m_s1_75,
+            wm.crest_factor
         );
-        println!("  MSDV (Wf): {msdv:.4} m/s^1.5, vibration frequency: {freq:.3} Hz");
+        outln!("  MSDV (Wf): {msdv:.4} m/s^1.5, vibration frequency: {freq:.3} Hz");
     }
     Ok(())
 }
@@ -623,9 +646,9 @@ fn cmd_weighting(c: WeightingCmd) -> Result<()> {
             .iter()
             .map(|&f| serde_json::json!({ "frequency_hz": f, "factor": w.factor(f) }))
             .collect();
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        println!(
+        outln!(
             "{:>12}  {:>10}  {:>9}",
             "f (Hz)",
             format!("|{}|", w.name()),
@@ -633,7 +656,7 @@ fn cmd_weighting(c: WeightingCmd) -> Result<()> {
         );
         for f in freqs {
             let k = w.factor(f);
-            println!("{f:>12.4}  {k:>10.5}  {:>9.3}", 20.0 * k.log10());
+            outln!("{f:>12.4}  {k:>10.5}  {:>9.3}", 20.0 * k.log10());
         }
     }
     Ok(())
@@ -732,9 +755,9 @@ fn cmd_allowable(c: AllowableCmd) -> Result<()> {
             o.insert("inputs".into(), case.inputs_json());
             o.insert("criteria".into(), serde_json::json!(criteria_text(&cr)));
         }
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        println!("{}", allowable_sentence(&case, &cr, &a));
+        outln!("{}", allowable_sentence(&case, &cr, &a));
     }
     Ok(())
 }
@@ -984,7 +1007,7 @@ fn cmd_report(c: ReportCmd) -> Result<()> {
     let html =
         bridgebump::report::html::render(&rec, &ms, allow.as_ref().map(|a| (&cr, a)), &title)?;
     bridgebump::io::write_atomic(&c.out, |w| w.write_all(html.as_bytes()))?;
-    println!("report written to {}", c.out.display());
+    outln!("report written to {}", c.out.display());
     Ok(())
 }
 
@@ -996,7 +1019,7 @@ fn cmd_paper(c: PaperCmd) -> Result<()> {
         .with_context(|| format!("--out: cannot create {}", c.out.display()))?;
     let rows = paper::reproduce()?;
     let discussion = paper::discussion(&rows);
-    println!(
+    outln!(
         "{:<8} {:<34} {:<22} {:>9} {:>10} {:>8}  {:>9} {:>10} {:>9} {:>9}",
         "table",
         "case",
@@ -1015,7 +1038,7 @@ fn cmd_paper(c: PaperCmd) -> Result<()> {
                 .get(n)
                 .map_or("—".to_string(), |v| format!("{v:.4}"))
         };
-        println!(
+        outln!(
             "{:<8} {:<34} {:<22} {:>9.4} {:>10.4} {:>7.1}%  {:>9} {:>10} {:>9} {:>9}",
             r.table,
             r.case,
@@ -1029,7 +1052,7 @@ fn cmd_paper(c: PaperCmd) -> Result<()> {
             alt("series")
         );
     }
-    println!("\n{discussion}");
+    outln!("\n{discussion}");
     let json = serde_json::json!({
         "definitions": "ours: SPEC definitions (Wk weighting, linear running RMS with tau = 1 s, step impulse included, switched compliance); alternatives: Wd, unweighted, the paper's step assumption (neglect_impulse), the paper's new tires throughout (series)",
         "rows": rows,
@@ -1093,7 +1116,7 @@ fn cmd_paper(c: PaperCmd) -> Result<()> {
     let report = c.out.join("report.html");
     bridgebump::io::write_atomic(&report, |w| w.write_all(html.as_bytes()))?;
     written.push(report.display().to_string());
-    println!("written to {}: {} files", c.out.display(), written.len());
+    outln!("written to {}: {} files", c.out.display(), written.len());
     Ok(())
 }
 
@@ -1110,6 +1133,14 @@ fn main() {
         Command::Weighting(c) => cmd_weighting(c),
     };
     if let Err(e) = result {
+        let broken_pipe = e.chain().any(|c| {
+            c.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+                || c.to_string().contains("Broken pipe")
+        });
+        if broken_pipe {
+            std::process::exit(0);
+        }
         let _ = std::io::stdout().flush();
         eprintln!("error: {e:#}");
         std::process::exit(2);
