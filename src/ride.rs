@@ -89,11 +89,15 @@ impl Observer for Collector {
     }
     #[inline]
     fn sample(&mut self, s: &Sample<'_>) {
-        self.rider.push(s.rider_acc_m_s2());
-        for i in 0..self.static_n.len() {
-            let f = self.static_n[i] + s.tire_force_dynamic_n(i);
-            self.tmax[i] = self.tmax[i].max(f);
-            self.tmin[i] = self.tmin[i].min(f);
+        self.rider.push(s.out[0]);
+        // Extremes of the dynamic part; the static loads are added at the end.
+        for ((&f, hi), lo) in s.out[1..].iter().zip(&mut self.tmax).zip(&mut self.tmin) {
+            if f > *hi {
+                *hi = f;
+            }
+            if f < *lo {
+                *lo = f;
+            }
         }
     }
 }
@@ -167,12 +171,14 @@ impl Evaluator {
             .wf
             .as_ref()
             .map(|wf| msdv_m_s1_5(&wf.apply(&c.rider), dt));
-        let max_tire = c.tmax.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let lift_off = c.tmin.iter().any(|&v| v < 0.0);
+        let tmax: Vec<f64> = c.tmax.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();
+        let tmin: Vec<f64> = c.tmin.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();
+        let max_tire = tmax.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let lift_off = tmin.iter().any(|&v| v < 0.0);
         Ok(RunMetrics {
             max_tire_force_n: max_tire,
-            tire_max_force_n: c.tmax.clone(),
-            tire_min_force_n: c.tmin.clone(),
+            tire_max_force_n: tmax,
+            tire_min_force_n: tmin,
             tire_static_force_n: c.static_n.clone(),
             peak_rider_acceleration_m_s2: c.rider.iter().fold(0.0, |m, v| m.max(v.abs())),
             lift_off,

@@ -80,6 +80,13 @@ impl RunningRms {
     /// Feeds a weighted sample; returns the running RMS at this sample.
     #[inline]
     pub fn push(&mut self, aw: f64) -> f64 {
+        self.push_mean_square(aw).sqrt()
+    }
+
+    /// Feeds a weighted sample; returns the running mean square (the RMS
+    /// squared, m²/s⁴) at this sample.
+    #[inline]
+    pub fn push_mean_square(&mut self, aw: f64) -> f64 {
         let sq = aw * aw;
         let ms = match self.averaging {
             Averaging::Linear => {
@@ -99,7 +106,7 @@ impl RunningRms {
                 self.exp_state
             }
         };
-        ms.max(0.0).sqrt()
+        ms.max(0.0)
     }
 }
 
@@ -112,7 +119,7 @@ pub struct MetricsAccumulator {
     sum_sq: f64,
     sum_4: f64,
     peak: f64,
-    mtvv: f64,
+    mtvv_ms: f64,
     mtvv_time_s: f64,
 }
 
@@ -126,7 +133,7 @@ impl MetricsAccumulator {
             sum_sq: 0.0,
             sum_4: 0.0,
             peak: 0.0,
-            mtvv: 0.0,
+            mtvv_ms: 0.0,
             mtvv_time_s: 0.0,
         }
     }
@@ -138,24 +145,24 @@ impl MetricsAccumulator {
         self.sum_sq = 0.0;
         self.sum_4 = 0.0;
         self.peak = 0.0;
-        self.mtvv = 0.0;
+        self.mtvv_ms = 0.0;
         self.mtvv_time_s = 0.0;
     }
 
-    /// Feeds one weighted sample; returns its running RMS.
+    /// Feeds one weighted sample; returns its running mean square (m²/s⁴).
     #[inline]
     pub fn push(&mut self, aw: f64) -> f64 {
         let sq = aw * aw;
         self.sum_sq += sq;
         self.sum_4 += sq * sq;
         self.peak = self.peak.max(aw.abs());
-        let r = self.running.push(aw);
-        if r > self.mtvv {
-            self.mtvv = r;
+        let ms = self.running.push_mean_square(aw);
+        if ms > self.mtvv_ms {
+            self.mtvv_ms = ms;
             self.mtvv_time_s = self.n as f64 * self.dt_s;
         }
         self.n += 1;
-        r
+        ms
     }
 
     /// The metrics so far.
@@ -167,7 +174,7 @@ impl MetricsAccumulator {
             0.0
         };
         WeightedMetrics {
-            mtvv_m_s2: self.mtvv,
+            mtvv_m_s2: self.mtvv_ms.sqrt(),
             mtvv_time_s: self.mtvv_time_s,
             rms_m_s2: rms,
             vdv_m_s1_75: (self.sum_4 * self.dt_s).powf(0.25),
