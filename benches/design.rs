@@ -3,7 +3,6 @@
 
 use bridgebump::design::{Criteria, Grid, SearchOptions, Task, allowable, run_sweep};
 use bridgebump::paper;
-use bridgebump::ride::{ComfortOptions, Evaluator};
 
 fn main() {
     divan::main();
@@ -14,14 +13,7 @@ fn main() {
 #[divan::bench]
 fn allowable_case_one(bencher: divan::Bencher) {
     let case = paper::case_one_step().resolve().unwrap();
-    let mut ev = Evaluator::new(
-        case.model().unwrap(),
-        ComfortOptions {
-            msdv: false,
-            ..case.comfort
-        },
-    )
-    .unwrap();
+    let mut ev = case.evaluator(false).unwrap();
     bencher.bench_local(|| {
         allowable(
             &case,

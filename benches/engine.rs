@@ -2,7 +2,6 @@
 //! Case II, 8 s at 1 ms).
 
 use bridgebump::paper;
-use bridgebump::ride::{ComfortOptions, Evaluator};
 use bridgebump::solver::{Observer, Sample, simulate};
 
 fn main() {
@@ -36,14 +35,7 @@ fn simulate_case_two(bencher: divan::Bencher) {
 fn run_case_two_metrics(bencher: divan::Bencher) {
     let case = paper::case_two_slab().resolve().unwrap();
     let drive = case.drive();
-    let mut ev = Evaluator::new(
-        case.model().unwrap(),
-        ComfortOptions {
-            msdv: false,
-            ..case.comfort
-        },
-    )
-    .unwrap();
+    let mut ev = case.evaluator(false).unwrap();
     bencher.bench_local(|| divan::black_box(ev.evaluate(&drive).unwrap().mtvv_m_s2));
 }
 

@@ -7,7 +7,7 @@ use bridgebump::design::{
     parse_axis, run_sweep,
 };
 use bridgebump::modes::modes;
-use bridgebump::ride::{Evaluator, RunMetrics};
+use bridgebump::ride::RunMetrics;
 use bridgebump::scenario::Approach;
 use bridgebump::scenario::{Case, Scenario};
 use bridgebump::vehicle::Multibody;
@@ -106,6 +106,23 @@ enum Command {
     Weighting(WeightingCmd),
 }
 
+/// Everything that defines a crossing: vehicle, road, timing, comfort.
+#[derive(Args, Clone, Default)]
+struct CaseArgs {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    #[command(flatten)]
+    road: RoadArgs,
+    #[command(flatten)]
+    comfort: ComfortArgs,
+}
+
+impl CaseArgs {
+    fn scenario(&self) -> Result<Scenario> {
+        scenario(&self.vehicle, &self.road, &self.comfort)
+    }
+}
+
 /// Vehicle flags shared by every command that builds a vehicle.
 #[derive(Args, Clone, Default)]
 struct VehicleArgs {
@@ -190,11 +207,7 @@ struct ComfortArgs {
 #[derive(Args)]
 struct RunCmd {
     #[command(flatten)]
-    vehicle: VehicleArgs,
-    #[command(flatten)]
-    road: RoadArgs,
-    #[command(flatten)]
-    comfort: ComfortArgs,
+    case: CaseArgs,
     /// Print one JSON object on stdout
     #[arg(long)]
     json: bool,
@@ -226,11 +239,7 @@ struct CriteriaArgs {
 #[derive(Args)]
 struct AllowableCmd {
     #[command(flatten)]
-    vehicle: VehicleArgs,
-    #[command(flatten)]
-    road: RoadArgs,
-    #[command(flatten)]
-    comfort: ComfortArgs,
+    case: CaseArgs,
     #[command(flatten)]
     criteria: CriteriaArgs,
     /// Print one JSON object on stdout
@@ -241,11 +250,7 @@ struct AllowableCmd {
 #[derive(Args)]
 struct SweepCmd {
     #[command(flatten)]
-    vehicle: VehicleArgs,
-    #[command(flatten)]
-    road: RoadArgs,
-    #[command(flatten)]
-    comfort: ComfortArgs,
+    case: CaseArgs,
     #[command(flatten)]
     criteria: CriteriaArgs,
     /// Speeds, m/s: START:STOP:COUNT or a,b,c
@@ -290,11 +295,7 @@ struct PaperCmd {
 #[derive(Args)]
 struct ReportCmd {
     #[command(flatten)]
-    vehicle: VehicleArgs,
-    #[command(flatten)]
-    road: RoadArgs,
-    #[command(flatten)]
-    comfort: ComfortArgs,
+    case: CaseArgs,
     #[command(flatten)]
     criteria: CriteriaArgs,
     /// Also solve for the allowable value with the criteria flags (default MTVV ≤ 1.0 m/s²)
@@ -459,10 +460,9 @@ fn print_summary(case: &Case, m: &RunMetrics) {
 }
 
 fn cmd_run(c: RunCmd) -> Result<()> {
-    let case = scenario(&c.vehicle, &c.road, &c.comfort)?.resolve()?;
-    let model = case.model()?;
+    let case = c.case.scenario()?.resolve()?;
     let drive = case.drive();
-    let mut ev = Evaluator::new(model, case.comfort)?;
+    let mut ev = case.evaluator(true)?;
     let m = ev.evaluate(&drive)?;
     if m.lift_off {
         eprintln!(
@@ -740,9 +740,9 @@ fn criteria_text(cr: &Criteria) -> String {
 }
 
 fn cmd_allowable(c: AllowableCmd) -> Result<()> {
-    let case = scenario(&c.vehicle, &c.road, &c.comfort)?.resolve()?;
+    let case = c.case.scenario()?.resolve()?;
     let cr = criteria(&c.criteria)?;
-    let mut ev = Evaluator::new(case.model()?, case.comfort)?;
+    let mut ev = case.evaluator(true)?;
     let a = bridgebump::design::allowable(&case, &cr, &mut ev, SearchOptions::default())?;
     if a.metrics.lift_off && !cr.no_lift_off {
         eprintln!(
@@ -775,7 +775,7 @@ fn cmd_sweep(c: SweepCmd) -> Result<()> {
             bail!("--plot: {} must end in .svg or .png", p.display());
         }
     }
-    let base = scenario(&c.vehicle, &c.road, &c.comfort)?.resolve()?;
+    let base = c.case.scenario()?.resolve()?;
     let axis = |flag: &str, v: &Option<String>| -> Result<Vec<f64>> {
         Ok(match v {
             Some(s) => parse_axis(flag, s)?,
@@ -978,7 +978,7 @@ fn rigid_modes(case: &Case) -> Result<Vec<bridgebump::modes::Mode>> {
 }
 
 fn cmd_report(c: ReportCmd) -> Result<()> {
-    let case = scenario(&c.vehicle, &c.road, &c.comfort)?.resolve()?;
+    let case = c.case.scenario()?.resolve()?;
     let rec = bridgebump::report::figures::record_run(&case)?;
     let ms = rigid_modes(&case)?;
     let given = c.allowable
@@ -989,7 +989,7 @@ fn cmd_report(c: ReportCmd) -> Result<()> {
         || c.criteria.no_lift_off;
     let cr = criteria(&c.criteria)?;
     let allow = if given {
-        let mut ev = Evaluator::new(case.model()?, case.comfort)?;
+        let mut ev = case.evaluator(true)?;
         Some(bridgebump::design::allowable(
             &case,
             &cr,
@@ -1105,7 +1105,7 @@ fn cmd_paper(c: PaperCmd) -> Result<()> {
     let case = paper::case_one_step().resolve()?;
     let rec = record_run(&case)?;
     let cr = Criteria::default();
-    let mut ev = Evaluator::new(case.model()?, case.comfort)?;
+    let mut ev = case.evaluator(true)?;
     let a = bridgebump::design::allowable(&case, &cr, &mut ev, SearchOptions::default())?;
     let html = bridgebump::report::html::render(
         &rec,

@@ -4,7 +4,7 @@
 
 use crate::design::{Allowable, Criteria, SearchOptions, allowable};
 use crate::error::Result;
-use crate::ride::{ComfortOptions, Evaluator, RunMetrics};
+use crate::ride::RunMetrics;
 use crate::scenario::Scenario;
 use std::collections::BTreeMap;
 
@@ -127,25 +127,13 @@ fn apply(sc: &Scenario, v: Variant) -> Scenario {
 
 fn metrics(sc: &Scenario) -> Result<RunMetrics> {
     let case = sc.resolve()?;
-    let mut ev = Evaluator::new(
-        case.model()?,
-        ComfortOptions {
-            msdv: false,
-            ..case.comfort
-        },
-    )?;
+    let mut ev = case.evaluator(false)?;
     ev.evaluate(&case.drive())
 }
 
 fn allowable_of(sc: &Scenario) -> Result<Allowable> {
     let case = sc.resolve()?;
-    let mut ev = Evaluator::new(
-        case.model()?,
-        ComfortOptions {
-            msdv: false,
-            ..case.comfort
-        },
-    )?;
+    let mut ev = case.evaluator(false)?;
     allowable(
         &case,
         &Criteria::default(),

@@ -312,6 +312,17 @@ impl Case {
         }
     }
 
+    /// An evaluator for this case (MSDV included when `msdv`).
+    pub fn evaluator(&self, msdv: bool) -> Result<crate::ride::Evaluator> {
+        crate::ride::Evaluator::new(
+            self.model()?,
+            ComfortOptions {
+                msdv,
+                ..self.comfort
+            },
+        )
+    }
+
     /// The vehicle prepared for the solver.
     pub fn model(&self) -> Result<Model> {
         Model::new(

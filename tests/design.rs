@@ -6,18 +6,11 @@ use bridgebump::design::{
     run_sweep,
 };
 use bridgebump::paper;
-use bridgebump::ride::{ComfortOptions, Evaluator};
+use bridgebump::ride::Evaluator;
 use bridgebump::scenario::{Approach, Case, Scenario};
 
 fn evaluator(case: &Case) -> Evaluator {
-    Evaluator::new(
-        case.model().unwrap(),
-        ComfortOptions {
-            msdv: false,
-            ..case.comfort
-        },
-    )
-    .unwrap()
+    case.evaluator(false).unwrap()
 }
 
 fn with_step(case: &Case, u: f64) -> Case {

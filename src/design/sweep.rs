@@ -306,13 +306,7 @@ pub fn run_sweep(
                     let i = match pos {
                         Some(i) => i,
                         None => {
-                            evs.push(Evaluator::new(
-                                c.model()?,
-                                crate::ride::ComfortOptions {
-                                    msdv: false,
-                                    ..c.comfort
-                                },
-                            )?);
+                            evs.push(c.evaluator(false)?);
                             evs.len() - 1
                         }
                     };
