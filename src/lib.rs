@@ -4,6 +4,20 @@
 //! ([`profile`]); the motion is solved exactly ([`solver`]); the rider's
 //! acceleration is weighted per ISO 2631-1 ([`comfort`]). Definitions of every
 //! quantity: `SPEC.md` (shared design notes), summarised in the README.
+//!
+//! ```
+//! use bridgebump::paper;
+//!
+//! // The paper's Case II: a 10 m approach slab at slope 0.005, 33.33 m/s.
+//! let case = paper::case_two_slab().resolve().unwrap();
+//! let mut ev = case.evaluator(false).unwrap();
+//! let m = ev.evaluate(&case.drive()).unwrap();
+//! // Driving down the slab the front tire unloads below its static load,
+//! // and the largest force is above the largest static load.
+//! assert!(m.tire_min_force_n[0] < m.tire_static_force_n[0]);
+//! assert!(m.max_tire_force_n > m.tire_static_force_n[1]);
+//! assert!(m.mtvv_m_s2 > 0.0 && m.frequency_hz > 0.5);
+//! ```
 
 pub mod comfort;
 pub mod design;

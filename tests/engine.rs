@@ -639,3 +639,30 @@ fn modal_stepping_equals_dense_stepping() {
     }
     assert!(modal_used > 0, "the modal path was never taken");
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+
+    /// For any speed, step and vehicle on a rigid road, the dynamic response
+    /// is linear in the step height (superposition).
+    #[test]
+    fn response_is_linear_in_the_step(speed in 5.0f64..40.0, u in 0.001f64..0.05, kind in 0usize..4, lead in 0.0f64..3.0) {
+        let kind = VehicleKind::ALL[kind];
+        let p = VehicleParams::paper_truck();
+        let model = Model::new(Multibody::preset(kind, &p), Roadway::default(), 1e-3).unwrap();
+        let drive = |step: f64| Drive {
+            travel: Profile::step(step, 0.0).travel(Direction::Down),
+            speed_m_s: speed,
+            lead_in_m: lead,
+            duration_s: Some(2.0),
+            step_impulse: StepImpulse::Include,
+        };
+        let a = forced_response(&model, &drive(u)).unwrap();
+        let b = forced_response(&model, &drive(2.5 * u)).unwrap();
+        let (ra, rb) = (a.get("rider_acc_m_s2").unwrap(), b.get("rider_acc_m_s2").unwrap());
+        let peak = rb.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        for (x, y) in ra.iter().zip(rb) {
+            proptest::prop_assert!((2.5 * x - y).abs() <= 1e-9 * peak.max(1e-12));
+        }
+    }
+}
