@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! bridgebump — allowable differential settlement at bridge approaches.
 //!
 //! A vehicle model ([`vehicle`]) drives over an approach profile
