@@ -161,6 +161,8 @@ impl Profile {
     /// Errors name the line.
     pub fn read_csv(path: &Path) -> Result<Profile> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::file(path, e))?;
+        // Spreadsheets often save UTF-8 with a byte-order mark.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         let name = path.display().to_string();
         let mut points = Vec::new();
         let mut header_seen = false;

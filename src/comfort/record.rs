@@ -20,6 +20,8 @@ pub struct Record {
 /// Errors name the line.
 pub fn read_record(path: &Path, column: Option<&str>, fs_hz: Option<f64>) -> Result<Record> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::file(path, e))?;
+    // Spreadsheets often save UTF-8 with a byte-order mark.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut lines = text
         .lines()
         .enumerate()
