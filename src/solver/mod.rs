@@ -582,6 +582,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
         .unwrap_or(0);
     let (mut zeta, mut s_a, mut ds) = (Vec::with_capacity(max_np), Vec::new(), Vec::new());
     let mut sj = vec![0.0; max_np];
+    let mut ybuf = vec![0.0; 256 * (1 + nt)];
     let mut k = 0usize;
     let n_iv = tl.starts_s.len();
     let tol = 1e-9 * dt;
@@ -688,24 +689,30 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             while inside(k + n_steps) {
                 n_steps += 1;
             }
-            let k0 = k;
-            modal::run(
-                &md.step,
-                &md.out_z,
-                &mut zeta,
-                &mut sj[..np],
-                &ds,
-                n_out,
-                n_steps,
-                |j, y| {
-                    let jj = (j + 1) as f64;
+            // Blocks of steps computed in registers, then handed to the observer.
+            const BLOCK: usize = 256;
+            let mut done = 0;
+            while done < n_steps {
+                let m = (n_steps - done).min(BLOCK);
+                modal::run(
+                    &md.step,
+                    &md.out_z,
+                    &mut zeta,
+                    &mut sj[..np],
+                    &ds,
+                    n_out,
+                    m,
+                    &mut ybuf,
+                );
+                for (j, y) in ybuf.chunks_exact(n_out).take(m).enumerate() {
+                    let jj = (done + j + 1) as f64;
                     for r in 0..n_out {
                         out[r] = y[r] + o_a[r] + jj * d_o[r];
                     }
                     for i in 0..nt {
                         xi_k[i] = xi_a[i] + jj * dt * rate[i];
                     }
-                    let kk = k0 + j;
+                    let kk = k + done + j;
                     obs.sample(&Sample {
                         k: kk,
                         t_s: kk as f64 * dt,
@@ -714,8 +721,9 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                         out: &out,
                         config: cfg,
                     });
-                },
-            );
+                }
+                done += m;
+            }
             k += n_steps;
             t = (k - 1) as f64 * dt;
             let z_back = &md.basis.v * nalgebra::DVector::from_column_slice(&zeta);

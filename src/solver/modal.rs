@@ -322,12 +322,11 @@ fn avx_tick(
     }
 }
 
-/// `n_steps` samples of [`tick`] with the state held in registers: after each
-/// step, `f(j, y)` receives the step number (0-based) and the outputs
-/// `y_r = c_r·ζ`. `zeta` and `s` are updated in place.
+/// `n_steps` samples of [`tick`] with the state held in registers, the
+/// outputs of step j (0-based) written to `y[j·n_out .. (j+1)·n_out]`.
+/// `zeta` and `s` are updated in place.
 #[allow(clippy::too_many_arguments)]
-#[inline]
-pub fn run<F: FnMut(usize, &[f64])>(
+pub fn run(
     st: &ModalStep,
     outs: &ModalOutputs,
     zeta: &mut [f64],
@@ -335,8 +334,9 @@ pub fn run<F: FnMut(usize, &[f64])>(
     ds: &[f64],
     n_out: usize,
     n_steps: usize,
-    mut f: F,
+    y: &mut [f64],
 ) {
+    assert!(y.len() >= n_steps * n_out);
     let np = zeta.len();
     #[cfg(target_arch = "x86_64")]
     if super::discrete::has_avx2_fma()
@@ -347,24 +347,22 @@ pub fn run<F: FnMut(usize, &[f64])>(
     {
         // SAFETY: the features were detected; sizes are checked inside.
         match np / 4 {
-            1 => unsafe { avx_run::<1, F>(st, &outs.rows, zeta, s, ds, n_out, n_steps, f) },
-            2 => unsafe { avx_run::<2, F>(st, &outs.rows, zeta, s, ds, n_out, n_steps, f) },
-            3 => unsafe { avx_run::<3, F>(st, &outs.rows, zeta, s, ds, n_out, n_steps, f) },
-            _ => unsafe { avx_run::<4, F>(st, &outs.rows, zeta, s, ds, n_out, n_steps, f) },
+            1 => unsafe { avx_run::<1>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
+            2 => unsafe { avx_run::<2>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
+            3 => unsafe { avx_run::<3>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
+            _ => unsafe { avx_run::<4>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
         }
         return;
     }
-    let mut out = vec![0.0; n_out];
     for j in 0..n_steps {
-        tick(st, zeta, s, ds, outs, &mut out);
-        f(j, &out);
+        tick(st, zeta, s, ds, outs, &mut y[j * n_out..(j + 1) * n_out]);
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 #[allow(clippy::too_many_arguments)]
-fn avx_run<const G: usize, F: FnMut(usize, &[f64])>(
+fn avx_run<const G: usize>(
     st: &ModalStep,
     rows: &[f64],
     zeta: &mut [f64],
@@ -372,11 +370,11 @@ fn avx_run<const G: usize, F: FnMut(usize, &[f64])>(
     ds: &[f64],
     n_out: usize,
     n_steps: usize,
-    mut f: F,
+    y: &mut [f64],
 ) {
     use std::arch::x86_64::*;
     let n = 4 * G;
-    assert!(n_out <= 4 && rows.len() >= n * n_out);
+    assert!(n_out <= 4 && rows.len() >= n * n_out && y.len() >= n_steps * n_out);
     assert!(
         [st.alpha.len(), st.beta.len(), zeta.len(), s.len(), ds.len()]
             .iter()
@@ -400,7 +398,6 @@ fn avx_run<const G: usize, F: FnMut(usize, &[f64])>(
             }
         })
     });
-    let mut y = [0.0f64; 4];
     for j in 0..n_steps {
         for g in 0..G {
             let zs = _mm256_permute_pd(z[g], 0b0101);
@@ -414,9 +411,8 @@ fn avx_run<const G: usize, F: FnMut(usize, &[f64])>(
             }
             let hi = _mm256_extractf128_pd(acc, 1);
             let sum = _mm_add_pd(hi, _mm256_castpd256_pd128(acc));
-            y[r] = _mm_cvtsd_f64(_mm_add_sd(sum, _mm_unpackhi_pd(sum, sum)));
+            y[j * n_out + r] = _mm_cvtsd_f64(_mm_add_sd(sum, _mm_unpackhi_pd(sum, sum)));
         }
-        f(j, &y[..n_out]);
     }
     for g in 0..G {
         // SAFETY: 4g + 3 < n <= zeta.len(), s.len() (asserted).
