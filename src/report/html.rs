@@ -54,6 +54,26 @@ pub fn render(
     let m = &r.metrics;
     let mut inputs = Vec::new();
     flatten("", &r.case.inputs_json(), &mut inputs);
+    // Vehicle parameters by the paper's symbol, with units, in the paper's order.
+    let (mut params, mut other): (Vec<_>, Vec<_>) = inputs
+        .into_iter()
+        .partition(|(k, _)| k.starts_with("params."));
+    params.sort_by_key(|(k, _)| {
+        crate::vehicle::PARAM_NAMES
+            .iter()
+            .position(|(n, _)| Some(*n) == k.strip_prefix("params."))
+            .unwrap_or(usize::MAX)
+    });
+    for (k, _) in params.iter_mut() {
+        let name = k.trim_start_matches("params.").to_string();
+        let unit = crate::vehicle::PARAM_NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or("", |(_, u)| *u);
+        *k = format!("vehicle parameter {name} ({unit})");
+    }
+    other.extend(params);
+    let inputs = other;
     let mut metrics = vec![
         (
             "MTVV (m/s²)".to_string(),
