@@ -666,3 +666,118 @@ proptest::proptest! {
         }
     }
 }
+
+/// A quarter car leaving a rigid deck for a compliant pavement down a step,
+/// integrated by RK4 from its equations written out by hand, with the jump
+/// conditions derived from impulse balance: the tire/roadway dampers carry
+/// the impulse of the drop Δ = −(u + P/k) while the springs do not.
+/// `c_road = None`: the series tire k' = n/(n+1)·k_t, c' = n/(n+1)·c_t;
+/// `Some(c)`: a massless node between tire and roadway.
+fn quarter_car_compliant_rk4(
+    u: f64,
+    k: f64,
+    c_road: Option<f64>,
+    dt: f64,
+    n: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let p = VehicleParams::paper_truck();
+    let m4 = p.m * p.b / (p.b + p.d);
+    let (m2, k2, c2, kt, ct) = (p.m2, p.k2, p.c2, p.k3, p.c3);
+    let p_static = (m4 + p.m2) * 9.81;
+    let xi = -p_static / k; // the pavement under its static load
+    let delta = xi - u;
+    // state: y4, v4, y2, v2, w (node; unused for the series tire)
+    let mut s = [u, 0.0, u, 0.0, u];
+    match c_road {
+        None => {
+            let nn = k / kt;
+            let cs = nn / (nn + 1.0) * ct;
+            s[3] += cs * delta / m2;
+        }
+        Some(c) => {
+            s[4] = u + c * delta / (c + ct);
+            s[3] += ct * c * delta / (c + ct) / m2;
+        }
+    }
+    let tire = |s: &[f64; 5]| -> (f64, f64) {
+        // (dynamic tire force on the axle, node velocity)
+        match c_road {
+            None => {
+                let nn = k / kt;
+                let (ks, cs) = (nn / (nn + 1.0) * kt, nn / (nn + 1.0) * ct);
+                (ks * (xi - s[2]) + cs * (0.0 - s[3]), 0.0)
+            }
+            Some(c) => {
+                let wd = (k * (xi - s[4]) - kt * (s[4] - s[2]) + ct * s[3]) / (c + ct);
+                (kt * (s[4] - s[2]) + ct * (wd - s[3]), wd)
+            }
+        }
+    };
+    let f = |s: &[f64; 5]| -> [f64; 5] {
+        let (ft, wd) = tire(s);
+        let fs = k2 * (s[0] - s[2]) + c2 * (s[1] - s[3]);
+        [s[1], -fs / m4, s[3], (fs + ft) / m2, wd]
+    };
+    let (mut acc, mut force) = (Vec::new(), Vec::new());
+    let record = |s: &[f64; 5], acc: &mut Vec<f64>, force: &mut Vec<f64>| {
+        acc.push(f(s)[1]);
+        force.push(p_static + tire(s).0);
+    };
+    record(&s, &mut acc, &mut force);
+    let sub = 50;
+    let h = dt / sub as f64;
+    for _ in 1..n {
+        for _ in 0..sub {
+            let add = |a: &[f64; 5], b: &[f64; 5], x: f64| {
+                std::array::from_fn::<f64, 5, _>(|i| a[i] + x * b[i])
+            };
+            let k1 = f(&s);
+            let k2_ = f(&add(&s, &k1, h / 2.0));
+            let k3_ = f(&add(&s, &k2_, h / 2.0));
+            let k4_ = f(&add(&s, &k3_, h));
+            for i in 0..5 {
+                s[i] += h / 6.0 * (k1[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
+            }
+        }
+        record(&s, &mut acc, &mut force);
+    }
+    (acc, force)
+}
+
+#[test]
+fn compliant_pavement_matches_an_independent_integration() {
+    let p = VehicleParams::paper_truck();
+    let (u, k, v, dt) = (0.01, 6e6, 20.0, 1e-3);
+    for c_road in [None, Some(5e4), Some(500.0)] {
+        let model = Model::new(
+            Multibody::preset(VehicleKind::QuarterCar, &p),
+            Roadway {
+                stiffness_n_m: Some(k),
+                damping_n_s_m: c_road,
+                compliance: Compliance::Switched,
+            },
+            dt,
+        )
+        .unwrap();
+        let drive = Drive {
+            travel: Profile::step(u, 0.0).travel(Direction::Down),
+            speed_m_s: v,
+            lead_in_m: 0.0,
+            duration_s: Some(2.0),
+            step_impulse: StepImpulse::Include,
+        };
+        let r = forced_response(&model, &drive).unwrap();
+        let n = r.time_s.len();
+        let (acc, force) = quarter_car_compliant_rk4(u, k, c_road, dt, n);
+        let load = p.static_loads_n(VehicleKind::QuarterCar)[0];
+        let da = max_rel_diff(&acc, r.get("rider_acc_m_s2").unwrap());
+        let df = max_rel_diff(
+            &dynamic(&force, load),
+            &dynamic(r.get("tire_force_front_n").unwrap(), load),
+        );
+        assert!(
+            da < 1e-6 && df < 1e-6,
+            "c = {c_road:?}: rider {da:e}, tire {df:e}"
+        );
+    }
+}
