@@ -197,7 +197,11 @@ struct Rk4Out {
 }
 
 /// RK4 at `sub` substeps per `dt`, splitting at every breakpoint crossing;
-/// road jumps give the axle the damper impulse `c_t·Δ/m_axle`.
+/// road jumps give the axle the damper impulse `c_t·Δ/m_axle` (with the
+/// damping in force after the jump). `roadway = Some((k, series))`: on the
+/// pavement (x ≥ its start) — or everywhere when `series` — each tire is the
+/// series tire `n/(n+1)·(k_t, c_t)`, n = k/k_t, and on the pavement the road
+/// sits `P_static/k` lower (SPEC §2).
 fn rk4_reference(
     p: &VehicleParams,
     profile: &Profile,
@@ -205,16 +209,48 @@ fn rk4_reference(
     dt: f64,
     n: usize,
     sub: usize,
+    roadway: Option<(f64, bool)>,
 ) -> Rk4Out {
     let l = p.b + p.d;
+    let loads = p.static_loads_n(VehicleKind::FiveDof);
+    let x_pave = profile.pavement_from_x_m.unwrap_or(f64::INFINITY);
+    let on_pavement = |x: f64| roadway.is_some() && x >= x_pave;
+    // Tire (k, c) of wheel i at position x, and the road offset there.
+    let tire_at = |i: usize, x: f64| -> (f64, f64, f64) {
+        let (kt, ct) = if i == 0 { (p.k3, p.c3) } else { (p.k5, p.c5) };
+        match roadway {
+            Some((k, series)) if series || on_pavement(x) => {
+                let f = (k / kt) / (k / kt + 1.0);
+                let off = if on_pavement(x) { -loads[i] / k } else { 0.0 };
+                (f * kt, f * ct, off)
+            }
+            _ => (kt, ct, 0.0),
+        }
+    };
+    let with_tires = |x0: f64, x1: f64| -> VehicleParams {
+        let (a, b) = (tire_at(0, x0), tire_at(1, x1));
+        VehicleParams {
+            k3: a.0,
+            c3: a.1,
+            k5: b.0,
+            c5: b.1,
+            ..*p
+        }
+    };
     let breaks: Vec<f64> = profile.breaks.iter().map(|b| b.x_m).collect();
     let s0 = breaks[0];
     let pos = |t: f64, i: usize| s0 + v * t - if i == 0 { 0.0 } else { l };
     let mut events: Vec<(f64, usize, f64)> = Vec::new(); // (time, wheel, jump)
     for (bi, &x) in breaks.iter().enumerate() {
         let jump = profile.breaks[bi].z_after_m - profile.breaks[bi].z_before_m;
-        events.push(((x - s0) / v, 0, jump));
-        events.push(((x - s0 + l) / v, 1, jump));
+        for wheel in 0..2 {
+            let off = tire_at(wheel, x + 1e-9).2 - tire_at(wheel, x - 1e-9).2;
+            events.push((
+                (x - s0 + if wheel == 0 { 0.0 } else { l }) / v,
+                wheel,
+                jump + off,
+            ));
+        }
     }
     events.sort_by(|a, b| a.0.total_cmp(&b.0));
     // Initial state: at rest on the level deck, height under the wheels.
@@ -222,13 +258,13 @@ fn rk4_reference(
     let mut q = [z0; 5];
     q[4] = 0.0;
     let mut qd = [0.0; 5];
-    let loads = p.static_loads_n(VehicleKind::FiveDof);
     let xi_at = |t: f64, eps: f64| -> ([f64; 2], [f64; 2]) {
         let mut xi = [0.0; 2];
         let mut xid = [0.0; 2];
         for i in 0..2 {
-            let (z, sl) = road(profile, pos(t, i) + eps);
-            xi[i] = z;
+            let x = pos(t, i) + eps;
+            let (z, sl) = road(profile, x);
+            xi[i] = z + tire_at(i, x).2;
             xid[i] = sl * v;
         }
         (xi, xid)
@@ -239,7 +275,7 @@ fn rk4_reference(
         for i in 0..2 {
             xi[i] += xid[i] * (t - mid);
         }
-        paper_accel(p, q, qd, xi, xid)
+        paper_accel(&with_tires(pos(mid, 0), pos(mid, 1)), q, qd, xi, xid)
     };
     let mut out = Rk4Out {
         rider_acc: Vec::new(),
@@ -250,23 +286,25 @@ fn rk4_reference(
     let mut ev = 0;
     let apply_events = |t: f64, ev: &mut usize, qd: &mut [f64; 5]| {
         while *ev < events.len() && events[*ev].0 <= t + 1e-12 {
-            let (_, wheel, jump) = events[*ev];
+            let (te, wheel, jump) = events[*ev];
+            let c_after = tire_at(wheel, pos(te, wheel) + 1e-9).1;
             if wheel == 0 {
-                qd[1] += p.c3 * jump / p.m2;
+                qd[1] += c_after * jump / p.m2;
             } else {
-                qd[2] += p.c5 * jump / p.m3;
+                qd[2] += c_after * jump / p.m3;
             }
             *ev += 1;
         }
     };
     let record = |t: f64, q: &[f64; 5], qd: &[f64; 5], out: &mut Rk4Out| {
         let (xi, xid) = xi_at(t, 1e-9);
-        let acc = paper_accel(p, q, qd, xi, xid);
+        let pe = with_tires(pos(t, 0) + 1e-9, pos(t, 1) + 1e-9);
+        let acc = paper_accel(&pe, q, qd, xi, xid);
         out.rider_acc.push(acc[0]);
         out.force_front
-            .push(loads[0] + p.k3 * (xi[0] - q[1]) + p.c3 * (xid[0] - qd[1]));
+            .push(loads[0] + pe.k3 * (xi[0] - q[1]) + pe.c3 * (xid[0] - qd[1]));
         out.force_rear
-            .push(loads[1] + p.k5 * (xi[1] - q[2]) + p.c5 * (xid[1] - qd[2]));
+            .push(loads[1] + pe.k5 * (xi[1] - q[2]) + pe.c5 * (xid[1] - qd[2]));
     };
     apply_events(0.0, &mut ev, &mut qd);
     record(0.0, &q, &qd, &mut out);
@@ -328,16 +366,23 @@ fn dynamic(a: &[f64], load: f64) -> Vec<f64> {
     a.iter().map(|v| v - load).collect()
 }
 
-fn check_against_rk4(profile: Profile, duration: f64) {
+fn check_against_rk4(profile: Profile, duration: f64, roadway: Option<(f64, bool)>) {
     let p = VehicleParams::paper_truck();
     let v = 33.33;
     let dt = 1e-3;
-    let model = Model::new(
-        Multibody::preset(VehicleKind::FiveDof, &p),
-        Roadway::default(),
-        dt,
-    )
-    .unwrap();
+    let rw = match roadway {
+        None => Roadway::default(),
+        Some((k, series)) => Roadway {
+            stiffness_n_m: Some(k),
+            damping_n_s_m: None,
+            compliance: if series {
+                Compliance::Series
+            } else {
+                Compliance::Switched
+            },
+        },
+    };
+    let model = Model::new(Multibody::preset(VehicleKind::FiveDof, &p), rw, dt).unwrap();
     let drive = Drive {
         travel: profile.travel(Direction::Down),
         speed_m_s: v,
@@ -347,7 +392,7 @@ fn check_against_rk4(profile: Profile, duration: f64) {
     };
     let resp = forced_response(&model, &drive).unwrap();
     let n = resp.time_s.len();
-    let rk = rk4_reference(&p, &profile, v, dt, n, 40);
+    let rk = rk4_reference(&p, &profile, v, dt, n, 40, roadway);
 
     let loads = p.static_loads_n(VehicleKind::FiveDof);
     let acc = max_rel_diff(&rk.rider_acc, resp.get("rider_acc_m_s2").unwrap());
@@ -367,12 +412,20 @@ fn check_against_rk4(profile: Profile, duration: f64) {
 
 #[test]
 fn exact_solver_matches_rk4_case_one_step() {
-    check_against_rk4(Profile::step(0.01, 0.0), 3.0);
+    check_against_rk4(Profile::step(0.01, 0.0), 3.0, None);
+}
+
+#[test]
+fn exact_solver_matches_rk4_on_compliant_roadways() {
+    for series in [false, true] {
+        check_against_rk4(Profile::step(0.01, 0.0), 3.0, Some((6e6, series)));
+        check_against_rk4(Profile::slab(0.005, 10.0, 0.0), 3.0, Some((6e6, series)));
+    }
 }
 
 #[test]
 fn exact_solver_matches_rk4_case_two_slab() {
-    check_against_rk4(Profile::slab(0.005, 10.0, 0.0), 3.0);
+    check_against_rk4(Profile::slab(0.005, 10.0, 0.0), 3.0, None);
 }
 
 fn run(
