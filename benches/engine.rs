@@ -2,30 +2,55 @@
 //! Case II, 8 s at 1 ms).
 
 use bridgebump::paper;
-use bridgebump::solver::{Observer, Sample, simulate};
+use bridgebump::solver::{Block, Observer, Sample, simulate};
 
 fn main() {
     divan::main();
 }
 
-struct Sink(f64);
-impl Observer for Sink {
-    fn sample(&mut self, s: &Sample<'_>) {
-        self.0 += s.rider_acc_m_s2() + s.tire_force_dynamic_n(0) + s.tire_force_dynamic_n(1);
+/// What a metrics run keeps of each sample: the rider acceleration and the
+/// tire-force extremes.
+struct Sink {
+    rider: Vec<f64>,
+    extremes: [f64; 4],
+}
+
+impl Sink {
+    fn take(&mut self, out: &[f64]) {
+        self.rider.push(out[0]);
+        for (i, &f) in out[1..].iter().enumerate() {
+            self.extremes[2 * i] = self.extremes[2 * i].max(f);
+            self.extremes[2 * i + 1] = self.extremes[2 * i + 1].min(f);
+        }
     }
 }
 
-/// The solver alone: Case II, 8 s at dt = 1 ms, rider acceleration and tire
-/// forces read at every sample.
+impl Observer for Sink {
+    fn sample(&mut self, s: &Sample<'_>) {
+        self.take(s.out);
+    }
+    fn block(&mut self, b: &Block<'_>) {
+        for out in b.outs.chunks_exact(b.n_out) {
+            self.take(out);
+        }
+    }
+}
+
+/// The solver alone: Case II, 8 s at dt = 1 ms, the rider acceleration of
+/// every sample kept and the tire-force extremes tracked.
 #[divan::bench]
 fn simulate_case_two(bencher: divan::Bencher) {
     let case = paper::case_two_slab().resolve().unwrap();
     let model = case.model().unwrap();
     let drive = case.drive();
+    let mut sink = Sink {
+        rider: Vec::with_capacity(8001),
+        extremes: [0.0; 4],
+    };
     bencher.bench_local(|| {
-        let mut sink = Sink(0.0);
+        sink.rider.clear();
         simulate(&model, &drive, &mut sink).unwrap();
-        divan::black_box(sink.0)
+        divan::black_box(sink.extremes[0])
     });
 }
 

@@ -7,7 +7,7 @@ use crate::comfort::{
     msdv_m_s1_5, vibration_frequency_hz,
 };
 use crate::error::Result;
-use crate::solver::{Drive, Model, Observer, Sample, simulate};
+use crate::solver::{Block, Drive, Model, Observer, Sample, simulate};
 
 /// How the rider's acceleration is judged (SPEC §3).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,7 +80,29 @@ struct Collector {
     tmin: Vec<f64>,
 }
 
+impl Collector {
+    #[inline]
+    fn take(&mut self, out: &[f64]) {
+        self.rider.push(out[0]);
+        // Extremes of the dynamic part; the static loads are added at the end.
+        for ((&f, hi), lo) in out[1..].iter().zip(&mut self.tmax).zip(&mut self.tmin) {
+            if f > *hi {
+                *hi = f;
+            }
+            if f < *lo {
+                *lo = f;
+            }
+        }
+    }
+}
+
 impl Observer for Collector {
+    fn block(&mut self, b: &Block<'_>) {
+        for out in b.outs.chunks_exact(b.n_out) {
+            self.take(out);
+        }
+    }
+
     fn start(&mut self, n: usize, _dt: f64) {
         self.rider.clear();
         self.rider.reserve(n);
@@ -89,16 +111,7 @@ impl Observer for Collector {
     }
     #[inline]
     fn sample(&mut self, s: &Sample<'_>) {
-        self.rider.push(s.out[0]);
-        // Extremes of the dynamic part; the static loads are added at the end.
-        for ((&f, hi), lo) in s.out[1..].iter().zip(&mut self.tmax).zip(&mut self.tmin) {
-            if f > *hi {
-                *hi = f;
-            }
-            if f < *lo {
-                *lo = f;
-            }
-        }
+        self.take(s.out);
     }
 }
 

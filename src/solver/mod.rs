@@ -463,6 +463,53 @@ pub trait Observer {
     fn wants_state(&self) -> bool {
         false
     }
+    /// Called for a run of consecutive samples computed together (the modal
+    /// path); the default hands them to [`Observer::sample`] one by one.
+    fn block(&mut self, b: &Block<'_>) {
+        // Up to 8 tires on the stack (no allocation in the time loop).
+        let mut buf = [0.0f64; 8];
+        let mut heap = Vec::new();
+        let xi: &mut [f64] = if b.xi0.len() <= buf.len() {
+            &mut buf[..b.xi0.len()]
+        } else {
+            heap.resize(b.xi0.len(), 0.0);
+            &mut heap
+        };
+        for (j, out) in b.outs.chunks_exact(b.n_out).enumerate() {
+            for (x, (x0, dx)) in xi.iter_mut().zip(b.xi0.iter().zip(b.dxi)) {
+                *x = x0 + (j as f64) * dx;
+            }
+            let k = b.k0 + j;
+            self.sample(&Sample {
+                k,
+                t_s: k as f64 * b.dt_s,
+                w: None,
+                xi,
+                out,
+                config: b.config,
+            });
+        }
+    }
+}
+
+/// Consecutive samples `k0 .. k0 + n` computed together: their outputs
+/// (rider acceleration, then each tire's dynamic force) sample after sample,
+/// and the road heights, linear in the sample number.
+pub struct Block<'a> {
+    /// Index of the first sample.
+    pub k0: usize,
+    /// Sampling interval, s.
+    pub dt_s: f64,
+    /// Outputs per sample.
+    pub n_out: usize,
+    /// `n · n_out` outputs.
+    pub outs: &'a [f64],
+    /// Road heights at the first sample, m.
+    pub xi0: &'a [f64],
+    /// Change of the road heights per sample, m.
+    pub dxi: &'a [f64],
+    /// The configuration in force.
+    pub config: &'a Config,
 }
 
 /// Road inputs of interval `iv`: heights at time `t0` and rates, per wheel.
@@ -583,6 +630,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
     let (mut zeta, mut s_a, mut ds) = (Vec::with_capacity(max_np), Vec::new(), Vec::new());
     let mut sj = vec![0.0; max_np];
     let mut ybuf = vec![0.0; 256 * (1 + nt)];
+    let mut dxi = vec![0.0; nt];
     let mut k = 0usize;
     let n_iv = tl.starts_s.len();
     let tol = 1e-9 * dt;
@@ -704,24 +752,26 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                     m,
                     &mut ybuf,
                 );
-                for (j, y) in ybuf.chunks_exact(n_out).take(m).enumerate() {
+                for (j, y) in ybuf.chunks_exact_mut(n_out).take(m).enumerate() {
                     let jj = (done + j + 1) as f64;
                     for r in 0..n_out {
-                        out[r] = y[r] + o_a[r] + jj * d_o[r];
+                        y[r] += o_a[r] + jj * d_o[r];
                     }
-                    for i in 0..nt {
-                        xi_k[i] = xi_a[i] + jj * dt * rate[i];
-                    }
-                    let kk = k + done + j;
-                    obs.sample(&Sample {
-                        k: kk,
-                        t_s: kk as f64 * dt,
-                        w: None,
-                        xi: &xi_k,
-                        out: &out,
-                        config: cfg,
-                    });
                 }
+                let jj = (done + 1) as f64;
+                for i in 0..nt {
+                    xi_k[i] = xi_a[i] + jj * dt * rate[i];
+                    dxi[i] = dt * rate[i];
+                }
+                obs.block(&Block {
+                    k0: k + done,
+                    dt_s: dt,
+                    n_out,
+                    outs: &ybuf[..m * n_out],
+                    xi0: &xi_k,
+                    dxi: &dxi,
+                    config: cfg,
+                });
                 done += m;
             }
             k += n_steps;
