@@ -242,6 +242,26 @@ pub struct SpectrumWorkspace {
 /// Goertzel recurrences, so that their latency chains overlap).
 fn dtft_mag<const N: usize>(x: &[f64], mean: f64, f_hz: [f64; N], dt_s: f64) -> [f64; N] {
     let c: [f64; N] = f_hz.map(|f| 2.0 * (2.0 * std::f64::consts::PI * f * dt_s).cos());
+    #[cfg(target_arch = "x86_64")]
+    let (s1, s2) = if crate::solver::discrete::has_avx2_fma() {
+        // SAFETY: the features were detected.
+        unsafe { goertzel_avx(x, mean, &c) }
+    } else {
+        goertzel(x, mean, &c)
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let (s1, s2) = goertzel(x, mean, &c);
+    std::array::from_fn(|i| {
+        (s1[i] * s1[i] + s2[i] * s2[i] - c[i] * s1[i] * s2[i])
+            .max(0.0)
+            .sqrt()
+    })
+}
+
+/// The Goertzel recurrences `s_n = u_n + c·s_{n−1} − s_{n−2}` for N
+/// coefficients at once; returns the last two states.
+#[inline(always)]
+fn goertzel<const N: usize>(x: &[f64], mean: f64, c: &[f64; N]) -> ([f64; N], [f64; N]) {
     let (mut s1, mut s2) = ([0.0_f64; N], [0.0_f64; N]);
     for &v in x {
         let u = v - mean;
@@ -251,11 +271,14 @@ fn dtft_mag<const N: usize>(x: &[f64], mean: f64, f_hz: [f64; N], dt_s: f64) -> 
             s1[i] = s0;
         }
     }
-    std::array::from_fn(|i| {
-        (s1[i] * s1[i] + s2[i] * s2[i] - c[i] * s1[i] * s2[i])
-            .max(0.0)
-            .sqrt()
-    })
+    (s1, s2)
+}
+
+/// [`goertzel`] compiled for AVX2/FMA (the N chains vectorize).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn goertzel_avx<const N: usize>(x: &[f64], mean: f64, c: &[f64; N]) -> ([f64; N], [f64; N]) {
+    goertzel(x, mean, c)
 }
 
 /// The vertex of the parabola through (−h, ym), (0, y0), (h, yp), as a

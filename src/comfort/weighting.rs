@@ -341,7 +341,12 @@ impl DiscreteWeighting {
         };
         let v = |k: usize| (14.0 * u(k as isize) - u(k as isize - 1) - u(k as isize + 1)) / 12.0;
         let mut vs = Vec::with_capacity(n);
-        vs.extend((0..n).map(v));
+        vs.push(v(0));
+        // Interior samples without the edge cases: (14 u_k − u_{k−1} − u_{k+1})/12.
+        vs.extend(input.windows(3).map(|w| (14.0 * w[1] - w[0] - w[2]) / 12.0));
+        if n >= 2 {
+            vs.push(v(n - 1));
+        }
         filter_run(
             &m.step,
             &m.g0,
