@@ -1,8 +1,11 @@
 //! The exact solver (issue 2, item 3): a vehicle crossing a piecewise-linear
 //! road is an LTI system between the instants a wheel crosses a breakpoint
 //! (the paper's phases). [`simulate`] steps exactly to each such instant and
-//! uses the first-order-hold exponential ([`discrete::Step`]) in between,
-//! with the uniform-`dt` step cached per contact configuration.
+//! uses the first-order-hold exponential in between: the uniform-`dt` step is
+//! computed once per contact configuration, in real modal form
+//! ([`modal`], O(n) a step) where the basis is well conditioned and densely
+//! ([`discrete::Step`]) otherwise or when an observer wants the whole state;
+//! steps to and from a breakpoint instant use the modal closed forms.
 //!
 //! One entry point, [`simulate`], streams samples to an [`Observer`];
 //! [`forced_response`] records them all into a [`TimeResponse`] with named
