@@ -13,6 +13,15 @@ fn evaluator(case: &Case) -> Evaluator {
     case.evaluator(false).unwrap()
 }
 
+/// The allowable search with the default options.
+fn solve(
+    case: &Case,
+    cr: &Criteria,
+    ev: &mut Evaluator,
+) -> bridgebump::Result<bridgebump::design::Allowable> {
+    allowable(case, cr, ev, SearchOptions::default())
+}
+
 fn with_step(case: &Case, u: f64) -> Case {
     let mut c = case.clone();
     c.approach = Approach::Step { step_m: u };
@@ -41,13 +50,7 @@ fn rigid_level_allowable_is_the_linear_prediction() {
     let mut ev = evaluator(&case);
     let m0 = ev.evaluate(&case.drive()).unwrap();
     let predicted = 0.01 * 1.0 / m0.mtvv_m_s2;
-    let a = allowable(
-        &case,
-        &Criteria::default(),
-        &mut ev,
-        SearchOptions::default(),
-    )
-    .unwrap();
+    let a = solve(&case, &Criteria::default(), &mut ev).unwrap();
     let got = a.allowable_step_m.unwrap();
     assert!((got / predicted - 1.0).abs() < 2e-4, "{got} vs {predicted}");
     assert_eq!(a.governing, Governing::Mtvv);
@@ -70,13 +73,7 @@ fn compliant_roadway_meets_the_tolerance() {
         (m2 / m1 - 2.0).abs() > 0.01,
         "MTVV should not be proportional: {m1} {m2}"
     );
-    let a = allowable(
-        &case,
-        &Criteria::default(),
-        &mut ev,
-        SearchOptions::default(),
-    )
-    .unwrap();
+    let a = solve(&case, &Criteria::default(), &mut ev).unwrap();
     let got = a.allowable_step_m.unwrap();
     let exact = bisect_step(&case, 1.0, 0.0, 0.5);
     assert!(
@@ -95,7 +92,7 @@ fn frequency_dependent_limit() {
         ..Default::default()
     };
     let mut ev = evaluator(&case);
-    let a = allowable(&case, &cr, &mut ev, SearchOptions::default()).unwrap();
+    let a = solve(&case, &cr, &mut ev).unwrap();
     let m = &a.metrics;
     let limit = curve.limit_at(m.frequency_hz);
     assert!(
@@ -104,13 +101,7 @@ fn frequency_dependent_limit() {
         m.mtvv_m_s2
     );
     // The limit used is not the 1.0 default: the curve moved the answer.
-    let plain = allowable(
-        &case,
-        &Criteria::default(),
-        &mut ev,
-        SearchOptions::default(),
-    )
-    .unwrap();
+    let plain = solve(&case, &Criteria::default(), &mut ev).unwrap();
     assert!((a.allowable_step_m.unwrap() / plain.allowable_step_m.unwrap() - limit).abs() < 1e-3);
 }
 
@@ -125,7 +116,7 @@ fn force_criteria_and_lift_off_govern_when_built_to() {
         max_tire_force_n: Some(1.05 * rear),
         ..Default::default()
     };
-    let a = allowable(&case, &cr, &mut ev, SearchOptions::default()).unwrap();
+    let a = solve(&case, &cr, &mut ev).unwrap();
     assert_eq!(a.governing, Governing::MaxTireForce);
     assert!((a.metrics.max_tire_force_n / (1.05 * rear) - 1.0).abs() < 2e-4);
     // Dynamic load factor 1.05.
@@ -133,7 +124,7 @@ fn force_criteria_and_lift_off_govern_when_built_to() {
         max_dynamic_load_factor: Some(1.05),
         ..Default::default()
     };
-    let a = allowable(&case, &cr, &mut ev, SearchOptions::default()).unwrap();
+    let a = solve(&case, &cr, &mut ev).unwrap();
     assert_eq!(a.governing, Governing::DynamicLoadFactor);
     assert!((dynamic_load_factor(&a.metrics) / 1.05 - 1.0).abs() < 2e-4);
     // Lift-off with a very loose MTVV limit.
@@ -142,7 +133,7 @@ fn force_criteria_and_lift_off_govern_when_built_to() {
         no_lift_off: true,
         ..Default::default()
     };
-    let a = allowable(&case, &cr, &mut ev, SearchOptions::default()).unwrap();
+    let a = solve(&case, &cr, &mut ev).unwrap();
     assert_eq!(a.governing, Governing::LiftOff);
     let min = a
         .metrics
@@ -165,9 +156,7 @@ fn no_bracket_is_said_clearly() {
         mtvv: MtvvLimit::Constant(1e6),
         ..Default::default()
     };
-    let e = allowable(&case, &cr, &mut ev, SearchOptions::default())
-        .unwrap_err()
-        .to_string();
+    let e = solve(&case, &cr, &mut ev).unwrap_err().to_string();
     assert!(e.contains("never bind"), "{e}");
     // A deck slope that alone violates a tiny limit.
     let mut sloped = Scenario {
@@ -182,9 +171,7 @@ fn no_bracket_is_said_clearly() {
         max_tire_force_n: Some(1.0),
         ..Default::default()
     };
-    let e = allowable(&sloped, &cr, &mut ev, SearchOptions::default())
-        .unwrap_err()
-        .to_string();
+    let e = solve(&sloped, &cr, &mut ev).unwrap_err().to_string();
     assert!(e.contains("even with no step"), "{e}");
 }
 
@@ -192,13 +179,7 @@ fn no_bracket_is_said_clearly() {
 fn allowable_slab_reports_settlement() {
     let case = paper::case_two_slab().resolve().unwrap();
     let mut ev = evaluator(&case);
-    let a = allowable(
-        &case,
-        &Criteria::default(),
-        &mut ev,
-        SearchOptions::default(),
-    )
-    .unwrap();
+    let a = solve(&case, &Criteria::default(), &mut ev).unwrap();
     let t = a.allowable_slope.unwrap();
     assert!((a.allowable_settlement_m.unwrap() - 10.0 * t).abs() < 1e-15);
     assert!((a.metrics.mtvv_m_s2 - 1.0).abs() < 2e-4);
