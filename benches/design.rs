@@ -37,11 +37,11 @@ fn sweep_10000_cases(bencher: divan::Bencher) {
         slab_slopes: (0..100).map(|i| 0.001 + 0.0001 * i as f64).collect(),
         ..Default::default()
     };
-    let points = grid.points(&base).unwrap();
+    let plan = grid.plan(&base).unwrap();
     bencher.bench_local(|| {
         let mut sum = 0.0;
         run_sweep(
-            &points,
+            &plan,
             &Task::Simulate,
             None,
             512,

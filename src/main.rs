@@ -811,7 +811,7 @@ fn cmd_sweep(c: SweepCmd) -> Result<()> {
             "--allowable: the step or slab slope is what --allowable solves for; drop --steps/--slab-slopes"
         );
     }
-    let points = grid.points(&base)?;
+    let plan = grid.plan(&base)?;
     let task = if c.allowable {
         Task::Allowable(criteria(&c.criteria)?, SearchOptions::default())
     } else {
@@ -828,7 +828,7 @@ fn cmd_sweep(c: SweepCmd) -> Result<()> {
         b.build()?
     };
     let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(points.len() as u64);
+        let b = indicatif::ProgressBar::new(plan.len() as u64);
         b.set_style(
             indicatif::ProgressStyle::with_template(
                 "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ETA {eta}",
@@ -845,7 +845,7 @@ fn cmd_sweep(c: SweepCmd) -> Result<()> {
         wr.write_record(header(c.allowable))?;
         let res = {
             run_sweep(
-                &points,
+                &plan,
                 &task,
                 Some(&pool),
                 256,

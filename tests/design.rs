@@ -192,14 +192,14 @@ fn sweep_rows(threads: usize, task: &Task) -> Vec<String> {
         speeds_m_s: vec![12.0, 20.0, 28.0],
         ..Default::default()
     };
-    let points = grid.points(&base).unwrap();
+    let plan = grid.plan(&base).unwrap();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
     let mut out = Vec::new();
     run_sweep(
-        &points,
+        &plan,
         task,
         Some(&pool),
         4,

@@ -6,4 +6,4 @@ pub mod sweep;
 pub use allowable::{
     Allowable, Criteria, Governing, LimitCurve, MtvvLimit, SearchOptions, allowable,
 };
-pub use sweep::{Grid, GridPoint, Outcome, Task, parse_axis, run_sweep};
+pub use sweep::{Grid, GridPlan, GridPoint, Outcome, Task, parse_axis, run_sweep};

@@ -84,9 +84,10 @@ pub struct GridPoint {
 }
 
 impl Grid {
-    /// Expands the grid over `base` in order vehicle → slab length →
-    /// step/slope → speed (speed varies fastest).
-    pub fn points(&self, base: &Case) -> Result<Vec<GridPoint>> {
+    /// Checks the grid over `base` and plans it: points are made on demand,
+    /// in order vehicle → slab length → step/slope → speed (speed fastest),
+    /// so a sweep of millions of cases holds only the block in progress.
+    pub fn plan(&self, base: &Case) -> Result<GridPlan> {
         let or = |v: &Vec<f64>, d: f64| if v.is_empty() { vec![d] } else { v.clone() };
         let vehicles = if self.vehicles.is_empty() {
             vec![base.vehicle]
@@ -121,40 +122,75 @@ impl Grid {
         for &l in &self.slab_lengths_m {
             crate::error::positive("--slab-lengths", l)?;
         }
-        let lengths = or(&self.slab_lengths_m, len0);
-        let amounts = if is_slab {
-            or(&self.slab_slopes, slope0)
-        } else {
-            or(&self.steps_m, step0)
-        };
-        let speeds = or(&self.speeds_m_s, base.speed_m_s);
-        let mut out =
-            Vec::with_capacity(vehicles.len() * lengths.len() * amounts.len() * speeds.len());
         for &veh in &vehicles {
-            for &len in &lengths {
-                for &amt in &amounts {
-                    for &v in &speeds {
-                        let mut c = base.clone();
-                        c.vehicle = veh;
-                        c.params.validate(veh)?;
-                        c.speed_m_s = v;
-                        c.approach = if is_slab {
-                            Approach::Slab {
-                                slope: amt,
-                                length_m: len,
-                            }
-                        } else {
-                            Approach::Step { step_m: amt }
-                        };
-                        out.push(GridPoint {
-                            index: out.len(),
-                            case: c,
-                        });
-                    }
-                }
-            }
+            base.params.validate(veh)?;
         }
-        Ok(out)
+        Ok(GridPlan {
+            base: base.clone(),
+            vehicles,
+            lengths_m: or(&self.slab_lengths_m, len0),
+            amounts: if is_slab {
+                or(&self.slab_slopes, slope0)
+            } else {
+                or(&self.steps_m, step0)
+            },
+            speeds_m_s: or(&self.speeds_m_s, base.speed_m_s),
+            is_slab,
+        })
+    }
+
+    /// Every point of the grid, in grid order (for small grids; sweeps use
+    /// [`GridPlan::point`] block by block).
+    pub fn points(&self, base: &Case) -> Result<Vec<GridPoint>> {
+        let plan = self.plan(base)?;
+        Ok((0..plan.len()).map(|i| plan.point(i)).collect())
+    }
+}
+
+/// A checked grid whose points are made on demand.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridPlan {
+    base: Case,
+    vehicles: Vec<VehicleKind>,
+    lengths_m: Vec<f64>,
+    amounts: Vec<f64>,
+    speeds_m_s: Vec<f64>,
+    is_slab: bool,
+}
+
+impl GridPlan {
+    /// The number of points.
+    pub fn len(&self) -> usize {
+        self.vehicles.len() * self.lengths_m.len() * self.amounts.len() * self.speeds_m_s.len()
+    }
+
+    /// Whether the grid has no point.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Point `index` in grid order (speed fastest).
+    pub fn point(&self, index: usize) -> GridPoint {
+        let mut i = index;
+        let speed = self.speeds_m_s[i % self.speeds_m_s.len()];
+        i /= self.speeds_m_s.len();
+        let amount = self.amounts[i % self.amounts.len()];
+        i /= self.amounts.len();
+        let length_m = self.lengths_m[i % self.lengths_m.len()];
+        i /= self.lengths_m.len();
+        let vehicle = self.vehicles[i % self.vehicles.len()];
+        let mut case = self.base.clone();
+        case.vehicle = vehicle;
+        case.speed_m_s = speed;
+        case.approach = if self.is_slab {
+            Approach::Slab {
+                slope: amount,
+                length_m,
+            }
+        } else {
+            Approach::Step { step_m: amount }
+        };
+        GridPoint { index, case }
     }
 }
 
@@ -279,12 +315,12 @@ pub enum Task {
     Allowable(Criteria, SearchOptions),
 }
 
-/// Runs `points` in parallel on `pool` (the global rayon pool without one),
+/// Runs the points of `plan` in parallel on `pool` (the global rayon pool without one),
 /// handing outcomes to `sink` in grid order, `block` points at a time
 /// (memory stays flat in the number of points). `progress` is called with
 /// the number done.
 pub fn run_sweep(
-    points: &[GridPoint],
+    plan: &GridPlan,
     task: &Task,
     pool: Option<&rayon::ThreadPool>,
     block: usize,
@@ -294,7 +330,10 @@ pub fn run_sweep(
     // One evaluator per thread and vehicle, reused across points.
     let block = block.max(1);
     let mut done = 0;
-    for chunk in points.chunks(block) {
+    let mut chunk = Vec::with_capacity(block);
+    while done < plan.len() {
+        chunk.clear();
+        chunk.extend((done..(done + block).min(plan.len())).map(|i| plan.point(i)));
         let solve = || -> Vec<Result<Outcome>> {
             chunk
                 .par_iter()
@@ -338,6 +377,35 @@ pub fn run_sweep(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A ten-million-point grid is planned without making its points, and
+    /// any point comes out in grid order.
+    #[test]
+    fn large_grids_are_made_on_demand() {
+        let base = crate::paper::case_one_step_rigid().resolve().unwrap();
+        let grid = Grid {
+            vehicles: vec![VehicleKind::FiveDof, VehicleKind::ThreeDof],
+            speeds_m_s: (1..=1000).map(f64::from).collect(),
+            steps_m: (1..=5000).map(|i| i as f64 * 1e-5).collect(),
+            ..Default::default()
+        };
+        let plan = grid.plan(&base).unwrap();
+        assert_eq!(plan.len(), 10_000_000);
+        let p = plan.point(plan.len() - 1);
+        assert_eq!(p.case.vehicle, VehicleKind::ThreeDof);
+        assert_eq!(p.case.speed_m_s, 1000.0);
+        assert_eq!(
+            p.case.approach,
+            Approach::Step {
+                step_m: 5000.0 * 1e-5
+            }
+        );
+        let q = plan.point(1001); // second step, second speed
+        assert_eq!(
+            (q.case.speed_m_s, q.case.approach.clone()),
+            (2.0, Approach::Step { step_m: 2e-5 })
+        );
+    }
 
     #[test]
     fn axes() {
