@@ -205,6 +205,8 @@ fn bad_input_is_refused_clearly() {
     run_err(&["run", "--set", "c2=-1"], "c2");
     run_err(&["run", "--set", "J=nan"], "J");
     run_err(&["run", "--speed", "0"], "--speed");
+    run_err(&["run", "--speed", "1e-9"], "--duration");
+    run_err(&["sweep", "--speeds", "1e-9"], "--duration");
     run_err(&["run", "--dt", "-0.001"], "--dt");
     run_err(&["run", "--duration", "0"], "--duration");
     run_err(&["run", "--step", "inf"], "--step");

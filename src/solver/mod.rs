@@ -419,6 +419,9 @@ impl Drive {
     }
 }
 
+/// The most samples one simulation records (50 million: 14 h at 1 ms).
+pub const MAX_SAMPLES: usize = 50_000_000;
+
 /// One output sample handed to an [`Observer`].
 pub struct Sample<'a> {
     /// Sample index (t = k·dt).
@@ -593,7 +596,18 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
         .collect();
     let tl = drive.timeline(&behind)?;
     let dt = model.dt_s;
-    let n_steps = (tl.duration_s / dt).round() as usize;
+    let n_samples = (tl.duration_s / dt).round() + 1.0;
+    if n_samples.is_nan() || n_samples > MAX_SAMPLES as f64 {
+        return Err(Error::invalid(
+            "--duration",
+            format!(
+                "a record of {:.3e} s at dt = {dt} s is {n_samples:.3e} samples, over the limit of {MAX_SAMPLES}; \
+                 shorten --duration, raise --dt, or raise --speed (the default duration is the rear axle's crossing + 5 s)",
+                tl.duration_s
+            ),
+        ));
+    }
+    let n_steps = n_samples as usize - 1;
     let nt = behind.len();
     obs.start(n_steps + 1, dt);
 
