@@ -263,7 +263,8 @@ pub fn row(p: &GridPoint, o: &Outcome) -> Vec<String> {
     let mut r = vec![
         c.vehicle.name().to_string(),
         format!("{}", c.speed_m_s),
-        format!("{}", c.speed_m_s * 3.6),
+        // km/h rounded to 1e-9 so that 30 km/h does not print as 30.000000000000004.
+        format!("{}", (c.speed_m_s * 3.6 * 1e9).round() / 1e9),
     ];
     match o {
         Outcome::Run(m) => {
