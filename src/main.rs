@@ -1,12 +1,13 @@
 //! `bridgebump` command line: parses arguments, calls the library, prints.
 
 use anyhow::{Context, Result, bail};
-use bridgebump::comfort::{self, Averaging, DiscreteWeighting, MetricsAccumulator, Weighting};
+use bridgebump::comfort::{self, Averaging, Weighting};
 use bridgebump::design::{
     Allowable, Criteria, Governing, Grid, LimitCurve, MtvvLimit, Outcome, SearchOptions, Task,
     parse_axis, run_sweep,
 };
 use bridgebump::modes::modes;
+use bridgebump::report::html::criteria_summary;
 use bridgebump::ride::RunMetrics;
 use bridgebump::scenario::Approach;
 use bridgebump::scenario::{Case, Scenario};
@@ -559,20 +560,15 @@ fn cmd_comfort(c: ComfortCmd) -> Result<()> {
         None => Averaging::Linear,
     };
     let tau = bridgebump::error::positive("--tau", c.comfort.tau.unwrap_or(1.0))?;
-    let weighted = match weighting {
-        Some(w) => DiscreteWeighting::new(w, rec.dt_s).apply(&rec.samples),
-        None => rec.samples.clone(),
+    let options = comfort::ComfortOptions {
+        weighting,
+        averaging,
+        tau_s: tau,
+        msdv: true,
     };
-    let mut acc = MetricsAccumulator::new(averaging, tau, rec.dt_s);
-    for &a in &weighted {
-        acc.push(a);
-    }
-    let wm = acc.metrics();
-    let freq = comfort::vibration_frequency_hz(&rec.samples, rec.dt_s, &mut Default::default());
-    let msdv = comfort::msdv_m_s1_5(
-        &DiscreteWeighting::new(Weighting::Wf, rec.dt_s).apply(&rec.samples),
-        rec.dt_s,
-    );
+    let rm = comfort::Analyser::new(options, rec.dt_s)?.analyse(&rec.samples);
+    let (wm, freq) = (rm.weighted, rm.frequency_hz);
+    let msdv = rm.msdv_m_s1_5.unwrap_or(f64::NAN);
     let wname = weighting.map_or("none", |w| w.name());
     if c.json {
         let v = serde_json::json!({
@@ -693,7 +689,7 @@ fn allowable_sentence(case: &Case, cr: &Criteria, a: &Allowable) -> String {
         case.speed_m_s,
         case.speed_m_s * 3.6
     );
-    let crit = criteria_text(cr);
+    let crit = criteria_summary(cr);
     let m = &a.metrics;
     let gov = match a.governing {
         Governing::Mtvv => format!(
@@ -735,10 +731,6 @@ fn allowable_sentence(case: &Case, cr: &Criteria, a: &Allowable) -> String {
     }
 }
 
-fn criteria_text(cr: &Criteria) -> String {
-    bridgebump::report::html::criteria_summary(cr)
-}
-
 fn cmd_allowable(c: AllowableCmd) -> Result<()> {
     let case = c.case.scenario()?.resolve()?;
     let cr = criteria(&c.criteria)?;
@@ -753,7 +745,7 @@ fn cmd_allowable(c: AllowableCmd) -> Result<()> {
         let mut v = serde_json::to_value(&a)?;
         if let Some(o) = v.as_object_mut() {
             o.insert("inputs".into(), case.inputs_json());
-            o.insert("criteria".into(), serde_json::json!(criteria_text(&cr)));
+            o.insert("criteria".into(), serde_json::json!(criteria_summary(&cr)));
         }
         outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
@@ -943,7 +935,7 @@ fn sweep_chart(
                 } else {
                     "step at the joint"
                 },
-                criteria_text(cr)
+                criteria_summary(cr)
             ),
             if slab {
                 "allowable settlement Δh (mm)".to_string()

@@ -2,36 +2,10 @@
 //! ([`crate::comfort`]) put together — tire forces (SPEC §3: `F_max`),
 //! rider acceleration, MTVV and the other weighted metrics, vibration frequency.
 
-use crate::comfort::{
-    Averaging, DiscreteWeighting, MetricsAccumulator, SpectrumWorkspace, Weighting, comfort_band,
-    msdv_m_s1_5, vibration_frequency_hz,
-};
+pub use crate::comfort::ComfortOptions;
+use crate::comfort::{Analyser, comfort_band};
 use crate::error::Result;
 use crate::solver::{Block, Drive, Model, Observer, Sample, simulate};
-
-/// How the rider's acceleration is judged (SPEC §3).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ComfortOptions {
-    /// Frequency weighting; `None` = unweighted.
-    pub weighting: Option<Weighting>,
-    /// Running-RMS averaging for the MTVV.
-    pub averaging: Averaging,
-    /// Running-RMS integration time τ, s.
-    pub tau_s: f64,
-    /// Whether to compute the MSDV (an extra Wf filter pass).
-    pub msdv: bool,
-}
-
-impl Default for ComfortOptions {
-    fn default() -> Self {
-        ComfortOptions {
-            weighting: Some(Weighting::Wk),
-            averaging: Averaging::Linear,
-            tau_s: 1.0,
-            msdv: true,
-        }
-    }
-}
 
 /// The metrics of one run (issue 2 item 5, issue 3 item 3).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -121,34 +95,22 @@ pub struct Evaluator {
     pub model: Model,
     /// Comfort settings.
     pub comfort: ComfortOptions,
-    weighting: Option<DiscreteWeighting>,
-    wf: Option<DiscreteWeighting>,
-    acc: MetricsAccumulator,
-    spectrum: SpectrumWorkspace,
+    analyser: Analyser,
     collector: Collector,
-    weighted: Vec<f64>,
 }
 
 impl Evaluator {
     /// An evaluator for `model` with `comfort` settings.
     pub fn new(model: Model, comfort: ComfortOptions) -> Result<Evaluator> {
-        crate::error::positive("--tau", comfort.tau_s)?;
-        let dt = model.dt_s;
         let nt = model.n_tires();
         Ok(Evaluator {
-            weighting: comfort.weighting.map(|w| DiscreteWeighting::new(w, dt)),
-            wf: comfort
-                .msdv
-                .then(|| DiscreteWeighting::new(Weighting::Wf, dt)),
-            acc: MetricsAccumulator::new(comfort.averaging, comfort.tau_s, dt),
-            spectrum: SpectrumWorkspace::default(),
+            analyser: Analyser::new(comfort, model.dt_s)?,
             collector: Collector {
                 static_n: model.static_loads_n(),
                 rider: Vec::new(),
                 tmax: vec![0.0; nt],
                 tmin: vec![0.0; nt],
             },
-            weighted: Vec::new(),
             model,
             comfort,
         })
@@ -161,7 +123,7 @@ impl Evaluator {
 
     /// The weighted rider acceleration of the last run, m/s².
     pub fn weighted_acceleration(&self) -> &[f64] {
-        &self.weighted
+        self.analyser.weighted()
     }
 
     /// Simulates `drive` and computes its metrics.
@@ -169,21 +131,8 @@ impl Evaluator {
         let n = simulate(&self.model, drive, &mut self.collector)?;
         let dt = self.model.dt_s;
         let c = &self.collector;
-        self.weighted.clear();
-        match &self.weighting {
-            Some(w) => w.apply_into(&c.rider, &mut self.weighted),
-            None => self.weighted.extend_from_slice(&c.rider),
-        }
-        self.acc.reset();
-        for &a in &self.weighted {
-            self.acc.push(a);
-        }
-        let wm = self.acc.metrics();
-        let frequency_hz = vibration_frequency_hz(&c.rider, dt, &mut self.spectrum);
-        let msdv = self
-            .wf
-            .as_ref()
-            .map(|wf| msdv_m_s1_5(&wf.apply(&c.rider), dt));
+        let rm = self.analyser.analyse(&c.rider);
+        let (wm, frequency_hz, msdv) = (rm.weighted, rm.frequency_hz, rm.msdv_m_s1_5);
         let tmax: Vec<f64> = c.tmax.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();
         let tmin: Vec<f64> = c.tmin.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();
         let max_tire = tmax.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -203,11 +152,7 @@ impl Evaluator {
             crest_factor: wm.crest_factor,
             msdv_m_s1_5: msdv,
             comfort: comfort_band(wm.mtvv_m_s2),
-            weighting: self
-                .comfort
-                .weighting
-                .map_or("none", |w| w.name())
-                .to_string(),
+            weighting: self.analyser.weighting_name().to_string(),
             duration_s: (n - 1) as f64 * dt,
             dt_s: dt,
         })
@@ -215,11 +160,6 @@ impl Evaluator {
 
     /// The running RMS of the last run's weighted acceleration, m/s².
     pub fn running_rms(&self) -> Vec<f64> {
-        let mut r = crate::comfort::RunningRms::new(
-            self.comfort.averaging,
-            self.comfort.tau_s,
-            self.model.dt_s,
-        );
-        self.weighted.iter().map(|&a| r.push(a)).collect()
+        self.analyser.running_rms()
     }
 }

@@ -2,10 +2,12 @@
 //! metrics. This module knows nothing of vehicles: it takes sampled
 //! accelerations.
 
+pub mod analysis;
 pub mod metrics;
 pub mod record;
 pub mod weighting;
 
+pub use analysis::{Analyser, ComfortOptions, RecordMetrics};
 pub use metrics::{
     Averaging, MetricsAccumulator, RunningRms, SpectrumWorkspace, WeightedMetrics, comfort_band,
     msdv_m_s1_5, vibration_frequency_hz,

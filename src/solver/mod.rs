@@ -195,8 +195,6 @@ impl Clone for Model {
     }
 }
 
-pub use discrete::dot;
-
 impl Model {
     /// Prepares `multibody` on `roadway` for sampling interval `dt_s`.
     pub fn new(multibody: Multibody, roadway: Roadway, dt_s: f64) -> Result<Model> {

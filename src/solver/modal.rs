@@ -11,6 +11,7 @@
 //! `‖V‖·‖V⁻¹‖` below 1e8, and `V⁻¹AV` block-diagonal to 1e-9); otherwise
 //! callers keep the dense step.
 
+#[cfg(test)]
 use super::discrete::Step;
 use crate::modes::eigenvector;
 use nalgebra::{Complex, DMatrix};
@@ -129,35 +130,17 @@ pub struct ModalStep {
 }
 
 impl ModalStep {
-    /// The step of length `h_s` for `ż = A z + B u` in the basis `m`.
+    /// The step of length `h_s` for `ż = A z + B u` in the basis `m`
+    /// (B in original coordinates; see [`ModalStep::analytic`]).
     pub fn new(m: &Modal, b: &DMatrix<f64>, h_s: f64) -> ModalStep {
-        let np = m.np;
-        let nu = b.ncols();
-        let bm = &m.vinv * b;
-        let st = Step::from_matrices(&m.lambda, &bm, h_s);
-        let g = &st.g;
-        let mut alpha = vec![0.0; np];
-        let mut beta = vec![0.0; np];
-        for i in 0..np {
-            alpha[i] = g[(i, i)];
-            let partner = i ^ 1;
-            if partner < np {
-                beta[i] = g[(i, partner)];
-            }
-        }
-        ModalStep {
-            alpha,
-            beta,
-            g0: g.columns(np, nu).into_owned(),
-            g1: g.columns(np + nu, nu).into_owned(),
-        }
+        ModalStep::analytic(m, &(&m.vinv * b), h_s)
     }
 
     /// The step of length `h_s` from closed forms: each 2×2 block acts on
     /// ζ = x + jy as multiplication by μ = σ − jω, so with modal input rows
     /// b = bx + j·by, `e^{μh}`, `(e^{μh} − 1)/μ·b` and `(e^{μh} − 1 − μh)/μ²·b`
     /// are the step, Γ0 and Γ1 (a real mode is the same with real μ). Costs a
-    /// few hundred flops: partial steps at breakpoints use it.
+    /// few hundred flops, so partial steps at breakpoints are cheap.
     /// `bm` is B in modal coordinates (np × nu).
     pub fn analytic(m: &Modal, bm: &DMatrix<f64>, h_s: f64) -> ModalStep {
         let np = m.np;
@@ -222,12 +205,6 @@ impl ModalStep {
     /// `ζ ← α⊙ζ + β⊙swap(ζ) + s`, in place (`zeta` and `s` have np entries).
     #[inline]
     pub fn advance(&self, zeta: &mut [f64], s: &[f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if super::discrete::has_avx2_fma() {
-            // SAFETY: the features were detected.
-            unsafe { avx_advance(&self.alpha, &self.beta, zeta, s) };
-            return;
-        }
         for p in (0..zeta.len()).step_by(2) {
             let (a, b) = (zeta[p], zeta[p + 1]);
             zeta[p] = self.alpha[p] * a + self.beta[p] * b + s[p];
@@ -236,93 +213,8 @@ impl ModalStep {
     }
 }
 
-/// One sample of a simulation in modal form, fused: `ζ ← α⊙ζ + β⊙swap(ζ) + s`,
-/// then `s ← s + ds` (the input term of the next step), then the outputs
-/// `out[r] = c_r·ζ`.
-#[inline]
-pub fn tick(
-    st: &ModalStep,
-    zeta: &mut [f64],
-    s: &mut [f64],
-    ds: &[f64],
-    outs: &ModalOutputs,
-    out: &mut [f64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    if super::discrete::has_avx2_fma() && zeta.len().is_multiple_of(4) && outs.np == zeta.len() {
-        // SAFETY: the features were detected; lengths are checked inside.
-        unsafe { avx_tick(&st.alpha, &st.beta, zeta, s, ds, &outs.rows, out) };
-        return;
-    }
-    st.advance(zeta, s);
-    for (x, d) in s.iter_mut().zip(ds) {
-        *x += *d;
-    }
-    outs.apply(zeta, out);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn avx_tick(
-    alpha: &[f64],
-    beta: &[f64],
-    zeta: &mut [f64],
-    s: &mut [f64],
-    ds: &[f64],
-    rows: &[f64],
-    out: &mut [f64],
-) {
-    use std::arch::x86_64::*;
-    let n = zeta.len();
-    let n_out = out.len();
-    assert!(n.is_multiple_of(4) && n <= 32);
-    assert!(
-        alpha.len() >= n
-            && beta.len() >= n
-            && s.len() >= n
-            && ds.len() >= n
-            && rows.len() >= n * n_out
-    );
-    let mut z_new = [_mm256_setzero_pd(); 8];
-    for (gi, g) in (0..n).step_by(4).enumerate() {
-        // SAFETY: g + 3 < n and every slice holds at least n entries (asserted).
-        unsafe {
-            let z = _mm256_loadu_pd(zeta.as_ptr().add(g));
-            let zs = _mm256_permute_pd(z, 0b0101);
-            let sv = _mm256_loadu_pd(s.as_ptr().add(g));
-            let r = _mm256_fmadd_pd(
-                _mm256_loadu_pd(alpha.as_ptr().add(g)),
-                z,
-                _mm256_fmadd_pd(_mm256_loadu_pd(beta.as_ptr().add(g)), zs, sv),
-            );
-            _mm256_storeu_pd(zeta.as_mut_ptr().add(g), r);
-            _mm256_storeu_pd(
-                s.as_mut_ptr().add(g),
-                _mm256_add_pd(sv, _mm256_loadu_pd(ds.as_ptr().add(g))),
-            );
-            z_new[gi] = r;
-        }
-    }
-    for (r, o) in out.iter_mut().enumerate() {
-        let mut acc = _mm256_setzero_pd();
-        for (gi, g) in (0..n).step_by(4).enumerate() {
-            // SAFETY: r·n + g + 3 < n_out·n <= rows.len() (asserted).
-            unsafe {
-                acc = _mm256_fmadd_pd(
-                    _mm256_loadu_pd(rows.as_ptr().add(r * n + g)),
-                    z_new[gi],
-                    acc,
-                );
-            }
-        }
-        let hi = _mm256_extractf128_pd(acc, 1);
-        let lo = _mm256_castpd256_pd128(acc);
-        let sum = _mm_add_pd(hi, lo);
-        *o = _mm_cvtsd_f64(_mm_add_sd(sum, _mm_unpackhi_pd(sum, sum)));
-    }
-}
-
-/// `n_steps` samples of [`tick`] with the state held in registers, the
+/// `n_steps` steps `ζ ← α⊙ζ + β⊙swap(ζ) + s`, `s ← s + ds` (the input term
+/// of the next step), with the state held in registers (AVX2), the
 /// outputs of step j (0-based) written to `y[j·n_out .. (j+1)·n_out]`.
 /// `zeta` and `s` are updated in place.
 #[allow(clippy::too_many_arguments)]
@@ -355,7 +247,11 @@ pub fn run(
         return;
     }
     for j in 0..n_steps {
-        tick(st, zeta, s, ds, outs, &mut y[j * n_out..(j + 1) * n_out]);
+        st.advance(zeta, s);
+        for (x, d) in s.iter_mut().zip(ds) {
+            *x += *d;
+        }
+        outs.apply(zeta, &mut y[j * n_out..(j + 1) * n_out]);
     }
 }
 
@@ -444,46 +340,13 @@ impl ModalOutputs {
         }
     }
 
-    /// `out[r] = Σ_i c_ri ζ_i` (`out` has one entry per output row).
-    #[inline]
+    /// `out[r] = Σ_i c_ri ζ_i` (`out` has one entry per output row); the
+    /// scalar form, for the fallback of [`run`].
     pub fn apply(&self, zeta: &[f64], out: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if super::discrete::has_avx2_fma() && self.np.is_multiple_of(4) {
-            for (o, row) in out.iter_mut().zip(self.rows.chunks_exact(self.np)) {
-                // SAFETY: the features were detected; lengths are np, a multiple of 4.
-                *o = unsafe { avx_dot(row, zeta) };
-            }
-            return;
-        }
         for (o, row) in out.iter_mut().zip(self.rows.chunks_exact(self.np)) {
             *o = row.iter().zip(zeta).map(|(a, b)| a * b).sum();
         }
     }
-}
-
-/// `a·b` for equal lengths that are a multiple of 4.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn avx_dot(a: &[f64], b: &[f64]) -> f64 {
-    use std::arch::x86_64::*;
-    let n = a.len();
-    assert!(n.is_multiple_of(4) && b.len() >= n);
-    let mut acc = _mm256_setzero_pd();
-    for g in (0..n).step_by(4) {
-        // SAFETY: g + 3 < n <= both lengths.
-        unsafe {
-            acc = _mm256_fmadd_pd(
-                _mm256_loadu_pd(a.as_ptr().add(g)),
-                _mm256_loadu_pd(b.as_ptr().add(g)),
-                acc,
-            );
-        }
-    }
-    let hi = _mm256_extractf128_pd(acc, 1);
-    let lo = _mm256_castpd256_pd128(acc);
-    let s = _mm_add_pd(hi, lo);
-    let s = _mm_add_sd(s, _mm_unpackhi_pd(s, s));
-    _mm_cvtsd_f64(s)
 }
 
 /// A whole record through a modal filter: `y_k = c·ζ_k + d·v_k` with
@@ -593,11 +456,6 @@ pub fn filter_step(
     u0: f64,
     u1: f64,
 ) -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    if super::discrete::has_avx2_fma() && zeta.len().is_multiple_of(4) {
-        // SAFETY: the features were detected.
-        return unsafe { avx_filter_step(&st.alpha, &st.beta, g0, g1, c, zeta, u0, u1) };
-    }
     let n = zeta.len();
     let mut y = 0.0;
     for p in (0..n).step_by(2) {
@@ -607,75 +465,6 @@ pub fn filter_step(
         y += c[p] * zeta[p] + c[p + 1] * zeta[p + 1];
     }
     y
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[allow(clippy::too_many_arguments)]
-fn avx_filter_step(
-    alpha: &[f64],
-    beta: &[f64],
-    g0: &[f64],
-    g1: &[f64],
-    c: &[f64],
-    zeta: &mut [f64],
-    u0: f64,
-    u1: f64,
-) -> f64 {
-    use std::arch::x86_64::*;
-    let n = zeta.len();
-    assert!(
-        n.is_multiple_of(4)
-            && [alpha.len(), beta.len(), g0.len(), g1.len(), c.len()]
-                .iter()
-                .all(|&l| l >= n)
-    );
-    let (v0, v1) = (_mm256_set1_pd(u0), _mm256_set1_pd(u1));
-    let mut acc = _mm256_setzero_pd();
-    for g in (0..n).step_by(4) {
-        // SAFETY: g + 3 < n and every slice holds at least n entries (asserted).
-        unsafe {
-            let z = _mm256_loadu_pd(zeta.as_ptr().add(g));
-            let zs = _mm256_permute_pd(z, 0b0101);
-            let s = _mm256_fmadd_pd(
-                _mm256_loadu_pd(g0.as_ptr().add(g)),
-                v0,
-                _mm256_mul_pd(_mm256_loadu_pd(g1.as_ptr().add(g)), v1),
-            );
-            let r = _mm256_fmadd_pd(
-                _mm256_loadu_pd(alpha.as_ptr().add(g)),
-                z,
-                _mm256_fmadd_pd(_mm256_loadu_pd(beta.as_ptr().add(g)), zs, s),
-            );
-            _mm256_storeu_pd(zeta.as_mut_ptr().add(g), r);
-            acc = _mm256_fmadd_pd(_mm256_loadu_pd(c.as_ptr().add(g)), r, acc);
-        }
-    }
-    let hi = _mm256_extractf128_pd(acc, 1);
-    let lo = _mm256_castpd256_pd128(acc);
-    let s = _mm_add_pd(hi, lo);
-    let s = _mm_add_sd(s, _mm_unpackhi_pd(s, s));
-    _mm_cvtsd_f64(s)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn avx_advance(alpha: &[f64], beta: &[f64], zeta: &mut [f64], s: &[f64]) {
-    use std::arch::x86_64::*;
-    let n = zeta.len();
-    assert!(n.is_multiple_of(4) && alpha.len() >= n && beta.len() >= n && s.len() >= n);
-    for g in (0..n).step_by(4) {
-        // SAFETY: g + 3 < n and every slice holds at least n entries (asserted).
-        unsafe {
-            let z = _mm256_loadu_pd(zeta.as_ptr().add(g));
-            let zs = _mm256_permute_pd(z, 0b0101);
-            let a = _mm256_loadu_pd(alpha.as_ptr().add(g));
-            let b = _mm256_loadu_pd(beta.as_ptr().add(g));
-            let sv = _mm256_loadu_pd(s.as_ptr().add(g));
-            let r = _mm256_fmadd_pd(a, z, _mm256_fmadd_pd(b, zs, sv));
-            _mm256_storeu_pd(zeta.as_mut_ptr().add(g), r);
-        }
-    }
 }
 
 #[cfg(test)]
@@ -707,6 +496,30 @@ mod tests {
         }
     }
 
+    /// The reference: the matrix exponential of the block-diagonal system.
+    fn from_exponential(m: &Modal, b: &DMatrix<f64>, h_s: f64) -> ModalStep {
+        let np = m.np;
+        let nu = b.ncols();
+        let bm = &m.vinv * b;
+        let st = Step::from_matrices(&m.lambda, &bm, h_s);
+        let g = &st.g;
+        let mut alpha = vec![0.0; np];
+        let mut beta = vec![0.0; np];
+        for i in 0..np {
+            alpha[i] = g[(i, i)];
+            let partner = i ^ 1;
+            if partner < np {
+                beta[i] = g[(i, partner)];
+            }
+        }
+        ModalStep {
+            alpha,
+            beta,
+            g0: g.columns(np, nu).into_owned(),
+            g1: g.columns(np + nu, nu).into_owned(),
+        }
+    }
+
     /// The closed-form step equals the matrix-exponential one.
     #[test]
     fn analytic_step_equals_exponential() {
@@ -714,7 +527,7 @@ mod tests {
         let b = DMatrix::from_row_slice(3, 2, &[0.0, 1.0, 1.0, 0.3, 0.5, -2.0]);
         let m = Modal::new(&a).unwrap();
         for h in [1e-6, 3e-4, 0.01, 0.5] {
-            let e = ModalStep::new(&m, &b, h);
+            let e = from_exponential(&m, &b, h);
             let an = ModalStep::analytic(&m, &(&m.vinv * &b), h);
             for i in 0..3 {
                 assert!((e.alpha[i] - an.alpha[i]).abs() < 1e-13, "h {h} alpha {i}");

@@ -1,0 +1,115 @@
+//! The whole comfort evaluation of one acceleration record, shared by a
+//! simulated run and a measured record (`bridgebump comfort`): weighting,
+//! running RMS and MTVV, RMS, VDV, crest factor, MSDV, vibration frequency.
+
+use super::metrics::{
+    Averaging, MetricsAccumulator, RunningRms, SpectrumWorkspace, WeightedMetrics, msdv_m_s1_5,
+    vibration_frequency_hz,
+};
+use super::weighting::{DiscreteWeighting, Weighting};
+use crate::error::{Result, positive};
+
+/// How an acceleration is judged (SPEC §3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComfortOptions {
+    /// Frequency weighting; `None` = unweighted.
+    pub weighting: Option<Weighting>,
+    /// Running-RMS averaging for the MTVV.
+    pub averaging: Averaging,
+    /// Running-RMS integration time τ, s.
+    pub tau_s: f64,
+    /// Whether to compute the MSDV (an extra Wf filter pass).
+    pub msdv: bool,
+}
+
+impl Default for ComfortOptions {
+    fn default() -> Self {
+        ComfortOptions {
+            weighting: Some(Weighting::Wk),
+            averaging: Averaging::Linear,
+            tau_s: 1.0,
+            msdv: true,
+        }
+    }
+}
+
+/// The comfort metrics of one record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecordMetrics {
+    /// Metrics of the weighted acceleration.
+    pub weighted: WeightedMetrics,
+    /// Vibration frequency of the unweighted record, Hz.
+    pub frequency_hz: f64,
+    /// MSDV (Wf), m/s^1.5, when asked for.
+    pub msdv_m_s1_5: Option<f64>,
+}
+
+/// Evaluates records sampled at one `dt`, reusing its filters and buffers.
+pub struct Analyser {
+    /// The settings.
+    pub options: ComfortOptions,
+    dt_s: f64,
+    weighting: Option<DiscreteWeighting>,
+    wf: Option<DiscreteWeighting>,
+    acc: MetricsAccumulator,
+    spectrum: SpectrumWorkspace,
+    weighted: Vec<f64>,
+}
+
+impl Analyser {
+    /// An analyser for records sampled every `dt_s`.
+    pub fn new(options: ComfortOptions, dt_s: f64) -> Result<Analyser> {
+        positive("--tau", options.tau_s)?;
+        positive("--dt", dt_s)?;
+        Ok(Analyser {
+            weighting: options.weighting.map(|w| DiscreteWeighting::new(w, dt_s)),
+            wf: options
+                .msdv
+                .then(|| DiscreteWeighting::new(Weighting::Wf, dt_s)),
+            acc: MetricsAccumulator::new(options.averaging, options.tau_s, dt_s),
+            spectrum: SpectrumWorkspace::default(),
+            weighted: Vec::new(),
+            options,
+            dt_s,
+        })
+    }
+
+    /// The metrics of the unweighted acceleration `record`, m/s².
+    pub fn analyse(&mut self, record: &[f64]) -> RecordMetrics {
+        match &self.weighting {
+            Some(w) => w.apply_into(record, &mut self.weighted),
+            None => {
+                self.weighted.clear();
+                self.weighted.extend_from_slice(record);
+            }
+        }
+        self.acc.reset();
+        for &a in &self.weighted {
+            self.acc.push(a);
+        }
+        RecordMetrics {
+            weighted: self.acc.metrics(),
+            frequency_hz: vibration_frequency_hz(record, self.dt_s, &mut self.spectrum),
+            msdv_m_s1_5: self
+                .wf
+                .as_ref()
+                .map(|wf| msdv_m_s1_5(&wf.apply(record), self.dt_s)),
+        }
+    }
+
+    /// The weighted acceleration of the last record, m/s².
+    pub fn weighted(&self) -> &[f64] {
+        &self.weighted
+    }
+
+    /// The running RMS of the last record's weighted acceleration, m/s².
+    pub fn running_rms(&self) -> Vec<f64> {
+        let mut r = RunningRms::new(self.options.averaging, self.options.tau_s, self.dt_s);
+        self.weighted.iter().map(|&a| r.push(a)).collect()
+    }
+
+    /// The weighting's name, or `none`.
+    pub fn weighting_name(&self) -> &'static str {
+        self.options.weighting.map_or("none", |w| w.name())
+    }
+}
