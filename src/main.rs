@@ -6,12 +6,10 @@ use bridgebump::design::{
     Allowable, Criteria, Governing, Grid, LimitCurve, MtvvLimit, Outcome, SearchOptions, Task,
     parse_axis, run_sweep,
 };
-use bridgebump::modes::modes;
 use bridgebump::report::html::criteria_summary;
 use bridgebump::ride::RunMetrics;
 use bridgebump::scenario::Approach;
 use bridgebump::scenario::{Case, Scenario};
-use bridgebump::vehicle::Multibody;
 use bridgebump::vehicle::VehicleKind;
 use clap::{Args, Parser, Subcommand};
 use std::io::Write;
@@ -462,16 +460,21 @@ fn print_summary(case: &Case, m: &RunMetrics) {
 
 fn cmd_run(c: RunCmd) -> Result<()> {
     let case = c.case.scenario()?.resolve()?;
-    let drive = case.drive();
-    let mut ev = case.evaluator(true)?;
-    let m = ev.evaluate(&drive)?;
+    // With --csv the recorded run's metrics are the run's: simulate once for them.
+    let rec = match &c.csv {
+        Some(_) => Some(bridgebump::report::figures::record_run(&case)?),
+        None => None,
+    };
+    let m = match &rec {
+        Some(r) => r.metrics.clone(),
+        None => case.evaluator(true)?.evaluate(&case.drive())?,
+    };
     if m.lift_off {
         eprintln!(
             "warning: a tire force fell below zero (wheel lift-off); the linear model no longer holds past that instant"
         );
     }
-    if let Some(path) = &c.csv {
-        let rec = bridgebump::report::figures::record_run(&case)?;
+    if let (Some(path), Some(rec)) = (&c.csv, &rec) {
         bridgebump::io::write_atomic(path, |w| {
             let mut wr = csv::Writer::from_writer(w);
             let mut header = vec!["time_s".to_string()];
@@ -510,11 +513,7 @@ fn cmd_run(c: RunCmd) -> Result<()> {
 
 fn cmd_modes(c: ModesCmd) -> Result<()> {
     let case = scenario(&c.vehicle, &RoadArgs::default(), &ComfortArgs::default())?.resolve()?;
-    let mb = Multibody::preset(case.vehicle, &case.params);
-    let contacts = vec![bridgebump::vehicle::Contact::Rigid; mb.tires.len()];
-    let so = mb.assemble(&contacts);
-    let ss = bridgebump::solver::StateSpace::new(&so)?;
-    let ms = modes(&ss, &so);
+    let ms = bridgebump::modes::of_vehicle(case.vehicle, &case.params)?;
     if c.json {
         outln!(
             "{}",
@@ -963,16 +962,10 @@ fn sweep_chart(
     }
 }
 
-fn rigid_modes(case: &Case) -> Result<Vec<bridgebump::modes::Mode>> {
-    let mb = Multibody::preset(case.vehicle, &case.params);
-    let so = mb.assemble(&vec![bridgebump::vehicle::Contact::Rigid; mb.tires.len()]);
-    Ok(modes(&bridgebump::solver::StateSpace::new(&so)?, &so))
-}
-
 fn cmd_report(c: ReportCmd) -> Result<()> {
     let case = c.case.scenario()?.resolve()?;
     let rec = bridgebump::report::figures::record_run(&case)?;
-    let ms = rigid_modes(&case)?;
+    let ms = bridgebump::modes::of_vehicle(case.vehicle, &case.params)?;
     let given = c.allowable
         || c.criteria.mtvv_limit.is_some()
         || c.criteria.mtvv_limit_curve.is_some()
@@ -1101,7 +1094,7 @@ fn cmd_paper(c: PaperCmd) -> Result<()> {
     let a = bridgebump::design::allowable(&case, &cr, &mut ev, SearchOptions::default())?;
     let html = bridgebump::report::html::render(
         &rec,
-        &rigid_modes(&case)?,
+        &bridgebump::modes::of_vehicle(case.vehicle, &case.params)?,
         Some((&cr, &a)),
         "The paper's worked example, Case I (10 mm step, k = 6e6 N/m)",
     )?;

@@ -51,6 +51,16 @@ pub fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f6
     v
 }
 
+/// The modes of a vehicle on a rigid road, sorted by undamped frequency.
+pub fn of_vehicle(
+    kind: crate::vehicle::VehicleKind,
+    params: &crate::vehicle::VehicleParams,
+) -> crate::error::Result<Vec<Mode>> {
+    let mb = crate::vehicle::Multibody::preset(kind, params);
+    let so = mb.assemble(&vec![crate::vehicle::Contact::Rigid; mb.tires.len()]);
+    Ok(modes(&StateSpace::new(&so)?, &so))
+}
+
 /// The modes of a state space, sorted by undamped frequency.
 pub fn modes(ss: &StateSpace, so: &SecondOrder) -> Vec<Mode> {
     let eig = ss.a.clone().schur().complex_eigenvalues();

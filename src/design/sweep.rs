@@ -338,19 +338,17 @@ pub fn run_sweep(
         let solve = || -> Vec<Result<Outcome>> {
             chunk
                 .par_iter()
-                .map_init(Vec::<Evaluator>::new, |evs, p| {
+                .map_init(Vec::<(VehicleKind, Evaluator)>::new, |evs, p| {
+                    // Only the vehicle differs between grid points' models.
                     let c = &p.case;
-                    let pos = evs.iter().position(|e| {
-                        e.model.multibody == crate::vehicle::Multibody::preset(c.vehicle, &c.params)
-                    });
-                    let i = match pos {
+                    let i = match evs.iter().position(|(k, _)| *k == c.vehicle) {
                         Some(i) => i,
                         None => {
-                            evs.push(c.evaluator(false)?);
+                            evs.push((c.vehicle, c.evaluator(false)?));
                             evs.len() - 1
                         }
                     };
-                    let ev = &mut evs[i];
+                    let ev = &mut evs[i].1;
                     match task {
                         Task::Simulate => Ok(Outcome::Run(ev.evaluate(&c.drive())?)),
                         Task::Allowable(cr, opts) => match allowable(c, cr, ev, *opts) {
