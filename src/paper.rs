@@ -184,35 +184,36 @@ pub fn printed_cases() -> Vec<(&'static str, String, Scenario, [f64; 3])> {
             two,
         ));
     }
-    let three = |s: Scenario| Scenario {
+    // Table 2 (rigid roadway): (model, its settings, without slope, with slope).
+    type Make = fn(Scenario) -> Scenario;
+    let three: Make = |s| Scenario {
         vehicle: Some("three-dof".into()),
         ..s
     };
-    let five0 = |s: Scenario| with_set(s, "J", 0.0);
-    v.push((
-        "table2",
-        "three-dof, case I (no slope)".into(),
-        three(case_one_step_rigid()),
-        [0.56, 1.47, 45.95],
-    ));
-    v.push((
-        "table2",
-        "three-dof, case II (slope)".into(),
-        three(case_two_slab()),
-        [1.94, 1.47, 48.49],
-    ));
-    v.push((
-        "table2",
-        "five-dof J = 0, case I (no slope)".into(),
-        five0(case_one_step_rigid()),
-        [0.28, 5.55, 42.92],
-    ));
-    v.push((
-        "table2",
-        "five-dof J = 0, case II (slope)".into(),
-        five0(case_two_slab()),
-        [0.61, 1.16, 63.89],
-    ));
+    let five0: Make = |s| with_set(s, "J", 0.0);
+    let t2 = [
+        ("three-dof", three, [0.56, 1.47, 45.95], [1.94, 1.47, 48.49]),
+        (
+            "five-dof J = 0",
+            five0,
+            [0.28, 5.55, 42.92],
+            [0.61, 1.16, 63.89],
+        ),
+    ];
+    for (model, make, one, two) in t2 {
+        v.push((
+            "table2",
+            format!("{model}, case I (no slope)"),
+            make(case_one_step_rigid()),
+            one,
+        ));
+        v.push((
+            "table2",
+            format!("{model}, case II (slope)"),
+            make(case_two_slab()),
+            two,
+        ));
+    }
     v
 }
 
