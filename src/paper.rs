@@ -66,6 +66,30 @@ pub struct PaperRow {
     pub alternatives: BTreeMap<String, f64>,
 }
 
+impl PaperRow {
+    /// A row; the relative difference is computed from the two values.
+    fn new(
+        table: &str,
+        case: &str,
+        quantity: &str,
+        unit: &str,
+        paper: f64,
+        ours: f64,
+        alternatives: BTreeMap<String, f64>,
+    ) -> PaperRow {
+        PaperRow {
+            table: table.into(),
+            case: case.into(),
+            quantity: quantity.into(),
+            unit: unit.into(),
+            paper,
+            ours,
+            relative_difference: rel(ours, paper),
+            alternatives,
+        }
+    }
+}
+
 /// Settings of one computed variant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Variant {
@@ -238,16 +262,15 @@ pub fn reproduce() -> Result<Vec<PaperRow>> {
                 .collect()
         };
         let mut push = |quantity: &str, unit: &str, paper: f64, ours: f64, alternatives| {
-            rows.push(PaperRow {
-                table: table.into(),
-                case: case.clone(),
-                quantity: quantity.into(),
-                unit: unit.into(),
+            rows.push(PaperRow::new(
+                table,
+                &case,
+                quantity,
+                unit,
                 paper,
                 ours,
-                relative_difference: rel(ours, paper),
                 alternatives,
-            });
+            ));
         };
         push(
             "mtvv",
@@ -291,20 +314,20 @@ pub fn reproduce() -> Result<Vec<PaperRow>> {
                 alternatives.insert(name.to_string(), value(&a));
             }
         }
-        rows.push(PaperRow {
-            table: "example".into(),
-            case: if quantity == "allowable_step" {
-                "case I (no slope)".into()
-            } else {
-                "case II (slope)".into()
-            },
-            quantity: quantity.into(),
-            unit: unit.into(),
+        let case = if quantity == "allowable_step" {
+            "case I (no slope)"
+        } else {
+            "case II (slope)"
+        };
+        rows.push(PaperRow::new(
+            "example",
+            case,
+            quantity,
+            unit,
             paper,
             ours,
-            relative_difference: rel(ours, paper),
             alternatives,
-        });
+        ));
     }
     Ok(rows)
 }
