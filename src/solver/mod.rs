@@ -711,7 +711,9 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 config: cfg,
             });
             k += 1;
-            if use_modal && inside(k) {
+            // Hand over to the modal block when this configuration has one;
+            // otherwise the dense exact step serves every sample of the interval.
+            if use_modal && cfg.modal.is_some() && inside(k) {
                 break;
             }
         }
@@ -804,6 +806,12 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
         let w = cur;
         z = DVector::from_column_slice(&w[..nz]);
         xi_prev = DVector::from_column_slice(&w[nz..nz + nt]);
+    }
+    if k != n_steps + 1 {
+        return Err(Error::Model(format!(
+            "internal: {k} samples delivered where {} were due; please report this case",
+            n_steps + 1
+        )));
     }
     Ok(n_steps + 1)
 }

@@ -1,0 +1,157 @@
+//! Cases on which the modal stepping declines its basis (nearly or exactly
+//! repeated eigenvalues, very stiff pitch), each against an independent
+//! reference: the J = 0 limit (a different formulation: a first-order
+//! pitch equation), and the decoupling of a symmetric half-car into two
+//! quarter cars.
+
+use bridgebump::comfort::{Analyser, ComfortOptions};
+use bridgebump::profile::{Direction, Profile};
+use bridgebump::ride::Evaluator;
+use bridgebump::solver::{Drive, Model, Observer, Roadway, Sample, StepImpulse, forced_response};
+use bridgebump::vehicle::{Multibody, VehicleKind, VehicleParams};
+
+fn drive(profile: &Profile, speed: f64, lead: f64, duration: f64) -> Drive {
+    Drive {
+        travel: profile.travel(Direction::Down),
+        speed_m_s: speed,
+        lead_in_m: lead,
+        duration_s: Some(duration),
+        step_impulse: StepImpulse::Include,
+    }
+}
+
+fn evaluate(kind: VehicleKind, p: &VehicleParams, d: &Drive) -> bridgebump::ride::RunMetrics {
+    let model = Model::new(Multibody::preset(kind, p), Roadway::default(), 1e-3).unwrap();
+    let mut ev = Evaluator::new(model, ComfortOptions::default()).unwrap();
+    ev.evaluate(d).unwrap()
+}
+
+/// Counts the samples an observer receives.
+struct Count(usize, usize);
+impl Observer for Count {
+    fn start(&mut self, n: usize, _dt: f64) {
+        self.1 = n;
+    }
+    fn sample(&mut self, _s: &Sample<'_>) {
+        self.0 += 1;
+    }
+}
+
+#[test]
+fn small_pitch_inertia_converges_to_the_massless_pitch() {
+    // Step 10 mm at 25 m/s, lead-in 1 m, rigid: the J → 0 limit is the
+    // J = 0 model. The pitch mode's time scale ~ J/(c·lever²) is far below
+    // dt for J ≤ 1e-2, so the answers must agree to the J-order term.
+    let profile = Profile::step(0.01, 0.0);
+    let d = drive(&profile, 25.0, 1.0, 4.0);
+    let mut p = VehicleParams::paper_truck();
+    p.j = 0.0;
+    let r0 = evaluate(VehicleKind::FiveDof, &p, &d);
+    assert!(r0.mtvv_m_s2 > 0.3, "J = 0 MTVV {}", r0.mtvv_m_s2);
+    for j in [1e-2, 5e-3, 1e-3, 5e-4, 1e-4, 1e-5] {
+        p.j = j;
+        let model = Model::new(
+            Multibody::preset(VehicleKind::FiveDof, &p),
+            Roadway::default(),
+            1e-3,
+        )
+        .unwrap();
+        let mut c = Count(0, 0);
+        let n = bridgebump::solver::simulate(&model, &d, &mut c).unwrap();
+        assert_eq!(c.0, n, "J = {j}: samples delivered");
+        assert_eq!(c.1, n, "J = {j}: samples announced");
+        let r = evaluate(VehicleKind::FiveDof, &p, &d);
+        let rel = (r.mtvv_m_s2 / r0.mtvv_m_s2 - 1.0).abs();
+        assert!(
+            rel < 2e-3,
+            "J = {j}: MTVV {} vs {} ({rel:e})",
+            r.mtvv_m_s2,
+            r0.mtvv_m_s2
+        );
+        let rf = (r.frequency_hz / r0.frequency_hz - 1.0).abs();
+        assert!(
+            rf < 1e-2,
+            "J = {j}: frequency {} vs {}",
+            r.frequency_hz,
+            r0.frequency_hz
+        );
+        let rt = (r.max_tire_force_n / r0.max_tire_force_n - 1.0).abs();
+        assert!(
+            rt < 2e-3,
+            "J = {j}: F_max {} vs {}",
+            r.max_tire_force_n,
+            r0.max_tire_force_n
+        );
+    }
+}
+
+#[test]
+fn slab_with_tiny_pitch_inertia_matches_the_massless_pitch() {
+    let profile = Profile::slab(0.005, 10.0, 0.0);
+    let d = drive(&profile, 25.0, 1.0, 4.0);
+    let mut p = VehicleParams::paper_truck();
+    p.j = 0.0;
+    let r0 = evaluate(VehicleKind::FiveDof, &p, &d);
+    p.j = 1e-4;
+    let r = evaluate(VehicleKind::FiveDof, &p, &d);
+    assert!(
+        (r.mtvv_m_s2 / r0.mtvv_m_s2 - 1.0).abs() < 2e-3,
+        "{} vs {}",
+        r.mtvv_m_s2,
+        r0.mtvv_m_s2
+    );
+    assert!(
+        (r.frequency_hz / r0.frequency_hz - 1.0).abs() < 1e-2,
+        "{} vs {}",
+        r.frequency_hz,
+        r0.frequency_hz
+    );
+}
+
+#[test]
+fn symmetric_half_car_is_two_quarter_cars() {
+    // b = d, equal axles and J = m·b·d: the body is two point masses m/2
+    // over the axles, so each axle is a quarter car with sprung mass m/2
+    // (exactly repeated eigenvalues). The seat point at lever a is the
+    // linear interpolation of the two, the rear one delayed by L/v.
+    let mut p = VehicleParams::paper_truck();
+    p.b = 1.75;
+    p.d = 1.75;
+    p.m3 = p.m2;
+    p.k4 = p.k2;
+    p.c4 = p.c2;
+    p.k5 = p.k3;
+    p.c5 = p.c3;
+    p.j = p.m * p.b * p.d;
+    let l = p.b + p.d;
+    let v = 25.0; // L/v = 0.14 s = 140 samples
+    let profile = Profile::step(0.01, 0.0);
+    let d = drive(&profile, v, 0.0, 4.0);
+    let half = evaluate(VehicleKind::HalfCar, &p, &d);
+
+    let q_model = Model::new(
+        Multibody::preset(VehicleKind::QuarterCar, &p),
+        Roadway::default(),
+        1e-3,
+    )
+    .unwrap();
+    let q = forced_response(&q_model, &d).unwrap();
+    let aq = q.get("rider_acc_m_s2").unwrap();
+    let delay = (l / v / 1e-3).round() as usize;
+    let (wf, wr) = ((p.a + p.b) / l, (p.d - p.a) / l);
+    let seat: Vec<f64> = (0..aq.len())
+        .map(|k| wf * aq[k] + if k >= delay { wr * aq[k - delay] } else { 0.0 })
+        .collect();
+    let mut an = Analyser::new(ComfortOptions::default(), 1e-3).unwrap();
+    let reference = an.analyse(&seat);
+    let rel = (half.mtvv_m_s2 / reference.weighted.mtvv_m_s2 - 1.0).abs();
+    assert!(half.mtvv_m_s2 > 0.1, "MTVV {}", half.mtvv_m_s2);
+    assert!(
+        rel < 5e-3,
+        "MTVV {} vs two quarter cars {}",
+        half.mtvv_m_s2,
+        reference.weighted.mtvv_m_s2
+    );
+    let peak = seat.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!((half.peak_rider_acceleration_m_s2 / peak - 1.0).abs() < 1e-6);
+}
