@@ -46,10 +46,13 @@ pub struct RunMetrics {
     pub dt_s: f64,
 }
 
-/// Collects the rider acceleration and tire-force extremes of a run.
+/// Collects the rider acceleration (unweighted and exactly weighted) and
+/// tire-force extremes of a run.
 struct Collector {
     static_n: Vec<f64>,
     rider: Vec<f64>,
+    /// The filtered rider accelerations, one vector per model filter.
+    filtered: Vec<Vec<f64>>,
     tmax: Vec<f64>,
     tmin: Vec<f64>,
 }
@@ -57,9 +60,17 @@ struct Collector {
 impl Collector {
     #[inline]
     fn take(&mut self, out: &[f64]) {
+        let nt = self.tmax.len();
         self.rider.push(out[0]);
+        for (f, v) in self.filtered.iter_mut().zip(&out[1 + nt..]) {
+            f.push(*v);
+        }
         // Extremes of the dynamic part; the static loads are added at the end.
-        for ((&f, hi), lo) in out[1..].iter().zip(&mut self.tmax).zip(&mut self.tmin) {
+        for ((&f, hi), lo) in out[1..1 + nt]
+            .iter()
+            .zip(&mut self.tmax)
+            .zip(&mut self.tmin)
+        {
             if f > *hi {
                 *hi = f;
             }
@@ -80,6 +91,10 @@ impl Observer for Collector {
     fn start(&mut self, n: usize, _dt: f64) {
         self.rider.clear();
         self.rider.reserve(n);
+        for f in &mut self.filtered {
+            f.clear();
+            f.reserve(n);
+        }
         self.tmax.iter_mut().for_each(|v| *v = f64::NEG_INFINITY);
         self.tmin.iter_mut().for_each(|v| *v = f64::INFINITY);
     }
@@ -90,24 +105,54 @@ impl Observer for Collector {
 }
 
 /// Evaluates runs of one prepared model, reusing filters and buffers.
+///
+/// The frequency weighting (and Wf for the MSDV) is appended to the model's
+/// state space, so the weighted acceleration is the exact response of the
+/// analog ISO 2631-1 filter to the model's continuous acceleration
+/// (docs/model.md, "Exact frequency weighting").
 pub struct Evaluator {
-    /// The prepared model.
+    /// The prepared model, with the comfort filters appended.
     pub model: Model,
     /// Comfort settings.
     pub comfort: ComfortOptions,
     analyser: Analyser,
     collector: Collector,
+    /// Index in the filtered outputs of the weighting and of Wf.
+    weighted_at: Option<usize>,
+    wf_at: Option<usize>,
+}
+
+/// The rider filters an evaluation with `comfort` needs: its weighting, then
+/// Wf when the MSDV is asked for.
+pub fn comfort_filters(comfort: &ComfortOptions) -> Vec<crate::solver::RiderFilter> {
+    let mut f: Vec<_> = comfort.weighting.iter().map(|w| w.rider_filter()).collect();
+    if comfort.msdv {
+        f.push(crate::comfort::Weighting::Wf.rider_filter());
+    }
+    f
 }
 
 impl Evaluator {
-    /// An evaluator for `model` with `comfort` settings.
+    /// An evaluator for `model` with `comfort` settings (the model is
+    /// rebuilt with the comfort filters when it lacks them).
     pub fn new(model: Model, comfort: ComfortOptions) -> Result<Evaluator> {
         let nt = model.n_tires();
+        let filters = comfort_filters(&comfort);
+        let model = if model.filters == filters {
+            model
+        } else {
+            Model::with_rider_filters(model.multibody, model.roadway, model.dt_s, filters)?
+        };
+        let weighted_at = comfort.weighting.map(|_| 0);
+        let wf_at = comfort.msdv.then_some(usize::from(weighted_at.is_some()));
         Ok(Evaluator {
             analyser: Analyser::new(comfort, model.dt_s)?,
+            weighted_at,
+            wf_at,
             collector: Collector {
                 static_n: model.static_loads_n(),
                 rider: Vec::new(),
+                filtered: vec![Vec::new(); model.filters.len()],
                 tmax: vec![0.0; nt],
                 tmin: vec![0.0; nt],
             },
@@ -131,7 +176,9 @@ impl Evaluator {
         let n = simulate(&self.model, drive, &mut self.collector)?;
         let dt = self.model.dt_s;
         let c = &self.collector;
-        let rm = self.analyser.analyse(&c.rider);
+        let weighted = self.weighted_at.map_or(&c.rider, |i| &c.filtered[i]);
+        let wf = self.wf_at.map(|i| c.filtered[i].as_slice());
+        let rm = self.analyser.analyse_weighted(&c.rider, weighted, wf);
         let (wm, frequency_hz, msdv) = (rm.weighted, rm.frequency_hz, rm.msdv_m_s1_5);
         let tmax: Vec<f64> = c.tmax.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();
         let tmin: Vec<f64> = c.tmin.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();

@@ -155,3 +155,91 @@ fn symmetric_half_car_is_two_quarter_cars() {
     let peak = seat.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     assert!((half.peak_rider_acceleration_m_s2 / peak - 1.0).abs() < 1e-6);
 }
+
+fn recorded_rider(
+    kind: VehicleKind,
+    p: &VehicleParams,
+    roadway: Roadway,
+    d: &Drive,
+    dt: f64,
+) -> Vec<f64> {
+    let model = Model::new(Multibody::preset(kind, p), roadway, dt).unwrap();
+    forced_response(&model, d)
+        .unwrap()
+        .get("rider_acc_m_s2")
+        .unwrap()
+        .to_vec()
+}
+
+#[test]
+fn exact_weighting_does_not_alias_a_stiff_seat_point() {
+    // A half-car seat point with J = 0.5 kg·m² has acceleration spikes ~10 µs
+    // wide that a 1 ms record aliases. The exact weighting at 1 ms must agree
+    // with a second method: the sampled ISO filter on a 20 µs record.
+    let mut p = VehicleParams::paper_truck();
+    p.j = 0.5;
+    let roadway = Roadway {
+        stiffness_n_m: Some(3.005e7),
+        ..Roadway::default()
+    };
+    let profile = Profile::slab(0.00191, 11.504, 0.0);
+    let d = Drive {
+        travel: profile.travel(Direction::Up),
+        speed_m_s: 10.239,
+        lead_in_m: 0.0,
+        duration_s: Some(6.0),
+        step_impulse: StepImpulse::Include,
+    };
+    let model = Model::new(Multibody::preset(VehicleKind::HalfCar, &p), roadway, 1e-3).unwrap();
+    let mut ev = Evaluator::new(model, ComfortOptions::default()).unwrap();
+    let exact = ev.evaluate(&d).unwrap();
+    let fine_dt = 2e-5;
+    let fine = recorded_rider(VehicleKind::HalfCar, &p, roadway, &d, fine_dt);
+    let mut an = Analyser::new(ComfortOptions::default(), fine_dt).unwrap();
+    let reference = an.analyse(&fine).weighted.mtvv_m_s2;
+    let rel = (exact.mtvv_m_s2 / reference - 1.0).abs();
+    assert!(
+        rel < 5e-3,
+        "MTVV at 1 ms {} vs sampled filter at 20 µs {reference}",
+        exact.mtvv_m_s2
+    );
+    // The sampled filter at 1 ms (what the weighting did before) is far off here.
+    let coarse = recorded_rider(VehicleKind::HalfCar, &p, roadway, &d, 1e-3);
+    let mut an = Analyser::new(ComfortOptions::default(), 1e-3).unwrap();
+    let aliased = an.analyse(&coarse).weighted.mtvv_m_s2;
+    assert!(
+        (aliased / reference - 1.0).abs() > 0.05,
+        "aliased {aliased} vs {reference}"
+    );
+}
+
+#[test]
+fn weighting_through_a_feedthrough_jump_matches_the_small_inertia_limit() {
+    // With J = 0 the half-car's seat acceleration has a direct term in the
+    // road's rate (a = C z + D ξ + E ξ̇): at the step it carries a Dirac E·Δ
+    // whose weighted response is the filter state's jump Bf·E·Δ. With a
+    // small J > 0 there is no feedthrough: the spike is resolved by the
+    // continuous dynamics. The two must agree to the order of J.
+    let profile = Profile::step(0.01, 0.0);
+    let d = drive(&profile, 20.0, 0.5, 4.0);
+    let mut p = VehicleParams::paper_truck();
+    p.j = 0.0;
+    let r0 = evaluate(VehicleKind::HalfCar, &p, &d);
+    p.j = 1e-3;
+    let rj = evaluate(VehicleKind::HalfCar, &p, &d);
+    let rel = (r0.mtvv_m_s2 / rj.mtvv_m_s2 - 1.0).abs();
+    assert!(r0.mtvv_m_s2 > 0.05, "MTVV {}", r0.mtvv_m_s2);
+    assert!(
+        rel < 2e-3,
+        "J = 0: {} vs J = 1e-3: {}",
+        r0.mtvv_m_s2,
+        rj.mtvv_m_s2
+    );
+    let rel = (r0.vdv_m_s1_75 / rj.vdv_m_s1_75 - 1.0).abs();
+    assert!(
+        rel < 2e-3,
+        "VDV J = 0: {} vs J = 1e-3: {}",
+        r0.vdv_m_s1_75,
+        rj.vdv_m_s1_75
+    );
+}

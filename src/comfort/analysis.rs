@@ -97,6 +97,38 @@ impl Analyser {
         }
     }
 
+    /// The metrics of a simulated record whose weighting was done exactly
+    /// by the solver (docs/model.md, "Exact frequency weighting"):
+    /// `record` unweighted (for the vibration frequency), `weighted` the
+    /// weighted acceleration (ignored when the options have no weighting),
+    /// `wf` the Wf-weighted one for the MSDV, all m/s².
+    pub fn analyse_weighted(
+        &mut self,
+        record: &[f64],
+        weighted: &[f64],
+        wf: Option<&[f64]>,
+    ) -> RecordMetrics {
+        self.weighted.clear();
+        if self.options.weighting.is_some() {
+            self.weighted.extend_from_slice(weighted);
+        } else {
+            self.weighted.extend_from_slice(record);
+        }
+        self.acc.reset();
+        for &a in &self.weighted {
+            self.acc.push(a);
+        }
+        RecordMetrics {
+            weighted: self.acc.metrics(),
+            frequency_hz: vibration_frequency_hz(record, self.dt_s, &mut self.spectrum),
+            msdv_m_s1_5: if self.options.msdv {
+                wf.map(|w| msdv_m_s1_5(w, self.dt_s))
+            } else {
+                None
+            },
+        }
+    }
+
     /// The weighted acceleration of the last record, m/s².
     pub fn weighted(&self) -> &[f64] {
         &self.weighted

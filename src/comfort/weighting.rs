@@ -218,6 +218,21 @@ impl Weighting {
     }
 }
 
+impl Weighting {
+    /// The weighting as a continuous filter of the rider acceleration, to be
+    /// appended to a vehicle's state space (exact weighting of simulated runs).
+    pub fn rider_filter(self) -> crate::solver::RiderFilter {
+        let (af, bf, cf, df) = self.state_space();
+        crate::solver::RiderFilter {
+            name: self.name().to_string(),
+            af,
+            bf,
+            cf,
+            df,
+        }
+    }
+}
+
 /// A weighting discretized for sampling interval `dt_s` (see the module
 /// notes); cheap to clone, shared by every filter of the same `dt`.
 #[derive(Debug, Clone)]

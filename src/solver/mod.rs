@@ -167,12 +167,32 @@ impl Config {
     }
 }
 
+/// A continuous linear filter of the rider acceleration, appended to the
+/// vehicle's state space so that its output is exact (docs/model.md, "Exact
+/// frequency weighting"): `ẋf = af·xf + bf·a`, `y = cf·xf + df·a`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RiderFilter {
+    /// A name for the output (e.g. the weighting's, `Wk`).
+    pub name: String,
+    /// State matrix (nf × nf), 1/s.
+    pub af: nalgebra::DMatrix<f64>,
+    /// Input column (nf × 1).
+    pub bf: nalgebra::DMatrix<f64>,
+    /// Output row (1 × nf).
+    pub cf: nalgebra::DMatrix<f64>,
+    /// Feedthrough.
+    pub df: f64,
+}
+
 /// A vehicle prepared for simulation on a given roadway with a given `dt`:
 /// the systems of every contact configuration and their `dt` steps.
 #[derive(Debug)]
 pub struct Model {
     /// The multibody description.
     pub multibody: Multibody,
+    /// Filters of the rider acceleration whose outputs every sample carries
+    /// after the tire forces.
+    pub filters: Vec<RiderFilter>,
     /// The approach roadway.
     pub roadway: Roadway,
     /// Output sampling interval, s.
@@ -187,6 +207,7 @@ impl Clone for Model {
     fn clone(&self) -> Self {
         Model {
             multibody: self.multibody.clone(),
+            filters: self.filters.clone(),
             roadway: self.roadway,
             dt_s: self.dt_s,
             configs: self.configs.clone(),
@@ -198,6 +219,18 @@ impl Clone for Model {
 impl Model {
     /// Prepares `multibody` on `roadway` for sampling interval `dt_s`.
     pub fn new(multibody: Multibody, roadway: Roadway, dt_s: f64) -> Result<Model> {
+        Model::with_rider_filters(multibody, roadway, dt_s, Vec::new())
+    }
+
+    /// As [`Model::new`], with `filters` of the rider acceleration appended
+    /// to every configuration's state space; sample outputs are the rider
+    /// acceleration, the tire forces, then one output per filter.
+    pub fn with_rider_filters(
+        multibody: Multibody,
+        roadway: Roadway,
+        dt_s: f64,
+        filters: Vec<RiderFilter>,
+    ) -> Result<Model> {
         crate::error::positive("--dt", dt_s)?;
         let nt = multibody.tires.len();
         let mut configs: Vec<Config> = Vec::with_capacity(1 << nt);
@@ -245,12 +278,21 @@ impl Model {
                 continue;
             }
             let so = multibody.assemble(&contacts);
-            let ss = StateSpace::new(&so)?;
+            let mut ss = StateSpace::new(&so)?;
+            for f in &filters {
+                ss = ss.with_rider_filter(&f.af, &f.bf, &f.cf, f.df);
+            }
             let step = Step::new(&ss, dt_s);
-            let mut out_rows = nalgebra::DMatrix::zeros(1 + nt, ss.nz() + 2 * nt);
+            let nf = filters.len();
+            let mut out_rows = nalgebra::DMatrix::zeros(1 + nt + nf, ss.nz() + 2 * nt);
             out_rows.row_mut(0).copy_from(&ss.rider_acc.transpose());
             for t in 0..nt {
                 out_rows.row_mut(1 + t).copy_from(&ss.tire_force.row(t));
+            }
+            for f in 0..nf {
+                out_rows
+                    .row_mut(1 + nt + f)
+                    .copy_from(&ss.filter_out.row(f));
             }
             let outputs = discrete::Rows::new(&out_rows);
             let modal = modal::Modal::new(&ss.a).map(|basis| {
@@ -277,6 +319,7 @@ impl Model {
         }
         Ok(Model {
             multibody,
+            filters,
             roadway,
             dt_s,
             configs,
@@ -544,8 +587,31 @@ fn road_inputs(
 
 /// Re-expresses the state of configuration `from` (road `xi_from`) in
 /// configuration `to`: displacements and massive velocities continuous, a
-/// new roadway node starting at the height its tire stood on.
+/// new roadway node starting at the height its tire stood on, and the true
+/// state of every rider filter continuous (its encoded part re-expressed).
 fn transfer_state(
+    from: &Config,
+    to: &Config,
+    z: &DVector<f64>,
+    xi_from: &DVector<f64>,
+    xi_encode: &DVector<f64>,
+) -> DVector<f64> {
+    let mut z_to = transfer_vehicle_state(from, to, z, xi_from, xi_encode);
+    let nf = to.ss.n_filter;
+    if nf > 0 {
+        let z0 = to.ss.nz() - nf;
+        from.ss.filter_transfer(
+            &to.ss,
+            z.as_slice(),
+            xi_from.as_slice(),
+            xi_encode.as_slice(),
+            &mut z_to.as_mut_slice()[z0..],
+        );
+    }
+    z_to
+}
+
+fn transfer_vehicle_state(
     from: &Config,
     to: &Config,
     z: &DVector<f64>,
@@ -594,7 +660,17 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
         .collect();
     let tl = drive.timeline(&behind)?;
     let dt = model.dt_s;
-    let n_samples = (tl.duration_s / dt).round() + 1.0;
+    if dt > tl.duration_s {
+        return Err(Error::invalid(
+            "--dt",
+            format!(
+                "{dt} s is longer than the record ({:.6} s); give a --dt below the --duration",
+                tl.duration_s
+            ),
+        ));
+    }
+    // Samples at k·dt up to the end of the record (never past it).
+    let n_samples = (tl.duration_s / dt * (1.0 + 1e-12)).floor() + 1.0;
     if n_samples.is_nan() || n_samples > MAX_SAMPLES as f64 {
         return Err(Error::invalid(
             "--duration",
@@ -636,7 +712,8 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
     // state straight into the other buffer (no copy per step).
     let mut wa = vec![0.0; max_nz + 2 * nt];
     let mut wb = vec![0.0; max_nz + 2 * nt];
-    let mut out = vec![0.0; 1 + nt];
+    let n_out_all = 1 + nt + model.filters.len();
+    let mut out = vec![0.0; n_out_all];
     let use_modal = !obs.wants_state();
     let max_np = (0..(1 << nt))
         .filter_map(|m| model.config(m).modal.as_ref().map(|d| d.basis.np))
@@ -644,7 +721,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
         .unwrap_or(0);
     let (mut zeta, mut s_a, mut ds) = (Vec::with_capacity(max_np), Vec::new(), Vec::new());
     let mut sj = vec![0.0; max_np];
-    let mut ybuf = vec![0.0; 256 * (1 + nt)];
+    let mut ybuf = vec![0.0; 256 * n_out_all];
     let mut dxi = vec![0.0; nt];
     let mut k = 0usize;
     let n_iv = tl.starts_s.len();
@@ -735,7 +812,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                     ds[p] += md.step.g0[(p, i)] * rate[i] * dt;
                 }
             }
-            let n_out = 1 + nt;
+            let n_out = n_out_all;
             let mut o_a = vec![0.0; n_out];
             let mut d_o = vec![0.0; n_out];
             for r in 0..n_out {

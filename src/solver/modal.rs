@@ -213,6 +213,10 @@ impl ModalStep {
     }
 }
 
+/// The most outputs the vectorised kernel computes per step (rider
+/// acceleration, two tire forces, up to three filtered accelerations).
+const MAX_AVX_OUTPUTS: usize = 6;
+
 /// `n_steps` steps `ζ ← α⊙ζ + β⊙swap(ζ) + s`, `s ← s + ds` (the input term
 /// of the next step), with the state held in registers (AVX2), the
 /// outputs of step j (0-based) written to `y[j·n_out .. (j+1)·n_out]`.
@@ -233,8 +237,8 @@ pub fn run(
     #[cfg(target_arch = "x86_64")]
     if super::discrete::has_avx2_fma()
         && np.is_multiple_of(4)
-        && np <= 16
-        && n_out <= 4
+        && np <= 32
+        && n_out <= MAX_AVX_OUTPUTS
         && outs.np == np
     {
         // SAFETY: the features were detected; sizes are checked inside.
@@ -242,7 +246,11 @@ pub fn run(
             1 => unsafe { avx_run::<1>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
             2 => unsafe { avx_run::<2>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
             3 => unsafe { avx_run::<3>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
-            _ => unsafe { avx_run::<4>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
+            4 => unsafe { avx_run::<4>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
+            5 => unsafe { avx_run::<5>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
+            6 => unsafe { avx_run::<6>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
+            7 => unsafe { avx_run::<7>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
+            _ => unsafe { avx_run::<8>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
         }
         return;
     }
@@ -270,7 +278,7 @@ fn avx_run<const G: usize>(
 ) {
     use std::arch::x86_64::*;
     let n = 4 * G;
-    assert!(n_out <= 4 && rows.len() >= n * n_out && y.len() >= n_steps * n_out);
+    assert!(n_out <= MAX_AVX_OUTPUTS && rows.len() >= n * n_out && y.len() >= n_steps * n_out);
     assert!(
         [st.alpha.len(), st.beta.len(), zeta.len(), s.len(), ds.len()]
             .iter()
@@ -285,7 +293,7 @@ fn avx_run<const G: usize>(
     let d: [__m256d; G] = std::array::from_fn(|g| load(ds, 4 * g));
     let mut z: [__m256d; G] = std::array::from_fn(|g| load(zeta, 4 * g));
     let mut sv: [__m256d; G] = std::array::from_fn(|g| load(s, 4 * g));
-    let c: [[__m256d; G]; 4] = std::array::from_fn(|r| {
+    let c: [[__m256d; G]; MAX_AVX_OUTPUTS] = std::array::from_fn(|r| {
         std::array::from_fn(|g| {
             if r < n_out {
                 load(rows, r * n + 4 * g)

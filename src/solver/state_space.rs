@@ -46,6 +46,19 @@ pub struct StateSpace {
     enc_u: DMatrix<f64>,
     /// DOF names.
     pub dof_names: Vec<String>,
+    /// Number of frequency-weighting filter states appended after the
+    /// vehicle's (see [`StateSpace::with_rider_filter`]).
+    pub n_filter: usize,
+    /// `F` of the filter states `x̂f = xf − F·ξ` (n_filter × nu): the part
+    /// of the filter state that jumps with the road (`F = Bf·E`).
+    pub filter_enc_u: DMatrix<f64>,
+    /// The filtered rider accelerations, one row per appended filter, on w, m/s².
+    pub filter_out: DMatrix<f64>,
+}
+
+/// Inserts `n` zero columns before column `at`.
+fn insert_zero_columns(m: &DMatrix<f64>, at: usize, n: usize) -> DMatrix<f64> {
+    m.clone().insert_columns(at, n, 0.0)
 }
 
 fn select(m: &DMatrix<f64>, rows: &[usize], cols: &[usize]) -> DMatrix<f64> {
@@ -205,7 +218,101 @@ impl StateSpace {
             enc_v,
             enc_u,
             dof_names: so.dof_names.clone(),
+            n_filter: 0,
+            filter_enc_u: DMatrix::zeros(0, nu),
+            filter_out: DMatrix::zeros(0, nw),
         })
+    }
+
+    /// Appends a linear filter `ẋf = Af·xf + Bf·a`, `y = Cf·xf + Df·a`
+    /// driven by the rider acceleration `a = Cz·z + D·ξ + E·ξ̇` (docs/model.md,
+    /// "Exact frequency weighting"): the filter's output is then the exact
+    /// response of the analog filter to the model's continuous acceleration.
+    ///
+    /// The road derivative is kept out of the state equation by the state
+    /// `x̂f = xf − Bf·E·ξ`: `dx̂f/dt = Af·x̂f + Bf·Cz·z + (Bf·D + Af·Bf·E)·ξ`,
+    /// and `y = Cf·x̂f + Df·Cz·z + (Cf·Bf·E + Df·D)·ξ + Df·E·ξ̇`. At a road jump Δ
+    /// `x̂f` is continuous, so `xf` jumps by `Bf·E·Δ` — the filter's response to
+    /// the Dirac `E·Δ·δ(t)` in the acceleration. `bf` is nf × 1, `cf` 1 × nf.
+    pub fn with_rider_filter(
+        &self,
+        af: &DMatrix<f64>,
+        bf: &DMatrix<f64>,
+        cf: &DMatrix<f64>,
+        df: f64,
+    ) -> StateSpace {
+        let (nz, nu, nf) = (self.nz(), self.nu(), af.nrows());
+        let r = &self.rider_acc;
+        let cz = r.rows(0, nz).transpose();
+        let d = r.rows(nz, nu).transpose();
+        let e = r.rows(nz + nu, nu).transpose();
+        let bfe = bf * &e;
+        let mut a = DMatrix::zeros(nz + nf, nz + nf);
+        a.view_mut((0, 0), (nz, nz)).copy_from(&self.a);
+        a.view_mut((nz, 0), (nf, nz)).copy_from(&(bf * &cz));
+        a.view_mut((nz, nz), (nf, nf)).copy_from(af);
+        let mut b = DMatrix::zeros(nz + nf, nu);
+        b.view_mut((0, 0), (nz, nu)).copy_from(&self.b);
+        b.view_mut((nz, 0), (nf, nu))
+            .copy_from(&(bf * &d + af * &bfe));
+        let widen = |m: &DMatrix<f64>| insert_zero_columns(m, nz, nf);
+        let mut y = DMatrix::zeros(1, nz + nf + 2 * nu);
+        y.view_mut((0, 0), (1, nz)).copy_from(&(&cz * df));
+        y.view_mut((0, nz), (1, nf)).copy_from(cf);
+        y.view_mut((0, nz + nf), (1, nu))
+            .copy_from(&(cf * &bfe + &d * df));
+        y.view_mut((0, nz + nf + nu), (1, nu)).copy_from(&(&e * df));
+        let filter_out = widen(&self.filter_out).insert_rows(self.filter_out.nrows(), 1, 0.0);
+        let mut filter_out = filter_out;
+        filter_out
+            .row_mut(self.filter_out.nrows())
+            .copy_from(&y.row(0));
+        let mut filter_enc_u = self
+            .filter_enc_u
+            .clone()
+            .insert_rows(self.n_filter, nf, 0.0);
+        filter_enc_u
+            .view_mut((self.n_filter, 0), (nf, nu))
+            .copy_from(&bfe);
+        StateSpace {
+            a,
+            b,
+            pos: widen(&self.pos),
+            vel: widen(&self.vel),
+            acc: widen(&self.acc),
+            tire_force: widen(&self.tire_force),
+            rider_acc: self.rider_acc.clone().insert_rows(nz, nf, 0.0),
+            massive: self.massive.clone(),
+            massless: self.massless.clone(),
+            enc_q: self.enc_q.clone().insert_rows(nz, nf, 0.0),
+            enc_v: self.enc_v.clone().insert_rows(nz, nf, 0.0),
+            enc_u: self.enc_u.clone().insert_rows(nz, nf, 0.0),
+            dof_names: self.dof_names.clone(),
+            n_filter: self.n_filter + nf,
+            filter_enc_u,
+            filter_out,
+        }
+    }
+
+    /// The filter part of a state `z` re-expressed for the road `xi_to` in
+    /// `to` (the true filter state `xf = x̂f + F·ξ` is what carries over).
+    pub fn filter_transfer(
+        &self,
+        to: &StateSpace,
+        z: &[f64],
+        xi_from: &[f64],
+        xi_to: &[f64],
+        out: &mut [f64],
+    ) {
+        let nf = self.n_filter;
+        let z0 = self.nz() - nf;
+        for i in 0..nf {
+            let mut v = z[z0 + i];
+            for j in 0..self.nu() {
+                v += self.filter_enc_u[(i, j)] * xi_from[j] - to.filter_enc_u[(i, j)] * xi_to[j];
+            }
+            out[i] = v;
+        }
     }
 
     /// Number of states.
