@@ -55,6 +55,8 @@ struct Collector {
     filtered: Vec<Vec<f64>>,
     tmax: Vec<f64>,
     tmin: Vec<f64>,
+    /// Largest |rider acceleration| at breakpoint instants (one-sided limits).
+    event_peak: f64,
 }
 
 impl Collector {
@@ -97,10 +99,24 @@ impl Observer for Collector {
         }
         self.tmax.iter_mut().for_each(|v| *v = f64::NEG_INFINITY);
         self.tmin.iter_mut().for_each(|v| *v = f64::INFINITY);
+        self.event_peak = 0.0;
     }
     #[inline]
     fn sample(&mut self, s: &Sample<'_>) {
         self.take(s.out);
+    }
+
+    fn event(&mut self, _t_s: f64, out: &[f64]) {
+        let nt = self.tmax.len();
+        self.event_peak = self.event_peak.max(out[0].abs());
+        for ((&f, hi), lo) in out[1..1 + nt]
+            .iter()
+            .zip(&mut self.tmax)
+            .zip(&mut self.tmin)
+        {
+            *hi = hi.max(f);
+            *lo = lo.min(f);
+        }
     }
 }
 
@@ -155,6 +171,7 @@ impl Evaluator {
                 filtered: vec![Vec::new(); model.filters.len()],
                 tmax: vec![0.0; nt],
                 tmin: vec![0.0; nt],
+                event_peak: 0.0,
             },
             model,
             comfort,
@@ -189,7 +206,7 @@ impl Evaluator {
             tire_max_force_n: tmax,
             tire_min_force_n: tmin,
             tire_static_force_n: c.static_n.clone(),
-            peak_rider_acceleration_m_s2: c.rider.iter().fold(0.0, |m, v| m.max(v.abs())),
+            peak_rider_acceleration_m_s2: c.rider.iter().fold(c.event_peak, |m, v| m.max(v.abs())),
             lift_off,
             mtvv_m_s2: wm.mtvv_m_s2,
             mtvv_time_s: wm.mtvv_time_s,

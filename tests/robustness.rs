@@ -243,3 +243,45 @@ fn weighting_through_a_feedthrough_jump_matches_the_small_inertia_limit() {
         rj.vdv_m_s1_75
     );
 }
+
+#[test]
+fn largest_tire_force_after_a_jump_does_not_depend_on_the_lead_in() {
+    // Driving up a 20 mm step the rear tire force peaks at the jump instant
+    // (a one-sided limit), which falls between samples for most lead-ins.
+    // Reference: the largest force of a 10 µs record.
+    let p = VehicleParams::paper_truck();
+    let profile = Profile::step(0.02, 0.0);
+    let up = |lead: f64| Drive {
+        travel: profile.travel(Direction::Up),
+        speed_m_s: 25.0,
+        lead_in_m: lead,
+        duration_s: Some(3.0),
+        step_impulse: StepImpulse::Include,
+    };
+    let fine = {
+        let model = Model::new(
+            Multibody::preset(VehicleKind::FiveDof, &p),
+            Roadway::default(),
+            1e-5,
+        )
+        .unwrap();
+        let r = forced_response(&model, &up(0.0)).unwrap();
+        let f = |n: &str| {
+            r.get(n)
+                .unwrap()
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        f("tire_force_front_n").max(f("tire_force_rear_n"))
+    };
+    for lead in [0.0, 0.0137, 0.3, 1.2345, 2.0] {
+        let m = evaluate(VehicleKind::FiveDof, &p, &up(lead));
+        let rel = (m.max_tire_force_n / fine - 1.0).abs();
+        assert!(
+            rel < 2e-4,
+            "lead-in {lead}: F_max {} vs {fine} ({rel:e})",
+            m.max_tire_force_n
+        );
+    }
+}

@@ -505,6 +505,11 @@ pub trait Observer {
     fn start(&mut self, _n_samples: usize, _dt_s: f64) {}
     /// Called for each sample.
     fn sample(&mut self, s: &Sample<'_>);
+    /// Called at every breakpoint instant `t_s` (off the sample grid in
+    /// general) twice: with the outputs just before it, then just after it
+    /// (one-sided limits; they differ at a road jump). For exact extremes;
+    /// the default ignores them.
+    fn event(&mut self, _t_s: f64, _out: &[f64]) {}
     /// Whether samples must carry the whole state `w` (slower: the solver
     /// then steps densely instead of in modal form).
     fn wants_state(&self) -> bool {
@@ -757,6 +762,11 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             }
         };
         set_xi(cur, t0);
+        if iv > 0 {
+            // The right-hand limit at a breakpoint instant (after a jump).
+            cfg.outputs.apply(cur, &mut out);
+            obs.event(t0, &out);
+        }
         let last = iv + 1 == n_iv;
         let inside = |k: usize| {
             let tk = k as f64 * dt;
@@ -879,6 +889,11 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             cfg.partial_step(model, h, cur, &mut nxt[..nz]);
             std::mem::swap(&mut cur, &mut nxt);
             set_xi(cur, t1);
+        }
+        if !last {
+            // The left-hand limit at the next breakpoint instant.
+            cfg.outputs.apply(cur, &mut out);
+            obs.event(t1, &out);
         }
         let w = cur;
         z = DVector::from_column_slice(&w[..nz]);
