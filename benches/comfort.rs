@@ -1,4 +1,4 @@
-//! Benchmark of the comfort pipeline on a 10-minute 1 kHz record (issue 3).
+//! Benchmark of the comfort pipeline on a 10-minute 1 kHz record.
 
 use bridgebump::comfort::{Averaging, DiscreteWeighting, MetricsAccumulator, Weighting};
 

@@ -1,4 +1,4 @@
-//! Benchmarks of the design layer (issue 4): one allowable search, and a
+//! Benchmarks of the design layer: one allowable search, and a
 //! 10 000-case sweep on both cores.
 
 use bridgebump::design::{Criteria, Grid, SearchOptions, Task, allowable, run_sweep};

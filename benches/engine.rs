@@ -1,4 +1,4 @@
-//! Benchmarks of the engine on the paper's cases (issue 2: one `run` of
+//! Benchmarks of the engine on the paper's cases (one `run` of
 //! Case II, 8 s at 1 ms).
 
 use bridgebump::paper;

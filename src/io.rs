@@ -68,8 +68,8 @@ mod tests {
 
     #[test]
     fn failed_fill_leaves_nothing() {
-        let dir = std::env::temp_dir().join(format!("bridgebump-io-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         let p = dir.join("out.csv");
         let r = write_atomic(&p, |w| {
             w.write_all(b"half")?;

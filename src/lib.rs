@@ -4,7 +4,7 @@
 //! A vehicle model ([`vehicle`]) drives over an approach profile
 //! ([`profile`]); the motion is solved exactly ([`solver`]); the rider's
 //! acceleration is weighted per ISO 2631-1 ([`comfort`]). Definitions of every
-//! quantity: `SPEC.md` (shared design notes), summarised in the README.
+//! quantity: `docs/model.md` in the repository.
 //!
 //! ```
 //! use bridgebump::paper;

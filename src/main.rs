@@ -215,7 +215,7 @@ struct RunCmd {
     csv: Option<PathBuf>,
 }
 
-/// Criteria of an allowable search (SPEC §4).
+/// Criteria of an allowable search (docs/model.md §5).
 #[derive(Args, Clone, Default)]
 struct CriteriaArgs {
     /// MTVV limit, m/s² [default: 1.0]
@@ -1039,7 +1039,7 @@ fn cmd_paper(c: PaperCmd) -> Result<()> {
     }
     outln!("\n{discussion}");
     let json = serde_json::json!({
-        "definitions": "ours: SPEC definitions (Wk weighting, linear running RMS with tau = 1 s, step impulse included, switched compliance); alternatives: Wd, unweighted, the paper's step assumption (neglect_impulse), the paper's new tires throughout (series)",
+        "definitions": "ours: the definitions of docs/model.md (Wk weighting, linear running RMS with tau = 1 s, step impulse included, switched compliance); alternatives: Wd, unweighted, the paper's step assumption (neglect_impulse), the paper's new tires throughout (series)",
         "rows": rows,
         "discussion": discussion,
     });

@@ -1,4 +1,4 @@
-//! Modal analysis (issue 2, item 4): the eigenvalues of the state matrix as
+//! Modal analysis: the eigenvalues of the state matrix as
 //! vibration modes.
 //!
 //! A complex pair `λ = σ ± jω_d` is one mode: damped frequency `ω_d/2π`,
@@ -11,7 +11,7 @@
 
 use crate::solver::StateSpace;
 use crate::vehicle::SecondOrder;
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::Complex;
 
 /// One mode of the vehicle.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -32,24 +32,7 @@ pub struct Mode {
     pub real_part_1_s: f64,
 }
 
-/// An eigenvector of `a` for eigenvalue `lambda`, by inverse iteration on a
-/// slightly shifted `A − λI` (unit norm).
-pub fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f64>> {
-    let n = a.nrows();
-    let shift = lambda + Complex::new(1e-9 * lambda.norm().max(1.0), 1e-9 * lambda.norm().max(1.0));
-    let m = a.map(|v| Complex::new(v, 0.0)) - DMatrix::<Complex<f64>>::identity(n, n) * shift;
-    let lu = m.lu();
-    let mut v = DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.1 * i as f64, 0.3));
-    for _ in 0..3 {
-        if let Some(x) = lu.solve(&v) {
-            let nrm = x.norm();
-            if nrm > 0.0 && nrm.is_finite() {
-                v = x / Complex::new(nrm, 0.0);
-            }
-        }
-    }
-    v
-}
+pub use crate::solver::modal::eigenvector;
 
 /// The modes of a vehicle on a rigid road, sorted by undamped frequency.
 pub fn of_vehicle(

@@ -1,6 +1,6 @@
 //! The reference paper's cases, defined once and reused by tests, benches,
 //! examples and commands ("Calculation Results": the paper-truck at
-//! 33.33 m/s driving down; SPEC §1, §2).
+//! 33.33 m/s driving down; docs/model.md §1, §2).
 
 use crate::design::{Allowable, Criteria, SearchOptions, allowable};
 use crate::error::Result;
@@ -42,7 +42,7 @@ pub fn case_two_slab() -> Scenario {
     }
 }
 
-/// One number the paper prints, next to ours (issue 5).
+/// One number the paper prints, next to ours.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PaperRow {
     /// `example` (Calculation Results), `table1` or `table2`.
@@ -55,7 +55,7 @@ pub struct PaperRow {
     pub unit: String,
     /// The paper's printed value.
     pub paper: f64,
-    /// Ours, with the definitions of SPEC (Wk, step impulse included,
+    /// Ours, with the definitions of docs/model.md (Wk, step impulse included,
     /// switched compliance).
     pub ours: f64,
     /// (ours − paper)/paper.
@@ -245,7 +245,7 @@ fn rel(ours: f64, paper: f64) -> f64 {
     (ours - paper) / paper
 }
 
-/// Recomputes every number the paper prints (issue 5, item 1).
+/// Recomputes every number the paper prints.
 pub fn reproduce() -> Result<Vec<PaperRow>> {
     let mut rows = Vec::new();
     for (table, case, sc, printed) in printed_cases() {
@@ -334,7 +334,7 @@ pub fn reproduce() -> Result<Vec<PaperRow>> {
 
 /// A short, honest discussion of where and by how much the rows differ,
 /// generated from the numbers (which assumption brings each printed MTVV
-/// closest) with the known errata of SPEC §5.
+/// closest) with the known errata of docs/model.md §6.
 pub fn discussion(rows: &[PaperRow]) -> String {
     let mut s = String::new();
     let pct = |x: f64| format!("{:+.0} %", 100.0 * x);
@@ -392,7 +392,7 @@ pub fn discussion(rows: &[PaperRow]) -> String {
     }
     s += concat!(
         "The paper states only that the acceleration is \"frequency weighted\", and its own Case I figures ",
-        "disagree (text: MTVV 0.74 m/s², F_max 103.67 kN; Table 1 at the same J: 0.35 m/s², 72.10 kN; SPEC §5). ",
+        "disagree (text: MTVV 0.74 m/s², F_max 103.67 kN; Table 1 at the same J: 0.35 m/s², 72.10 kN; docs/model.md §6). ",
         "Its eq. (12) carries a damper term −c3·ξ̇1(0) that should be −c3·ξ1(0), its eqs. (25a)/(26a) use θ1 ",
         "where the slab slope θ belongs, J is 37432 kg·m² in the parameter list and 37342 in the tables (we ",
         "use 37432), and eqs. (6)–(7) print the dynamic tire force with the opposite sign. The model here is ",

@@ -1,4 +1,4 @@
-//! Road profiles (SPEC §2): piecewise-linear heights `z(x)` with jumps, the
+//! Road profiles (docs/model.md §2): piecewise-linear heights `z(x)` with jumps, the
 //! paper's two approaches (`step`, Case I; `slab`, Case II), surveyed
 //! profiles from CSV, and their traversal by a vehicle in either direction.
 //!
@@ -37,7 +37,7 @@ pub struct Profile {
     pub pavement_from_x_m: Option<f64>,
 }
 
-/// Direction of travel (SPEC §2).
+/// Direction of travel (docs/model.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Direction {
     /// Off the bridge onto the approach (towards +x), the paper's case.
@@ -157,7 +157,7 @@ impl Profile {
         Ok(p)
     }
 
-    /// Reads a profile CSV with a header and columns `x_m,z_m` (SPEC §2).
+    /// Reads a profile CSV with a header and columns `x_m,z_m` (docs/model.md §2).
     /// Errors name the line.
     pub fn read_csv(path: &Path) -> Result<Profile> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::file(path, e))?;

@@ -1,5 +1,5 @@
 //! One run's ride metrics: the engine ([`crate::solver`]) and comfort
-//! ([`crate::comfort`]) put together — tire forces (SPEC §3: `F_max`),
+//! ([`crate::comfort`]) put together — tire forces (docs/model.md §4: `F_max`),
 //! rider acceleration, MTVV and the other weighted metrics, vibration frequency.
 
 pub use crate::comfort::ComfortOptions;
@@ -7,7 +7,7 @@ use crate::comfort::{Analyser, comfort_band};
 use crate::error::Result;
 use crate::solver::{Block, Drive, Model, Observer, Sample, simulate};
 
-/// The metrics of one run (issue 2 item 5, issue 3 item 3).
+/// The metrics of one run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RunMetrics {
     /// Largest tire force over tires and time (static load included), N.

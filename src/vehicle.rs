@@ -1,4 +1,4 @@
-//! Vehicle models (SPEC §1): the paper's parameters, a generic description of
+//! Vehicle models (docs/model.md §1): the paper's parameters, a generic description of
 //! a linear multibody vehicle (rigid bodies with bounce and optional pitch,
 //! spring–damper links between points at lever arms, tires), and its assembly
 //! into mass, damping and stiffness matrices with road-input matrices.
@@ -9,10 +9,10 @@
 use crate::error::{Error, Result, nearest};
 use nalgebra::{DMatrix, DVector};
 
-/// Gravitational acceleration, m/s² (SPEC §1).
+/// Gravitational acceleration, m/s² (docs/model.md §1).
 pub const G_M_S2: f64 = 9.81;
 
-/// The vehicle models of SPEC §1.
+/// The vehicle models of docs/model.md §1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum VehicleKind {
     /// Rider, front axle, rear axle, sprung mass bounce and pitch (paper Fig. 3, eqs. 1–5).
@@ -71,7 +71,7 @@ impl VehicleKind {
     }
 }
 
-/// The paper's vehicle parameters (SPEC §1), SI units, by the paper's symbols.
+/// The paper's vehicle parameters (docs/model.md §1), SI units, by the paper's symbols.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VehicleParams {
     /// Rider mass m1, kg.
@@ -142,7 +142,7 @@ impl Default for VehicleParams {
 
 impl VehicleParams {
     /// The `paper-truck` preset: the paper's "Calculation Results" parameters
-    /// (J = 37432 kg·m² as in its parameter list; SPEC §5).
+    /// (J = 37432 kg·m² as in its parameter list; docs/model.md §6).
     pub fn paper_truck() -> Self {
         VehicleParams {
             m1: 46.0,
@@ -274,7 +274,7 @@ impl VehicleParams {
         self.b + self.d
     }
 
-    /// Static wheel loads, N, front to rear (SPEC §1: eqs. 6–7 without the
+    /// Static wheel loads, N, front to rear (docs/model.md §1: eqs. 6–7 without the
     /// dynamic part; `(m1 + m4 + m2)·g` for the three-dof model).
     pub fn static_loads_n(&self, kind: VehicleKind) -> Vec<f64> {
         let l = self.wheelbase_m();
@@ -303,7 +303,7 @@ pub struct Body {
     pub pitch: Option<(String, f64)>,
 }
 
-/// A point on a body: its vertical displacement is `y − lever_m·φ` (SPEC §1:
+/// A point on a body: its vertical displacement is `y − lever_m·φ` (docs/model.md §1:
 /// seat at `y − a·φ`, front at `y − d·φ`, rear at `y + b·φ`; the lever is
 /// positive forward).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -340,7 +340,7 @@ pub struct Tire {
     pub c_n_s_m: f64,
     /// Distance behind the front tire, m (front 0, rear L).
     pub behind_front_m: f64,
-    /// Static wheel load, N (SPEC §1).
+    /// Static wheel load, N (docs/model.md §1).
     pub static_load_n: f64,
 }
 
@@ -359,7 +359,7 @@ pub struct Multibody {
     pub rider: Point,
 }
 
-/// How a tire meets the road in one configuration (SPEC §2).
+/// How a tire meets the road in one configuration (docs/model.md §2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Contact {
     /// Tire straight on a rigid surface: `k_t`, `c_t`.
@@ -421,7 +421,7 @@ pub struct SecondOrder {
 }
 
 impl Multibody {
-    /// Builds a preset from the paper's parameters (SPEC §1).
+    /// Builds a preset from the paper's parameters (docs/model.md §1).
     pub fn preset(kind: VehicleKind, p: &VehicleParams) -> Multibody {
         let loads = p.static_loads_n(kind);
         let body = |name: &str, mass: f64| Body {
@@ -653,7 +653,7 @@ mod tests {
     use super::*;
 
     /// Static loads from the generic assembly (solve K q = −g·M·1 on a rigid
-    /// road, tire force = −k_t·q_axle) equal the closed forms of SPEC §1.
+    /// road, tire force = −k_t·q_axle) equal the closed forms of docs/model.md §1.
     #[test]
     fn static_loads_match_closed_form() {
         let p = VehicleParams::paper_truck();

@@ -1,16 +1,26 @@
 //! End-to-end tests of the `bridgebump` binary: outputs and bad input.
 
-use std::path::PathBuf;
 use std::process::Command;
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_bridgebump"))
 }
 
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("bridgebump-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A temporary folder removed when the test ends.
+struct Tmp(tempfile::TempDir);
+
+impl std::ops::Deref for Tmp {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        self.0.path()
+    }
+}
+
+fn tmpdir(name: &str) -> Tmp {
+    Tmp(tempfile::Builder::new()
+        .prefix(&format!("bridgebump-cli-{name}-"))
+        .tempdir()
+        .unwrap())
 }
 
 fn run_ok(args: &[&str]) -> String {
@@ -62,7 +72,7 @@ fn run_json_has_the_documented_fields() {
     ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
-    // Static loads are SPEC §1's closed forms.
+    // Static loads are docs/model.md §1's closed forms.
     let front = 9.81 / 3.5 * (1.5 * (46.0 + 7885.0) + 0.5 * 46.0) + 480.0 * 9.81;
     let got = v["tire_static_force_n"][0].as_f64().unwrap();
     assert!((got - front).abs() < 1e-6 * front);

@@ -1,4 +1,4 @@
-//! Allowable-settlement search and sweeps (issue 4).
+//! Allowable-settlement search and sweeps.
 
 use bridgebump::design::allowable::dynamic_load_factor;
 use bridgebump::design::{

@@ -201,7 +201,7 @@ struct Rk4Out {
 /// damping in force after the jump). `roadway = Some((k, series))`: on the
 /// pavement (x ≥ its start) — or everywhere when `series` — each tire is the
 /// series tire `n/(n+1)·(k_t, c_t)`, n = k/k_t, and on the pavement the road
-/// sits `P_static/k` lower (SPEC §2).
+/// sits `P_static/k` lower (docs/model.md §2).
 fn rk4_reference(
     p: &VehicleParams,
     profile: &Profile,

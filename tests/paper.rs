@@ -1,4 +1,4 @@
-//! `bridgebump paper` and `bridgebump report` (issue 5).
+//! `bridgebump paper` and `bridgebump report`.
 
 use std::process::Command;
 
@@ -6,10 +6,23 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_bridgebump"))
 }
 
-fn outdir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("bridgebump-paper-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+/// A temporary folder removed when the test ends; `out` inside it does not exist yet.
+struct Out(#[allow(dead_code)] tempfile::TempDir, std::path::PathBuf);
+
+impl std::ops::Deref for Out {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.1
+    }
+}
+
+fn outdir(name: &str) -> Out {
+    let t = tempfile::Builder::new()
+        .prefix(&format!("bridgebump-paper-{name}-"))
+        .tempdir()
+        .unwrap();
+    let p = t.path().join("out");
+    Out(t, p)
 }
 
 /// Every number the paper prints, typed from the paper: (table, quantity, value).
@@ -143,7 +156,7 @@ fn check_self_contained(html: &str) {
 #[test]
 fn report_of_a_scenario() {
     let dir = outdir("report");
-    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::create_dir_all(&*dir).unwrap();
     let f = dir.join("r.html");
     let out = bin()
         .args([

@@ -9,7 +9,7 @@ use super::metrics::{
 use super::weighting::{DiscreteWeighting, Weighting};
 use crate::error::{Result, positive};
 
-/// How an acceleration is judged (SPEC §3).
+/// How an acceleration is judged (docs/model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ComfortOptions {
     /// Frequency weighting; `None` = unweighted.

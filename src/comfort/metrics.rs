@@ -1,4 +1,4 @@
-//! Vibration metrics of a weighted acceleration (SPEC §3): overall RMS,
+//! Vibration metrics of a weighted acceleration (docs/model.md §4): overall RMS,
 //! running RMS (linear and exponential), MTVV, VDV, crest factor, MSDV, the
 //! ISO 2631-1 comfort reaction band, and the vibration frequency.
 
@@ -6,7 +6,7 @@ use crate::error::{Error, Result};
 use realfft::RealFftPlanner;
 use realfft::num_complex::Complex;
 
-/// Running-RMS averaging (SPEC §3).
+/// Running-RMS averaging (docs/model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Averaging {
     /// `[1/τ ∫_{t0−τ}^{t0} a_w² dt]^½` — ISO 2631-1 eq. (1), the paper's eq. (33).
@@ -292,7 +292,7 @@ fn vertex(ym: f64, y0: f64, yp: f64) -> f64 {
     }
 }
 
-/// The vibration frequency (SPEC §3): the frequency of the largest peak of
+/// The vibration frequency (docs/model.md §4): the frequency of the largest peak of
 /// the amplitude spectrum of `x` (mean removed), Hz. The peak is located on a
 /// zero-padded FFT (to a power of two) and refined on the exact DTFT by successive parabolic
 /// fits to better than 1e-4 Hz. Returns 0 for a constant record.

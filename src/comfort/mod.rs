@@ -1,4 +1,4 @@
-//! Ride comfort per ISO 2631-1 (SPEC §3): frequency weightings and vibration
+//! Ride comfort per ISO 2631-1 (docs/model.md §4): frequency weightings and vibration
 //! metrics. This module knows nothing of vehicles: it takes sampled
 //! accelerations.
 

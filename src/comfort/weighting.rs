@@ -1,5 +1,5 @@
 //! ISO 2631-1 / ISO 8041 frequency weightings Wk, Wd, Wf, Wc, We, Wj and
-//! BS 6841 Wb (SPEC §3), from their analog definitions, and their exact
+//! BS 6841 Wb (docs/model.md §4), from their analog definitions, and their exact
 //! discrete-time application to a sampled signal.
 //!
 //! Each weighting is a cascade of second-order sections (band-limiting high
@@ -27,7 +27,7 @@ struct ModalFilter {
 use nalgebra::{Complex, DMatrix};
 use std::f64::consts::{PI, SQRT_2};
 
-/// A frequency weighting of SPEC §3 (`None` = unweighted is handled by callers).
+/// A frequency weighting of docs/model.md §4 (`None` = unweighted is handled by callers).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Weighting {
     /// Vertical, seated/standing/recumbent (ISO 2631-1).
@@ -46,7 +46,7 @@ pub enum Weighting {
     Wb,
 }
 
-/// The parameters of one weighting (SPEC §3 table); frequencies in Hz,
+/// The parameters of one weighting (docs/model.md §4 table); frequencies in Hz,
 /// `None` for ∞.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WeightingParams {
@@ -107,7 +107,7 @@ impl Weighting {
             })
     }
 
-    /// The SPEC §3 table row.
+    /// The docs/model.md §4 table row.
     pub fn params(self) -> WeightingParams {
         let p = |f1, f2, f3, f4q4, step, k| WeightingParams {
             f1,
@@ -445,9 +445,9 @@ mod tests {
     fn testdata() -> Vec<(String, f64, String)> {
         let path = concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../shared/testdata/iso8041-weighting-factors.csv"
+            "/tests/data/iso8041-weighting-factors.csv"
         );
-        let text = std::fs::read_to_string(path).expect("shared/testdata is beside the repo");
+        let text = std::fs::read_to_string(path).expect("tests/data is in the repository");
         text.lines()
             .skip(1)
             .filter(|l| !l.trim().is_empty())

@@ -1,4 +1,4 @@
-//! Allowable differential settlement (SPEC §4): the largest step height u
+//! Allowable differential settlement (docs/model.md §5): the largest step height u
 //! (Case I) or slab slope θ (Case II) for which every active criterion holds,
 //! found by bracketing and Brent's method on the full simulation.
 
@@ -7,7 +7,7 @@ use crate::ride::{Evaluator, RunMetrics};
 use crate::scenario::{Approach, Case};
 
 /// A frequency-dependent MTVV limit: points (f Hz, limit m/s²), interpolated
-/// linearly in log–log, held flat outside its range (SPEC §4).
+/// linearly in log–log, held flat outside its range (docs/model.md §5).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LimitCurve {
     /// Points sorted by frequency, all positive.
@@ -101,7 +101,7 @@ impl MtvvLimit {
     }
 }
 
-/// The criteria of SPEC §4.
+/// The criteria of docs/model.md §5.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Criteria {
     /// The MTVV limit (always active).

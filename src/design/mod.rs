@@ -1,4 +1,4 @@
-//! Design questions (SPEC §4): the allowable settlement and sweeps over designs.
+//! Design questions (docs/model.md §5): the allowable settlement and sweeps over designs.
 
 pub mod allowable;
 pub mod sweep;

@@ -1,4 +1,4 @@
-//! Design sweeps (issue 4): a grid of speeds, steps or slab slopes, slab
+//! Design sweeps: a grid of speeds, steps or slab slopes, slab
 //! lengths and vehicles; each grid point simulated, or solved for its
 //! allowable value, in parallel, rows streamed out in grid order.
 

@@ -1,4 +1,4 @@
-//! One self-contained HTML page per scenario (issue 5, item 3): inputs, the
+//! One self-contained HTML page per scenario: inputs, the
 //! road each wheel sees, the metrics with the comfort band, the modal table,
 //! the time-history figures as inline SVG, and the allowable value when
 //! criteria are given. No scripts, no external resources.
@@ -216,7 +216,7 @@ figure {{ margin: 1em 0; }}
 </head>
 <body>
 <h1>{title}</h1>
-<p>bridgebump {version}: a vehicle model over a bridge approach, solved exactly; the rider's acceleration weighted per ISO 2631-1. Definitions: the project's SPEC.</p>
+<p>bridgebump {version}: a vehicle model over a bridge approach, solved exactly; the rider's acceleration weighted per ISO 2631-1. Definitions of every number: docs/model.md in the bridgebump repository.</p>
 <h2>Inputs</h2>
 {inputs}
 <h2>Ride metrics</h2>

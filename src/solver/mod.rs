@@ -1,4 +1,4 @@
-//! The exact solver (issue 2, item 3): a vehicle crossing a piecewise-linear
+//! The exact solver: a vehicle crossing a piecewise-linear
 //! road is an LTI system between the instants a wheel crosses a breakpoint
 //! (the paper's phases). [`simulate`] steps exactly to each such instant and
 //! uses the first-order-hold exponential in between: the uniform-`dt` step is
@@ -22,7 +22,7 @@ pub use discrete::Step;
 use nalgebra::DVector;
 pub use state_space::StateSpace;
 
-/// How the compliant roadway is applied (SPEC §2).
+/// How the compliant roadway is applied (docs/model.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Compliance {
     /// Deck/slab tires rigid, pavement tires in series with the roadway.
@@ -52,7 +52,7 @@ impl Compliance {
     }
 }
 
-/// Whether a jump in the road gives the axle the tire damper's impulse `c_t·Δ` (SPEC §2).
+/// Whether a jump in the road gives the axle the tire damper's impulse `c_t·Δ` (docs/model.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StepImpulse {
     /// Exact for the model: the axle velocity jumps by `c_t·Δ/m_axle`.
@@ -82,7 +82,7 @@ impl StepImpulse {
     }
 }
 
-/// The approach roadway under the pavement (SPEC §2, paper eqs. 31–32).
+/// The approach roadway under the pavement (docs/model.md §2, paper eqs. 31–32).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Roadway {
     /// Roadway stiffness k, N/m; `None` for a rigid pavement.
@@ -362,7 +362,7 @@ impl Model {
     }
 }
 
-/// How the vehicle drives over a traversed profile (SPEC §2).
+/// How the vehicle drives over a traversed profile (docs/model.md §2).
 #[derive(Debug, Clone)]
 pub struct Drive {
     /// The profile in travel coordinates.
@@ -742,7 +742,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
         let mask = road_inputs(model, drive, &tl, &tl.segments[iv], t0, &mut xi, &mut rate);
         let new_cfg = model.config(mask);
         let xi_new = DVector::from_column_slice(&xi);
-        // Transition at t0 (SPEC §2): include → states (integrated forces)
+        // Transition at t0 (docs/model.md §2): include → states (integrated forces)
         // held while ξ jumps; neglect → velocities held.
         let xi_enc = match drive.step_impulse {
             StepImpulse::Include => &xi_prev,

@@ -13,8 +13,26 @@
 
 #[cfg(test)]
 use super::discrete::Step;
-use crate::modes::eigenvector;
-use nalgebra::{Complex, DMatrix};
+use nalgebra::{Complex, DMatrix, DVector};
+
+/// An eigenvector of `a` for eigenvalue `lambda`, by inverse iteration on a
+/// slightly shifted `A − λI` (unit norm).
+pub fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f64>> {
+    let n = a.nrows();
+    let shift = lambda + Complex::new(1e-9 * lambda.norm().max(1.0), 1e-9 * lambda.norm().max(1.0));
+    let m = a.map(|v| Complex::new(v, 0.0)) - DMatrix::<Complex<f64>>::identity(n, n) * shift;
+    let lu = m.lu();
+    let mut v = DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.1 * i as f64, 0.3));
+    for _ in 0..3 {
+        if let Some(x) = lu.solve(&v) {
+            let nrm = x.norm();
+            if nrm > 0.0 && nrm.is_finite() {
+                v = x / Complex::new(nrm, 0.0);
+            }
+        }
+    }
+    v
+}
 
 /// A real modal basis of a state matrix.
 #[derive(Debug, Clone)]

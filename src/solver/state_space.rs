@@ -1,5 +1,5 @@
 //! First-order state space of an assembled vehicle, with the road entering
-//! as displacement only (issue 2, item 3).
+//! as displacement only.
 //!
 //! For `M q̈ + C q̇ + K q = Bk ξ + Bc ξ̇`, split q into massive DOFs `q_m`
 //! (mass > 0) and massless DOFs `q_s` (J = 0 pitch, roadway nodes). The
