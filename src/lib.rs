@@ -31,6 +31,7 @@ pub mod report;
 pub mod ride;
 pub mod scenario;
 pub mod solver;
+pub mod units;
 pub mod vehicle;
 
 pub use error::{Error, Result};

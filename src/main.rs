@@ -10,6 +10,7 @@ use bridgebump::report::html::criteria_summary;
 use bridgebump::ride::RunMetrics;
 use bridgebump::scenario::Approach;
 use bridgebump::scenario::{Case, Scenario};
+use bridgebump::units::{self, Kind};
 use bridgebump::vehicle::VehicleKind;
 use clap::{Args, Parser, Subcommand};
 use std::io::Write;
@@ -143,25 +144,25 @@ struct RoadArgs {
     #[arg(long)]
     approach: Option<String>,
     /// Step height at the joint u, m [default: 0.01]
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     step: Option<f64>,
     /// Approach slab slope θ (Δi), m/m [default: 0.005]
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Slope), allow_hyphen_values = true)]
     slab_slope: Option<f64>,
     /// Approach slab length L', m [default: 10]
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     slab_length: Option<f64>,
     /// Bridge deck slope θ1, m/m (positive: the deck falls towards the joint) [default: 0]
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Slope), allow_hyphen_values = true)]
     deck_slope: Option<f64>,
     /// Surveyed profile CSV with header x_m,z_m (x = 0 at the joint; repeated x = jump)
     #[arg(long, value_name = "FILE.csv")]
     profile: Option<PathBuf>,
     /// Approach roadway stiffness k, N/m (default: rigid)
-    #[arg(long, value_name = "N/M")]
+    #[arg(long, value_name = "N/M", value_parser = units::clap_parser(Kind::Stiffness), allow_hyphen_values = true)]
     roadway_stiffness: Option<f64>,
     /// Approach roadway damping c, N·s/m (default: c/c_t = k/k_t)
-    #[arg(long, value_name = "N·S/M")]
+    #[arg(long, value_name = "N·S/M", value_parser = units::clap_parser(Kind::Damping), allow_hyphen_values = true)]
     roadway_damping: Option<f64>,
     /// Compliance model: switched (physical) or series (the paper's new tires) [default: switched]
     #[arg(long)]
@@ -170,22 +171,22 @@ struct RoadArgs {
     #[arg(long)]
     step_impulse: Option<String>,
     /// Speed, m/s [default: 33.33]
-    #[arg(long, value_name = "M/S")]
+    #[arg(long, value_name = "M/S", value_parser = units::clap_parser(Kind::Speed), allow_hyphen_values = true)]
     speed: Option<f64>,
     /// Speed, km/h (instead of --speed)
-    #[arg(long, value_name = "KM/H")]
+    #[arg(long, value_name = "KM/H", value_parser = units::clap_parser(Kind::Number), allow_hyphen_values = true)]
     speed_kmh: Option<f64>,
     /// Direction: down (off the bridge) or up [default: down]
     #[arg(long)]
     direction: Option<String>,
     /// Front wheel distance before the first breakpoint at t = 0, m [default: 0]
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     lead_in: Option<f64>,
     /// Record length, s [default: until the rear axle is 5 s past the last breakpoint]
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Time), allow_hyphen_values = true)]
     duration: Option<f64>,
     /// Sampling interval, s [default: 0.001]
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Time), allow_hyphen_values = true)]
     dt: Option<f64>,
 }
 
@@ -199,7 +200,7 @@ struct ComfortArgs {
     #[arg(long)]
     averaging: Option<String>,
     /// Running-RMS integration time τ, s [default: 1]
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Time), allow_hyphen_values = true)]
     tau: Option<f64>,
 }
 
@@ -219,16 +220,16 @@ struct RunCmd {
 #[derive(Args, Clone, Default)]
 struct CriteriaArgs {
     /// MTVV limit, m/s² [default: 1.0]
-    #[arg(long, value_name = "M/S2")]
+    #[arg(long, value_name = "M/S2", value_parser = units::clap_parser(Kind::Acceleration), allow_hyphen_values = true)]
     mtvv_limit: Option<f64>,
     /// Frequency-dependent MTVV limit "f1:a1,f2:a2,…" (Hz:m/s², log–log interpolation, flat outside)
     #[arg(long, value_name = "F:A,…")]
     mtvv_limit_curve: Option<String>,
     /// Limit on the largest tire force F_max, N
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = units::clap_parser(Kind::Force), allow_hyphen_values = true)]
     max_tire_force_n: Option<f64>,
     /// Limit on the dynamic load factor F_max/P_static (largest over tires)
-    #[arg(long, value_name = "X")]
+    #[arg(long, value_name = "X", value_parser = units::clap_parser(Kind::Number), allow_hyphen_values = true)]
     max_dynamic_load_factor: Option<f64>,
     /// Require that no wheel lifts off (every tire force ≥ 0)
     #[arg(long)]
@@ -253,19 +254,19 @@ struct SweepCmd {
     #[command(flatten)]
     criteria: CriteriaArgs,
     /// Speeds, m/s: START:STOP:COUNT or a,b,c
-    #[arg(long, value_name = "GRID")]
+    #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
     speeds: Option<String>,
     /// Speeds, km/h: START:STOP:COUNT or a,b,c
-    #[arg(long, value_name = "GRID")]
+    #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
     speeds_kmh: Option<String>,
     /// Step heights, m (Case I)
-    #[arg(long, value_name = "GRID")]
+    #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
     steps: Option<String>,
     /// Slab slopes (Case II)
-    #[arg(long, value_name = "GRID")]
+    #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
     slab_slopes: Option<String>,
     /// Slab lengths, m (Case II)
-    #[arg(long, value_name = "GRID")]
+    #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
     slab_lengths: Option<String>,
     /// Vehicles, comma-separated (five-dof,half-car,three-dof,quarter-car)
     #[arg(long, value_name = "LIST")]
@@ -320,7 +321,7 @@ struct ComfortCmd {
     #[arg(long, value_name = "FILE.csv")]
     input: PathBuf,
     /// Sampling rate, Hz, when the file has no time_s column
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", value_parser = units::clap_parser(Kind::Frequency), allow_hyphen_values = true)]
     fs: Option<f64>,
     /// Column to evaluate [default: the first non-time column]
     #[arg(long)]
@@ -338,7 +339,7 @@ struct WeightingCmd {
     #[arg(long, default_value = "Wk")]
     name: String,
     /// Comma-separated frequencies, Hz [default: the one-third-octave centres 0.1–400 Hz]
-    #[arg(long, value_name = "F1,F2,…")]
+    #[arg(long, value_name = "F1,F2,…", allow_hyphen_values = true)]
     frequencies: Option<String>,
     /// Print JSON
     #[arg(long)]
@@ -351,11 +352,9 @@ fn parse_set(items: &[String]) -> Result<std::collections::BTreeMap<String, f64>
         let Some((k, v)) = it.split_once('=') else {
             bail!("--set: expected NAME=VALUE, got '{it}'");
         };
-        let v: f64 = v
-            .trim()
-            .parse()
-            .map_err(|_| anyhow::anyhow!("--set {k}: '{v}' is not a number"))?;
-        m.insert(k.trim().to_string(), v);
+        let k = k.trim();
+        let v = units::parse(&format!("--set {k}"), v, units::param_kind(k))?;
+        m.insert(k.to_string(), v);
     }
     Ok(m)
 }
@@ -398,8 +397,16 @@ fn metrics_json(case: &Case, m: &RunMetrics) -> serde_json::Value {
     let mut v = serde_json::to_value(m).expect("metrics serialise");
     if let Some(o) = v.as_object_mut() {
         o.insert("inputs".into(), case.inputs_json());
+        o.insert("warnings".into(), serde_json::json!(case.warnings()));
     }
     v
+}
+
+/// Prints the plausibility warnings of `case`, one line each, on stderr.
+fn print_warnings(case: &Case) {
+    for w in case.warnings() {
+        eprintln!("warning: {}", w.message);
+    }
 }
 
 fn print_summary(case: &Case, m: &RunMetrics) {
@@ -460,6 +467,7 @@ fn print_summary(case: &Case, m: &RunMetrics) {
 
 fn cmd_run(c: RunCmd) -> Result<()> {
     let case = c.case.scenario()?.resolve()?;
+    print_warnings(&case);
     // With --csv the recorded run's metrics are the run's: simulate once for them.
     let rec = match &c.csv {
         Some(_) => Some(bridgebump::report::figures::record_run(&case)?),
@@ -732,6 +740,7 @@ fn allowable_sentence(case: &Case, cr: &Criteria, a: &Allowable) -> String {
 
 fn cmd_allowable(c: AllowableCmd) -> Result<()> {
     let case = c.case.scenario()?.resolve()?;
+    print_warnings(&case);
     let cr = criteria(&c.criteria)?;
     let mut ev = case.evaluator(true)?;
     let a = bridgebump::design::allowable(&case, &cr, &mut ev, SearchOptions::default())?;
@@ -745,6 +754,7 @@ fn cmd_allowable(c: AllowableCmd) -> Result<()> {
         if let Some(o) = v.as_object_mut() {
             o.insert("inputs".into(), case.inputs_json());
             o.insert("criteria".into(), serde_json::json!(criteria_summary(&cr)));
+            o.insert("warnings".into(), serde_json::json!(case.warnings()));
         }
         outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
@@ -767,6 +777,7 @@ fn cmd_sweep(c: SweepCmd) -> Result<()> {
         }
     }
     let base = c.case.scenario()?.resolve()?;
+    print_warnings(&base);
     let axis = |flag: &str, v: &Option<String>| -> Result<Vec<f64>> {
         Ok(match v {
             Some(s) => parse_axis(flag, s)?,
@@ -964,6 +975,7 @@ fn sweep_chart(
 
 fn cmd_report(c: ReportCmd) -> Result<()> {
     let case = c.case.scenario()?.resolve()?;
+    print_warnings(&case);
     let rec = bridgebump::report::figures::record_run(&case)?;
     let ms = bridgebump::modes::of_vehicle(case.vehicle, &case.params)?;
     let given = c.allowable
@@ -1106,7 +1118,23 @@ fn cmd_paper(c: PaperCmd) -> Result<()> {
 }
 
 fn main() {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind as K;
+            if matches!(
+                e.kind(),
+                K::DisplayHelp | K::DisplayVersion | K::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                e.exit();
+            }
+            // One line: clap's first line, with a pointer to --help.
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("error: invalid arguments");
+            eprintln!("{first} (see --help)");
+            std::process::exit(2);
+        }
+    };
     let result = match cli.command {
         Command::Run(c) => cmd_run(*c),
         Command::Allowable(c) => cmd_allowable(*c),

@@ -28,40 +28,52 @@ pub struct Scenario {
     /// `step` (Case I) or `slab` (Case II).
     pub approach: Option<String>,
     /// Step height u, m.
+    #[serde(default, deserialize_with = "crate::units::de::length")]
     pub step_m: Option<f64>,
     /// Approach slab slope θ (Δi), m/m.
+    #[serde(default, deserialize_with = "crate::units::de::slope")]
     pub slab_slope: Option<f64>,
     /// Approach slab length L', m.
+    #[serde(default, deserialize_with = "crate::units::de::length")]
     pub slab_length_m: Option<f64>,
     /// Bridge deck slope θ1, m/m.
+    #[serde(default, deserialize_with = "crate::units::de::slope")]
     pub deck_slope: Option<f64>,
     /// Surveyed profile CSV (`x_m,z_m`); replaces the approach.
     pub profile: Option<PathBuf>,
     /// Approach roadway stiffness k, N/m.
+    #[serde(default, deserialize_with = "crate::units::de::stiffness")]
     pub roadway_stiffness_n_m: Option<f64>,
     /// Approach roadway damping c, N·s/m.
+    #[serde(default, deserialize_with = "crate::units::de::damping")]
     pub roadway_damping_n_s_m: Option<f64>,
     /// `switched` or `series`.
     pub compliance: Option<String>,
     /// `include` or `neglect`.
     pub step_impulse: Option<String>,
     /// Speed, m/s.
+    #[serde(default, deserialize_with = "crate::units::de::speed")]
     pub speed_m_s: Option<f64>,
     /// Speed, km/h (alternative to `speed_m_s`).
+    #[serde(default, deserialize_with = "crate::units::de::number")]
     pub speed_kmh: Option<f64>,
     /// `down` (off the bridge) or `up`.
     pub direction: Option<String>,
     /// Front wheel distance before the first breakpoint at t = 0, m.
+    #[serde(default, deserialize_with = "crate::units::de::length")]
     pub lead_in_m: Option<f64>,
     /// Record length, s.
+    #[serde(default, deserialize_with = "crate::units::de::time")]
     pub duration_s: Option<f64>,
     /// Sampling interval, s.
+    #[serde(default, deserialize_with = "crate::units::de::time")]
     pub dt_s: Option<f64>,
     /// `Wk`, `Wd`, `Wf`, `Wc`, `We`, `Wj`, `Wb` or `none`.
     pub weighting: Option<String>,
     /// `linear` or `exponential`.
     pub averaging: Option<String>,
     /// Running-RMS integration time, s.
+    #[serde(default, deserialize_with = "crate::units::de::time")]
     pub tau_s: Option<f64>,
 }
 
@@ -248,8 +260,16 @@ impl Scenario {
 
 fn span_hint(text: &str, span: Option<std::ops::Range<usize>>) -> String {
     span.map(|s| {
-        let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
-        format!(" (line {line})")
+        let start = s.start.min(text.len());
+        let line = text[..start].matches('\n').count() + 1;
+        // The key of that line, when it has one (`key = value`).
+        let line_text = text.lines().nth(line - 1).unwrap_or("");
+        match line_text.split_once('=') {
+            Some((k, _)) if !k.trim().is_empty() => {
+                format!(" (key '{}', line {line})", k.trim())
+            }
+            _ => format!(" (line {line})"),
+        }
     })
     .unwrap_or_default()
 }
@@ -302,7 +322,102 @@ pub struct Case {
     pub comfort: ComfortOptions,
 }
 
+/// A plausibility warning: the input is valid but unusual (docs/model.md
+/// §2); printed as one line on stderr and listed in JSON outputs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Warning {
+    /// A stable code: `speed_high`, `step_high`, `slope_high`,
+    /// `dt_coarse_weighting` or `dt_coarse_mode`.
+    pub code: &'static str,
+    /// What is unusual and what to do about it.
+    pub message: String,
+}
+
+/// Speeds above this are flagged, m/s (216 km/h).
+pub const PLAUSIBLE_SPEED_M_S: f64 = 60.0;
+/// Steps above this are flagged, m.
+pub const PLAUSIBLE_STEP_M: f64 = 0.3;
+/// Slopes above this are flagged.
+pub const PLAUSIBLE_SLOPE: f64 = 0.1;
+
 impl Case {
+    /// Plausibility warnings of the resolved inputs: a speed above 60 m/s, a
+    /// step above 0.3 m, a slope above 0.1, a `dt` coarser than a tenth of the
+    /// period of the weighting's upper band limit, or than a tenth of the
+    /// period of the vehicle's fastest oscillating mode.
+    pub fn warnings(&self) -> Vec<Warning> {
+        let mut w = Vec::new();
+        if self.speed_m_s > PLAUSIBLE_SPEED_M_S {
+            w.push(Warning {
+                code: "speed_high",
+                message: format!(
+                    "--speed {} m/s is {:.0} km/h; speeds are in m/s (write e.g. --speed 120km/h or --speed-kmh 120)",
+                    self.speed_m_s,
+                    self.speed_m_s * 3.6
+                ),
+            });
+        }
+        if let Approach::Step { step_m } = self.approach
+            && step_m.abs() > PLAUSIBLE_STEP_M
+        {
+            w.push(Warning {
+                code: "step_high",
+                message: format!(
+                    "--step {step_m} m is {:.0} mm; steps are in m (write e.g. --step 10mm)",
+                    step_m * 1e3
+                ),
+            });
+        }
+        let slab = match self.approach {
+            Approach::Slab { slope, .. } => slope,
+            _ => 0.0,
+        };
+        for (flag, v) in [("--slab-slope", slab), ("--deck-slope", self.deck_slope)] {
+            if v.abs() > PLAUSIBLE_SLOPE {
+                w.push(Warning {
+                    code: "slope_high",
+                    message: format!(
+                        "{flag} {v} is steeper than 1 in 10; slopes are ratios (write e.g. 1/200 or 0.5%)"
+                    ),
+                });
+            }
+        }
+        if let Some(wt) = self.comfort.weighting {
+            let f2 = wt.params().f2;
+            if self.dt_s > 0.1 / f2 * (1.0 + 1e-9) {
+                w.push(Warning {
+                    code: "dt_coarse_weighting",
+                    message: format!(
+                        "--dt {} s is coarser than a tenth of the period of {}'s upper band limit ({f2} Hz): \
+                         the running RMS is summed from samples; use --dt {} or finer",
+                        self.dt_s,
+                        wt.name(),
+                        0.1 / f2
+                    ),
+                });
+            }
+        }
+        if let Ok(modes) = crate::modes::of_vehicle(self.vehicle, &self.params) {
+            let fastest = modes
+                .iter()
+                .filter(|m| !m.overdamped)
+                .map(|m| m.damped_frequency_hz)
+                .fold(0.0, f64::max);
+            if fastest > 0.0 && self.dt_s > 0.1 / fastest * (1.0 + 1e-9) {
+                w.push(Warning {
+                    code: "dt_coarse_mode",
+                    message: format!(
+                        "--dt {} s samples the vehicle's fastest mode ({fastest:.1} Hz) fewer than 10 times a period: \
+                         peaks between samples may be missed; use --dt {:.1e} or finer",
+                        self.dt_s,
+                        0.1 / fastest
+                    ),
+                });
+            }
+        }
+        w
+    }
+
     /// The road profile in road coordinates.
     pub fn profile(&self) -> Profile {
         match &self.approach {

@@ -1,0 +1,301 @@
+//! Quantities as people type them: a plain number in the documented SI unit,
+//! or a number with a unit suffix (`10mm`, `0.4in`, `120km/h`, `75mph`,
+//! `25ft`, `6e6N/m`, `1/200` or `0.5%` for slopes). Every value is returned in
+//! SI; an error names the flag or key, the value and the units accepted.
+
+use crate::error::{Error, Result};
+
+/// What a value measures, with its SI unit and the suffixes accepted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// Length, m.
+    Length,
+    /// Speed, m/s.
+    Speed,
+    /// Slope, m/m (dimensionless).
+    Slope,
+    /// Force, N.
+    Force,
+    /// Stiffness, N/m.
+    Stiffness,
+    /// Viscous damping, N·s/m.
+    Damping,
+    /// Mass, kg.
+    Mass,
+    /// Moment of inertia, kg·m².
+    Inertia,
+    /// Time, s.
+    Time,
+    /// Acceleration, m/s².
+    Acceleration,
+    /// Frequency, Hz.
+    Frequency,
+    /// A plain number (no unit).
+    Number,
+}
+
+const IN: f64 = 0.0254;
+const FT: f64 = 0.3048;
+const LBF: f64 = 4.448_221_615_260_5;
+const G: f64 = 9.806_65;
+
+impl Kind {
+    /// The SI unit, as printed in messages.
+    pub fn si(self) -> &'static str {
+        match self {
+            Kind::Length => "m",
+            Kind::Speed => "m/s",
+            Kind::Slope => "m/m",
+            Kind::Force => "N",
+            Kind::Stiffness => "N/m",
+            Kind::Damping => "N·s/m",
+            Kind::Mass => "kg",
+            Kind::Inertia => "kg·m²",
+            Kind::Time => "s",
+            Kind::Acceleration => "m/s²",
+            Kind::Frequency => "Hz",
+            Kind::Number => "",
+        }
+    }
+
+    /// Suffixes and their factors to SI (matched without spaces, `·`/`*` removed, case-sensitive first).
+    fn suffixes(self) -> &'static [(&'static str, f64)] {
+        match self {
+            Kind::Length => &[
+                ("mm", 1e-3),
+                ("cm", 1e-2),
+                ("km", 1e3),
+                ("m", 1.0),
+                ("in", IN),
+                ("ft", FT),
+                ("mi", 1609.344),
+            ],
+            Kind::Speed => &[
+                ("m/s", 1.0),
+                ("km/h", 1.0 / 3.6),
+                ("kmh", 1.0 / 3.6),
+                ("kph", 1.0 / 3.6),
+                ("mph", 0.44704),
+                ("mi/h", 0.44704),
+                ("ft/s", FT),
+            ],
+            Kind::Slope => &[("m/m", 1.0), ("%", 0.01)],
+            Kind::Force => &[
+                ("kN", 1e3),
+                ("MN", 1e6),
+                ("N", 1.0),
+                ("kip", 1e3 * LBF),
+                ("lbf", LBF),
+            ],
+            Kind::Stiffness => &[
+                ("kN/m", 1e3),
+                ("MN/m", 1e6),
+                ("N/mm", 1e3),
+                ("N/m", 1.0),
+                ("kip/in", 1e3 * LBF / IN),
+                ("lbf/in", LBF / IN),
+                ("lbf/ft", LBF / FT),
+            ],
+            Kind::Damping => &[
+                ("kNs/m", 1e3),
+                ("Ns/m", 1.0),
+                ("lbfs/in", LBF / IN),
+                ("lbfs/ft", LBF / FT),
+            ],
+            Kind::Mass => &[("kg", 1.0), ("t", 1e3), ("g", 1e-3), ("lb", 0.453_592_37)],
+            Kind::Inertia => &[("kgm^2", 1.0), ("kgm²", 1.0), ("kgm2", 1.0)],
+            Kind::Time => &[("ms", 1e-3), ("s", 1.0), ("min", 60.0), ("h", 3600.0)],
+            Kind::Acceleration => &[("m/s^2", 1.0), ("m/s²", 1.0), ("m/s2", 1.0), ("g", G)],
+            Kind::Frequency => &[("kHz", 1e3), ("Hz", 1.0)],
+            Kind::Number => &[],
+        }
+    }
+
+    fn accepted(self) -> String {
+        let mut s: Vec<&str> = self.suffixes().iter().map(|(u, _)| *u).collect();
+        if self == Kind::Slope {
+            s.push("a ratio 1/N");
+        }
+        if s.is_empty() {
+            "a plain number".into()
+        } else {
+            format!("a number in {} or with a unit: {}", self.si(), s.join(", "))
+        }
+    }
+}
+
+/// Gravity used for `g` suffixes (standard gravity), m/s².
+pub const STANDARD_GRAVITY_M_S2: f64 = G;
+
+/// Parses `text` as a quantity of `kind` for `name` (the flag or key); returns SI.
+pub fn parse(name: &str, text: &str, kind: Kind) -> Result<f64> {
+    let t: String = text
+        .chars()
+        .filter(|c| !c.is_whitespace() && *c != '·' && *c != '*')
+        .collect();
+    let bad = || Error::invalid(name, format!("'{text}' is not {}", kind.accepted()));
+    if t.is_empty() {
+        return Err(bad());
+    }
+    if let Ok(v) = t.parse::<f64>() {
+        return Ok(v);
+    }
+    if kind == Kind::Slope
+        && let Some((a, b)) = t.split_once('/')
+        && let (Ok(a), Ok(b)) = (a.parse::<f64>(), b.parse::<f64>())
+    {
+        if b == 0.0 {
+            return Err(Error::invalid(
+                name,
+                format!("'{text}': a ratio needs a non-zero divisor"),
+            ));
+        }
+        return Ok(a / b);
+    }
+    // The longest suffix that the text ends with, exact case first.
+    let mut best: Option<(&str, f64)> = None;
+    for pass in [false, true] {
+        for &(u, f) in kind.suffixes() {
+            let hit = if pass {
+                t.len() > u.len() && t.to_ascii_lowercase().ends_with(&u.to_ascii_lowercase())
+            } else {
+                t.len() > u.len() && t.ends_with(u)
+            };
+            if hit && best.is_none_or(|(b, _)| u.len() > b.len()) {
+                best = Some((u, f));
+            }
+        }
+        if best.is_some() {
+            break;
+        }
+    }
+    let (u, f) = best.ok_or_else(bad)?;
+    let num = &t[..t.len() - u.len()];
+    let v: f64 = num.parse().map_err(|_| bad())?;
+    Ok(v * f)
+}
+
+/// A clap value parser for `kind` (the flag is named by clap's message).
+pub fn clap_parser(kind: Kind) -> impl Fn(&str) -> std::result::Result<f64, String> + Clone {
+    move |s: &str| {
+        parse("value", s, kind).map_err(|e| match e {
+            Error::Invalid { message, .. } => message,
+            other => other.to_string(),
+        })
+    }
+}
+
+/// The kind of a vehicle parameter by the paper's symbol (`m1`, `J`, `k3`, …).
+pub fn param_kind(symbol: &str) -> Kind {
+    match symbol.chars().next() {
+        Some('m') => Kind::Mass,
+        Some('J') | Some('j') => Kind::Inertia,
+        Some('k') => Kind::Stiffness,
+        Some('c') => Kind::Damping,
+        Some('a') | Some('b') | Some('d') => Kind::Length,
+        _ => Kind::Number,
+    }
+}
+
+/// Serde helpers: a TOML value that is a number (SI) or a string with a unit.
+pub mod de {
+    use super::{Kind, parse};
+    use serde::{Deserialize, Deserializer};
+
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum NumOrText {
+        Num(f64),
+        Int(i64),
+        Text(String),
+    }
+
+    fn quantity<'de, D: Deserializer<'de>>(d: D, kind: Kind) -> Result<Option<f64>, D::Error> {
+        match Option::<NumOrText>::deserialize(d)? {
+            None => Ok(None),
+            Some(NumOrText::Num(v)) => Ok(Some(v)),
+            Some(NumOrText::Int(v)) => Ok(Some(v as f64)),
+            Some(NumOrText::Text(s)) => parse("value", &s, kind).map(Some).map_err(|e| {
+                serde::de::Error::custom(e.to_string().trim_start_matches("value: ").to_string())
+            }),
+        }
+    }
+
+    macro_rules! kinds {
+        ($($f:ident => $k:ident),*) => {$(
+            #[doc = concat!("Deserializes an optional ", stringify!($k), " (number in SI or text with a unit).")]
+            pub fn $f<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+                quantity(d, Kind::$k)
+            }
+        )*};
+    }
+    kinds!(length => Length, speed => Speed, slope => Slope, force => Force,
+        stiffness => Stiffness, damping => Damping, time => Time,
+        acceleration => Acceleration, number => Number);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * b.abs().max(1e-300)
+    }
+
+    #[test]
+    fn every_suffix() {
+        // Factors from their definitions (1 in = 25.4 mm, 1 ft = 12 in,
+        // 1 mi = 5280 ft, 1 lbf = 0.45359237 kg × 9.80665 m/s²).
+        let cases: &[(&str, Kind, f64)] = &[
+            ("10mm", Kind::Length, 0.01),
+            ("2.5cm", Kind::Length, 0.025),
+            ("0.4in", Kind::Length, 0.4 * 0.0254),
+            ("25ft", Kind::Length, 25.0 * 12.0 * 0.0254),
+            ("0.1mi", Kind::Length, 0.1 * 5280.0 * 0.3048),
+            ("1km", Kind::Length, 1000.0),
+            ("7.62 m", Kind::Length, 7.62),
+            ("120km/h", Kind::Speed, 120.0 / 3.6),
+            ("75mph", Kind::Speed, 75.0 * 5280.0 * 0.3048 / 3600.0),
+            ("10ft/s", Kind::Speed, 3.048),
+            ("33.33", Kind::Speed, 33.33),
+            ("1/200", Kind::Slope, 0.005),
+            ("0.5%", Kind::Slope, 0.005),
+            ("6e6N/m", Kind::Stiffness, 6e6),
+            ("6MN/m", Kind::Stiffness, 6e6),
+            (
+                "1000lbf/in",
+                Kind::Stiffness,
+                1000.0 * 0.453_592_37 * 9.806_65 / 0.0254,
+            ),
+            ("5e4N·s/m", Kind::Damping, 5e4),
+            ("50kN*s/m", Kind::Damping, 5e4),
+            ("100kN", Kind::Force, 1e5),
+            ("10kip", Kind::Force, 1e4 * 0.453_592_37 * 9.806_65),
+            ("7.885t", Kind::Mass, 7885.0),
+            ("100lb", Kind::Mass, 45.359237),
+            ("5ms", Kind::Time, 0.005),
+            ("0.05g", Kind::Acceleration, 0.05 * 9.806_65),
+            ("1m/s²", Kind::Acceleration, 1.0),
+            ("37432kg·m²", Kind::Inertia, 37432.0),
+        ];
+        for &(t, k, v) in cases {
+            let got = parse("--x", t, k).unwrap();
+            assert!(close(got, v), "{t}: {got} vs {v}");
+        }
+    }
+
+    #[test]
+    fn errors_name_the_flag_value_and_unit() {
+        let e = parse("--step", "10 parsecs", Kind::Length)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("--step: '10 parsecs'"), "{e}");
+        assert!(
+            e.contains("in m") && e.contains("mm") && e.contains("ft"),
+            "{e}"
+        );
+        assert!(parse("--speed", "120km/s", Kind::Speed).is_err());
+        assert!(parse("--slab-slope", "1/0", Kind::Slope).is_err());
+        assert!(!parse("--step", "10mm", Kind::Length).unwrap().is_nan());
+    }
+}
