@@ -5,6 +5,54 @@ use crate::error::{Error, Result};
 use std::io::Write;
 use std::path::Path;
 
+/// Temporary files being written, removed by [`remove_temporaries`] when
+/// the program is interrupted (SIGINT, SIGTERM).
+static TEMPORARIES: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn track(p: &Path, on: bool) {
+    let mut t = TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
+    if on {
+        t.push(p.to_path_buf());
+    } else {
+        t.retain(|q| q != p);
+    }
+}
+
+/// Removes every temporary file an unfinished [`write_atomic`] left (for a
+/// signal handler: the target files are never half-written).
+pub fn remove_temporaries() {
+    let t = TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
+    for p in t.iter() {
+        let _ = std::fs::remove_file(p);
+    }
+}
+
+/// Checks, before any work, that `path` can be written: its folder exists
+/// and it is not a folder itself. `flag` names the option.
+pub fn check_output_path(flag: &str, path: &Path) -> Result<()> {
+    if path.is_dir() {
+        return Err(Error::invalid(
+            flag,
+            format!("{} is a folder, not a file", path.display()),
+        ));
+    }
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return Err(Error::invalid(
+            flag,
+            format!(
+                "{}: the folder {} does not exist",
+                path.display(),
+                dir.display()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Writes `path` atomically with what `fill` writes. A target that exists
 /// and is not a regular file (`/dev/null`, a pipe) is written in place.
 pub fn write_atomic(
@@ -40,6 +88,7 @@ pub fn write_atomic(
         .ok_or_else(|| Error::file(path, "not a file name"))?
         .to_string_lossy();
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    track(&tmp, true);
     let result = (|| -> std::io::Result<()> {
         let f = std::fs::File::create(&tmp)?;
         let mut w = std::io::BufWriter::new(f);
@@ -50,8 +99,10 @@ pub fn write_atomic(
     })();
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
+        track(&tmp, false);
         return Err(Error::file(path, e));
     }
+    track(&tmp, false);
     Ok(())
 }
 

@@ -25,6 +25,8 @@ macro_rules! outln {
             if e.kind() == std::io::ErrorKind::BrokenPipe {
                 std::process::exit(0);
             }
+            eprintln!("error: cannot write to standard output: {e}");
+            std::process::exit(1);
         }
     }};
 }
@@ -212,7 +214,7 @@ struct RunCmd {
     #[arg(long)]
     json: bool,
     /// Write the whole time history to this CSV (one column per signal, units in the header)
-    #[arg(long, value_name = "FILE.csv")]
+    #[arg(long = "output", alias = "csv", value_name = "FILE.csv")]
     csv: Option<PathBuf>,
 }
 
@@ -288,7 +290,12 @@ struct SweepCmd {
 #[derive(Args)]
 struct PaperCmd {
     /// Output folder (created if missing)
-    #[arg(long, value_name = "DIR", default_value = "paper-output")]
+    #[arg(
+        long = "output",
+        alias = "out",
+        value_name = "DIR",
+        default_value = "paper-output"
+    )]
     out: PathBuf,
 }
 
@@ -302,7 +309,7 @@ struct ReportCmd {
     #[arg(long)]
     allowable: bool,
     /// Output HTML file
-    #[arg(long, value_name = "FILE.html")]
+    #[arg(long = "output", alias = "out", value_name = "FILE.html")]
     out: PathBuf,
 }
 
@@ -466,6 +473,9 @@ fn print_summary(case: &Case, m: &RunMetrics) {
 }
 
 fn cmd_run(c: RunCmd) -> Result<()> {
+    if let Some(p) = &c.csv {
+        bridgebump::io::check_output_path("--output", p)?;
+    }
     let case = c.case.scenario()?.resolve()?;
     print_warnings(&case);
     // With --csv the recorded run's metrics are the run's: simulate once for them.
@@ -574,6 +584,20 @@ fn cmd_comfort(c: ComfortCmd) -> Result<()> {
         msdv: true,
     };
     let rm = comfort::Analyser::new(options, rec.dt_s)?.analyse(&rec.samples);
+    if ![
+        rm.weighted.mtvv_m_s2,
+        rm.weighted.rms_m_s2,
+        rm.weighted.vdv_m_s1_75,
+    ]
+    .iter()
+    .all(|v| v.is_finite())
+    {
+        bail!(
+            "{}: the metrics of column '{}' overflow (a value is far out of range, e.g. ±1e308); check the record's units",
+            c.input.display(),
+            rec.column
+        );
+    }
     let (wm, freq) = (rm.weighted, rm.frequency_hz);
     let msdv = rm.msdv_m_s1_5.unwrap_or(f64::NAN);
     let wname = weighting.map_or("none", |w| w.name());
@@ -775,6 +799,10 @@ fn cmd_sweep(c: SweepCmd) -> Result<()> {
         if ext != "svg" && ext != "png" {
             bail!("--plot: {} must end in .svg or .png", p.display());
         }
+        bridgebump::io::check_output_path("--plot", p)?;
+    }
+    if let Some(p) = &c.output {
+        bridgebump::io::check_output_path("--output", p)?;
     }
     let base = c.case.scenario()?.resolve()?;
     print_warnings(&base);
@@ -974,6 +1002,7 @@ fn sweep_chart(
 }
 
 fn cmd_report(c: ReportCmd) -> Result<()> {
+    bridgebump::io::check_output_path("--output", &c.out)?;
     let case = c.case.scenario()?.resolve()?;
     print_warnings(&case);
     let rec = bridgebump::report::figures::record_run(&case)?;
@@ -1013,7 +1042,7 @@ fn cmd_paper(c: PaperCmd) -> Result<()> {
     use bridgebump::report::figures::{acceleration_chart, record_run, tire_force_chart};
     use bridgebump::report::plot::write_chart;
     std::fs::create_dir_all(&c.out)
-        .with_context(|| format!("--out: cannot create {}", c.out.display()))?;
+        .with_context(|| format!("--output: cannot create {}", c.out.display()))?;
     let rows = paper::reproduce()?;
     let discussion = paper::discussion(&rows);
     outln!(
@@ -1118,6 +1147,12 @@ fn cmd_paper(c: PaperCmd) -> Result<()> {
 }
 
 fn main() {
+    // Ctrl-C or SIGTERM: remove the temporary files of unfinished outputs.
+    let _ = ctrlc::set_handler(|| {
+        bridgebump::io::remove_temporaries();
+        eprintln!("interrupted; no output file was left half-written");
+        std::process::exit(130);
+    });
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -1145,6 +1180,11 @@ fn main() {
         Command::Comfort(c) => cmd_comfort(c),
         Command::Weighting(c) => cmd_weighting(c),
     };
+    let result = result.and_then(|()| {
+        std::io::stdout()
+            .flush()
+            .context("cannot write to standard output")
+    });
     if let Err(e) = result {
         let broken_pipe = e.chain().any(|c| {
             c.downcast_ref::<std::io::Error>()

@@ -46,7 +46,11 @@ pub fn of_vehicle(
 
 /// The modes of a state space, sorted by undamped frequency.
 pub fn modes(ss: &StateSpace, so: &SecondOrder) -> Vec<Mode> {
-    let eig = ss.a.clone().schur().complex_eigenvalues();
+    // A bounded iteration: no modes rather than a hang for a matrix it cannot reduce.
+    let Some(schur) = nalgebra::linalg::Schur::try_new(ss.a.clone(), f64::EPSILON, 10_000) else {
+        return Vec::new();
+    };
+    let eig = schur.complex_eigenvalues();
     let nz = ss.nz();
     let pos_z = ss.pos.columns(0, nz).map(|v| Complex::new(v, 0.0));
     let mut out = Vec::new();

@@ -200,6 +200,23 @@ impl Evaluator {
         let tmax: Vec<f64> = c.tmax.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();
         let tmin: Vec<f64> = c.tmin.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();
         let max_tire = tmax.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let finite = [
+            wm.mtvv_m_s2,
+            wm.rms_m_s2,
+            wm.vdv_m_s1_75,
+            max_tire,
+            frequency_hz,
+        ]
+        .iter()
+        .chain(&tmin)
+        .all(|v| v.is_finite());
+        if !finite {
+            return Err(crate::Error::Model(
+                "the response is not finite (it overflowed): an input is far out of range — \
+                 check the step, slopes, profile heights, speed and every --set value"
+                    .into(),
+            ));
+        }
         let lift_off = tmin.iter().any(|&v| v < 0.0);
         Ok(RunMetrics {
             max_tire_force_n: max_tire,

@@ -61,6 +61,18 @@ impl Analyser {
     pub fn new(options: ComfortOptions, dt_s: f64) -> Result<Analyser> {
         positive("--tau", options.tau_s)?;
         positive("--dt", dt_s)?;
+        let window = options.tau_s / dt_s;
+        if !(window <= crate::solver::MAX_SAMPLES as f64) {
+            return Err(crate::error::Error::invalid(
+                "--tau",
+                format!(
+                    "a running RMS over τ = {:.3e} s at dt = {dt_s} s spans {window:.3e} samples, over the limit of {}; \
+                     shorten --tau or sample more coarsely",
+                    options.tau_s,
+                    crate::solver::MAX_SAMPLES
+                ),
+            ));
+        }
         Ok(Analyser {
             weighting: options.weighting.map(|w| DiscreteWeighting::new(w, dt_s)),
             wf: options

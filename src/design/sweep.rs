@@ -9,8 +9,13 @@ use crate::scenario::{Approach, Case};
 use crate::vehicle::VehicleKind;
 use rayon::prelude::*;
 
-/// Parses a grid axis: `START:STOP:COUNT` (COUNT evenly spaced values,
-/// inclusive) or a comma-separated list; `what` names the flag.
+/// The most points one sweep axis may have.
+pub const MAX_AXIS_POINTS: usize = 10_000_000;
+/// The most cases one sweep may have (at ~50 µs a case, about a week of one core).
+pub const MAX_SWEEP_CASES: usize = 10_000_000_000;
+
+/// Parses a sweep axis: `START:STOP:COUNT` or a list `a,b,c` (at most
+/// [`MAX_AXIS_POINTS`] points).
 pub fn parse_axis(what: &str, s: &str) -> Result<Vec<f64>> {
     let num = |v: &str| -> Result<f64> {
         let x: f64 = v
@@ -35,6 +40,12 @@ pub fn parse_axis(what: &str, s: &str) -> Result<Vec<f64>> {
             })?;
             if count == 0 {
                 return Err(Error::invalid(what, "COUNT must be at least 1"));
+            }
+            if count > MAX_AXIS_POINTS {
+                return Err(Error::invalid(
+                    what,
+                    format!("COUNT {count} is over the limit of {MAX_AXIS_POINTS} points an axis"),
+                ));
             }
             if stop < start {
                 return Err(Error::invalid(
@@ -124,6 +135,23 @@ impl Grid {
         }
         for &veh in &vehicles {
             base.params.validate(veh)?;
+        }
+        let n = [
+            vehicles.len(),
+            self.slab_lengths_m.len().max(1),
+            self.steps_m.len().max(self.slab_slopes.len()).max(1),
+            self.speeds_m_s.len().max(1),
+        ]
+        .iter()
+        .try_fold(1usize, |a, &b| a.checked_mul(b))
+        .filter(|&n| n <= MAX_SWEEP_CASES);
+        if n.is_none() {
+            return Err(Error::invalid(
+                "--speeds",
+                format!(
+                    "the grid has more than {MAX_SWEEP_CASES} cases; use fewer points per axis"
+                ),
+            ));
         }
         Ok(GridPlan {
             base: base.clone(),

@@ -430,19 +430,17 @@ impl Drive {
         }
         times.sort_by(f64::total_cmp);
         times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * duration.max(1.0));
+        // Breakpoints are in increasing travel order, so the number a wheel
+        // has crossed by time t is a binary search (O(log n)).
         let seg_at = |i: usize, t: f64, strict: bool| {
-            self.travel
-                .breaks_s_m
-                .iter()
-                .filter(|&&sj| {
-                    let tc = cross(i, sj);
-                    if strict {
-                        tc < t
-                    } else {
-                        tc <= t + 1e-12 * duration.max(1.0)
-                    }
-                })
-                .count()
+            self.travel.breaks_s_m.partition_point(|&sj| {
+                let tc = cross(i, sj);
+                if strict {
+                    tc < t
+                } else {
+                    tc <= t + 1e-12 * duration.max(1.0)
+                }
+            })
         };
         let segments = times
             .iter()

@@ -60,7 +60,12 @@ impl Modal {
         if n == 0 {
             return None;
         }
-        let eig = a.clone().schur().complex_eigenvalues();
+        if !a.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        // A bounded Schur iteration: a basis that does not converge is declined.
+        let eig = nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, 10_000)?
+            .complex_eigenvalues();
         let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1e-300);
         // Distinct eigenvalues only (a repeated one may be defective).
         for i in 0..n {

@@ -145,6 +145,13 @@ impl StateSpace {
         debug_assert!(zdot.columns(nz + nu, nu).iter().all(|v| *v == 0.0));
         let a = zdot.columns(0, nz).into_owned();
         let b = zdot.columns(nz, nu).into_owned();
+        if !a.iter().chain(b.iter()).all(|v| v.is_finite()) {
+            return Err(Error::Model(
+                "the equations of motion overflow (a mass, stiffness, damping or lever arm is far \
+                 out of range); check the --set values"
+                    .into(),
+            ));
+        }
 
         // d/dt of a row r on w: r_z·ż + r_ξ·ξ̇ (ξ̈ = 0 between breakpoints).
         let deriv = |r: &DMatrix<f64>| -> DMatrix<f64> {
