@@ -764,6 +764,15 @@ fn allowable_sentence(case: &Case, cr: &Criteria, a: &Allowable) -> String {
 
 fn cmd_allowable(c: AllowableCmd) -> Result<()> {
     let case = c.case.scenario()?.resolve()?;
+    match case.approach {
+        Approach::Step { .. } if c.case.road.step.is_some() => bail!(
+            "--step: allowable solves for the step height; drop --step (or give --approach slab to solve for the slab slope)"
+        ),
+        Approach::Slab { .. } if c.case.road.slab_slope.is_some() => {
+            bail!("--slab-slope: allowable solves for the slab slope; drop --slab-slope")
+        }
+        _ => {}
+    }
     print_warnings(&case);
     let cr = criteria(&c.criteria)?;
     let mut ev = case.evaluator(true)?;

@@ -18,6 +18,41 @@ pub struct Record {
 /// column (uniform within 1e-6 relative, increasing) or from `fs_hz`;
 /// `column` picks the acceleration (default: the first non-time column).
 /// Errors name the line.
+/// The factor to m/s² of a column by its unit suffix: `_m_s2` 1, `_g`
+/// standard gravity; `Err` with the unit for a column that is not an
+/// acceleration (`_m`, `_m_s`, `_n`, `_rad`, …); 1 for a name without a unit.
+fn acceleration_factor(name: &str) -> std::result::Result<f64, &'static str> {
+    let n = name.to_ascii_lowercase();
+    if n.ends_with("_m_s2") || n.ends_with("_rad_s2") {
+        return if n.ends_with("_rad_s2") {
+            Err("rad/s²")
+        } else {
+            Ok(1.0)
+        };
+    }
+    if n.ends_with("_g") {
+        return Ok(crate::units::STANDARD_GRAVITY_M_S2);
+    }
+    for (suffix, unit) in [
+        ("_m_s", "m/s"),
+        ("_rad_s", "rad/s"),
+        ("_m", "m"),
+        ("_rad", "rad"),
+        ("_n", "N"),
+        ("_s", "s"),
+        ("_m_s1_75", "m/s^1.75"),
+    ] {
+        if n.ends_with(suffix) {
+            return Err(unit);
+        }
+    }
+    Ok(1.0)
+}
+
+/// Reads an acceleration record CSV: a header, an optional `time_s` column,
+/// one column per signal. Without `column` the rider acceleration of a
+/// `bridgebump run --output` file (`rider_acc_m_s2`) is taken, else the
+/// first acceleration column. Units by suffix: `_m_s2`, or `_g` (×9.80665).
 pub fn read_record(path: &Path, column: Option<&str>, fs_hz: Option<f64>) -> Result<Record> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::file(path, e))?;
     // Spreadsheets often save UTF-8 with a byte-order mark.
@@ -42,10 +77,24 @@ pub fn read_record(path: &Path, column: Option<&str>, fs_hz: Option<f64>) -> Res
                 ),
             )
         })?,
-        None => (0..names.len())
-            .find(|&i| Some(i) != time_col)
+        None => names
+            .iter()
+            .position(|n| n == "rider_acc_m_s2")
+            .or_else(|| {
+                (0..names.len())
+                    .find(|&i| Some(i) != time_col && acceleration_factor(&names[i]).is_ok())
+            })
             .ok_or_else(|| Error::file(path, "line 1: no acceleration column besides time_s"))?,
     };
+    let factor = acceleration_factor(&names[col]).map_err(|unit| {
+        Error::invalid(
+            "--column",
+            format!(
+                "'{}' is in {unit}, not an acceleration; give a column in m/s² (`_m_s2`) or g (`_g`)",
+                names[col]
+            ),
+        )
+    })?;
     if time_col.is_none() && fs_hz.is_none() {
         return Err(Error::invalid(
             "--fs",
@@ -82,7 +131,7 @@ pub fn read_record(path: &Path, column: Option<&str>, fs_hz: Option<f64>) -> Res
             }
             Ok(v)
         };
-        samples.push(num(col)?);
+        samples.push(num(col)? * factor);
         if let Some(tc) = time_col {
             let t = num(tc)?;
             if let Some(&prev) = times.last()

@@ -1,0 +1,290 @@
+//! Quantities with units, plausibility warnings, and bad input: each gives
+//! one line, a non-zero exit, no panic, no hang and nothing left on disk.
+
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_bridgebump"))
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = bin().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Runs `args` expecting failure within 5 s with one line on stderr naming `needle`.
+fn one_line_error(args: &[&str], needle: &str) {
+    let t = Instant::now();
+    let out = bin().args(args).stdin(Stdio::null()).output().unwrap();
+    assert!(
+        t.elapsed() < Duration::from_secs(5),
+        "{args:?} took {:?}",
+        t.elapsed()
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("warning:")).collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
+    assert!(
+        lines[0].contains(needle),
+        "{args:?}: '{}' should name {needle}",
+        lines[0]
+    );
+}
+
+#[test]
+fn unit_suffixes_equal_their_si_values() {
+    let mtvv = |args: &[&str]| {
+        let mut a = vec!["run", "--json", "--duration", "3"];
+        a.extend_from_slice(args);
+        json(&a)["mtvv_m_s2"].as_f64().unwrap()
+    };
+    let pairs: &[(&[&str], &[&str])] = &[
+        (&["--step", "10mm"], &["--step", "0.01"]),
+        (&["--step", "0.4in"], &["--step", "0.01016"]),
+        (&["--speed", "120km/h"], &["--speed-kmh", "120"]),
+        (&["--speed", "75mph"], &["--speed", "33.528"]),
+        (&["--lead-in", "25ft"], &["--lead-in", "7.62"]),
+        (
+            &["--roadway-stiffness", "6MN/m"],
+            &["--roadway-stiffness", "6e6"],
+        ),
+        (
+            &[
+                "--roadway-stiffness",
+                "6e6N/m",
+                "--roadway-damping",
+                "50kN·s/m",
+            ],
+            &["--roadway-stiffness", "6e6", "--roadway-damping", "5e4"],
+        ),
+        (
+            &["--approach", "slab", "--slab-slope", "1/200"],
+            &["--approach", "slab", "--slab-slope", "0.005"],
+        ),
+        (
+            &["--approach", "slab", "--slab-slope", "0.5%"],
+            &["--approach", "slab", "--slab-slope", "0.005"],
+        ),
+        (&["--dt", "1ms"], &["--dt", "0.001"]),
+        (&["--set", "m=7.885t"], &["--set", "m=7885"]),
+    ];
+    for (a, b) in pairs {
+        let (x, y) = (mtvv(a), mtvv(b));
+        assert!((x / y - 1.0).abs() < 1e-12, "{a:?} {x} vs {b:?} {y}");
+    }
+}
+
+#[test]
+fn implausible_values_warn_on_stderr_and_in_json() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["--speed", "120"], "speed_high"),
+        (&["--step", "0.5"], "step_high"),
+        (&["--approach", "slab", "--slab-slope", "0.2"], "slope_high"),
+        (&["--dt", "0.005"], "dt_coarse_weighting"),
+        (&["--dt", "0.02", "--weighting", "none"], "dt_coarse_mode"),
+    ];
+    for (args, code) in cases {
+        let mut a = vec!["run", "--json", "--duration", "3"];
+        a.extend_from_slice(args);
+        let out = bin().args(&a).output().unwrap();
+        assert!(out.status.success(), "{a:?} must run");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.lines().any(|l| l.starts_with("warning: ")),
+            "{a:?}: {err}"
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let codes: Vec<&str> = v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|w| w["code"].as_str().unwrap())
+            .collect();
+        assert!(codes.contains(code), "{a:?}: {codes:?}");
+    }
+    let v = json(&["run", "--json", "--duration", "3"]);
+    assert!(
+        v["warnings"].as_array().unwrap().is_empty(),
+        "defaults warn: {}",
+        v["warnings"]
+    );
+}
+
+#[test]
+fn bad_inputs_give_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("big.csv");
+    std::fs::write(
+        dir.path().join("c.csv"),
+        "time_s,az_m_s2\n0,1e308\n0.001,-1e308\n0.002,1e308\n",
+    )
+    .unwrap();
+    let c = dir.path().join("c.csv");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["run", "--step", "10parsecs"], "--step"),
+        (vec!["run", "--step", "1e308"], "not finite"),
+        (vec!["run", "--set", "m=1e308"], "not finite"),
+        (vec!["run", "--set", "k1=1e308"], "not finite"),
+        (vec!["run", "--set", "a=1e200"], "overflow"),
+        (vec!["run", "--set", "d=1e200"], "overflow"),
+        (vec!["run", "--tau", "1e308"], "--tau"),
+        (vec!["run", "--tau", "1e6"], "--tau"),
+        (vec!["run", "--dt", "5", "--duration", "3"], "--dt"),
+        (vec!["comfort", "--input", c.to_str().unwrap()], "overflow"),
+        (vec!["weighting", "--frequencies", "-1"], "--frequencies"),
+        (vec!["sweep", "--speeds", "1:2:1000000000000"], "--speeds"),
+        (
+            vec![
+                "sweep",
+                "--steps",
+                "0.01",
+                "--output",
+                csv.to_str().unwrap(),
+                "--plot",
+                "/nonexistent-folder/x.svg",
+            ],
+            "--plot",
+        ),
+        (vec!["allowable", "--step", "0.05"], "--step"),
+        (
+            vec!["comfort", "--input", "/nonexistent.csv"],
+            "nonexistent",
+        ),
+    ];
+    for (args, needle) in &cases {
+        one_line_error(args, needle);
+    }
+    assert!(
+        !csv.exists(),
+        "the sweep wrote its CSV before failing on --plot"
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "files left behind"
+    );
+}
+
+#[test]
+fn negative_numbers_are_values() {
+    let out = bin()
+        .args([
+            "sweep",
+            "--steps",
+            "-0.01,0.01",
+            "--speeds",
+            "20",
+            "--duration",
+            "3",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // A step down and the same step up give the same |response| on a rigid road.
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2);
+    let mtvv = |r: &str| r.split(',').nth(7).unwrap().parse::<f64>().unwrap();
+    assert!((mtvv(rows[0]) / mtvv(rows[1]) - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_full_stdout_is_an_error() {
+    for args in [
+        vec!["run"],
+        vec!["modes"],
+        vec!["weighting"],
+        vec!["allowable"],
+    ] {
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = bin().args(&args).stdout(f).output().unwrap();
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("standard output"));
+    }
+}
+
+#[test]
+fn comfort_reads_a_run_history_by_default() {
+    // The contract: comfort on `run --output` reports the run's MTVV within
+    // 0.5 % (the run weights its continuous acceleration exactly, comfort the
+    // samples) without naming a column.
+    let dir = tempfile::tempdir().unwrap();
+    let h = dir.path().join("h.csv");
+    for extra in [
+        &[][..],
+        &["--approach", "slab", "--slab-length", "10"][..],
+        &["--vehicle", "three-dof", "--speed-kmh", "80"][..],
+    ] {
+        let mut a = vec!["run", "--json", "--output", h.to_str().unwrap()];
+        a.extend_from_slice(extra);
+        let run = json(&a)["mtvv_m_s2"].as_f64().unwrap();
+        let c = json(&["comfort", "--input", h.to_str().unwrap(), "--json"]);
+        assert_eq!(c["column"], "rider_acc_m_s2");
+        let m = c["mtvv_m_s2"].as_f64().unwrap();
+        assert!(
+            (m / run - 1.0).abs() < 5e-3,
+            "{extra:?}: comfort {m} vs run {run}"
+        );
+    }
+    one_line_error(
+        &[
+            "comfort",
+            "--input",
+            h.to_str().unwrap(),
+            "--column",
+            "y1_m",
+        ],
+        "not an acceleration",
+    );
+}
+
+#[test]
+fn interrupted_sweep_leaves_no_temporary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.csv");
+    let mut child = bin()
+        .args([
+            "sweep",
+            "--speeds",
+            "5:35:200000",
+            "--output",
+            out.to_str().unwrap(),
+            "--threads",
+            "1",
+        ])
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until the temporary exists, then send SIGTERM.
+    let t = Instant::now();
+    while std::fs::read_dir(dir.path()).unwrap().count() == 0
+        && t.elapsed() < Duration::from_secs(20)
+    {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let _ = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status();
+    let status = child.wait().unwrap();
+    assert!(!status.success());
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "a temporary was left"
+    );
+}
