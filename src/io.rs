@@ -129,7 +129,7 @@ mod tests {
         assert!(r.is_err());
         assert!(!p.exists());
         assert_eq!(
-            std::fs::read_dir(&dir).unwrap().count(),
+            std::fs::read_dir(dir).unwrap().count(),
             0,
             "no temporary left behind"
         );

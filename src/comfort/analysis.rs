@@ -62,7 +62,7 @@ impl Analyser {
         positive("--tau", options.tau_s)?;
         positive("--dt", dt_s)?;
         let window = options.tau_s / dt_s;
-        if !(window <= crate::solver::MAX_SAMPLES as f64) {
+        if window.is_nan() || window > crate::solver::MAX_SAMPLES as f64 {
             return Err(crate::error::Error::invalid(
                 "--tau",
                 format!(
