@@ -73,16 +73,17 @@ pub fn write_atomic(
             .and_then(|_| f.flush())
             .map_err(|e| Error::file(path, e));
     }
+    check_output_path("output", path).map_err(|e| match e {
+        Error::Invalid { message, .. } => {
+            let prefix = format!("{}: ", path.display());
+            Error::file(path, message.strip_prefix(&prefix).unwrap_or(&message))
+        }
+        other => other,
+    })?;
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    if !dir.is_dir() {
-        return Err(Error::file(
-            path,
-            format!("the folder {} does not exist", dir.display()),
-        ));
-    }
     let name = path
         .file_name()
         .ok_or_else(|| Error::file(path, "not a file name"))?

@@ -86,7 +86,8 @@ impl Analyser {
         })
     }
 
-    /// The metrics of the unweighted acceleration `record`, m/s².
+    /// The metrics of the unweighted acceleration `record`, m/s² (the
+    /// discrete weighting of docs/model.md §3.1, for measured records).
     pub fn analyse(&mut self, record: &[f64]) -> RecordMetrics {
         match &self.weighting {
             Some(w) => w.apply_into(record, &mut self.weighted),
@@ -95,25 +96,15 @@ impl Analyser {
                 self.weighted.extend_from_slice(record);
             }
         }
-        self.acc.reset();
-        for &a in &self.weighted {
-            self.acc.push(a);
-        }
-        RecordMetrics {
-            weighted: self.acc.metrics(),
-            frequency_hz: vibration_frequency_hz(record, self.dt_s, &mut self.spectrum),
-            msdv_m_s1_5: self
-                .wf
-                .as_ref()
-                .map(|wf| msdv_m_s1_5(&wf.apply(record), self.dt_s)),
-        }
+        let wf = self.wf.as_ref().map(|wf| wf.apply(record));
+        self.finish(record, wf.as_deref())
     }
 
     /// The metrics of a simulated record whose weighting was done exactly
-    /// by the solver (docs/model.md, "Exact frequency weighting"):
-    /// `record` unweighted (for the vibration frequency), `weighted` the
-    /// weighted acceleration (ignored when the options have no weighting),
-    /// `wf` the Wf-weighted one for the MSDV, all m/s².
+    /// by the solver (docs/model.md §3.1): `record` unweighted (for the
+    /// vibration frequency), `weighted` the weighted acceleration (ignored
+    /// when the options have no weighting), `wf` the Wf-weighted one for the
+    /// MSDV, all m/s².
     pub fn analyse_weighted(
         &mut self,
         record: &[f64],
@@ -126,6 +117,12 @@ impl Analyser {
         } else {
             self.weighted.extend_from_slice(record);
         }
+        self.finish(record, wf.filter(|_| self.options.msdv))
+    }
+
+    /// Running RMS, MTVV, RMS, VDV of `self.weighted`, the frequency of
+    /// `record`, the MSDV of `wf`.
+    fn finish(&mut self, record: &[f64], wf: Option<&[f64]>) -> RecordMetrics {
         self.acc.reset();
         for &a in &self.weighted {
             self.acc.push(a);
@@ -133,11 +130,7 @@ impl Analyser {
         RecordMetrics {
             weighted: self.acc.metrics(),
             frequency_hz: vibration_frequency_hz(record, self.dt_s, &mut self.spectrum),
-            msdv_m_s1_5: if self.options.msdv {
-                wf.map(|w| msdv_m_s1_5(w, self.dt_s))
-            } else {
-                None
-            },
+            msdv_m_s1_5: wf.map(|w| msdv_m_s1_5(w, self.dt_s)),
         }
     }
 
