@@ -85,8 +85,22 @@ impl Collector {
 
 impl Observer for Collector {
     fn block(&mut self, b: &Block<'_>) {
-        for out in b.outs.chunks_exact(b.n_out) {
-            self.take(out);
+        // Column by column: exact-size extends and branch-free extremes.
+        let n = b.n_out;
+        let nt = self.tmax.len();
+        self.rider.extend(b.outs.chunks_exact(n).map(|o| o[0]));
+        for (j, f) in self.filtered.iter_mut().enumerate() {
+            f.extend(b.outs.chunks_exact(n).map(|o| o[1 + nt + j]));
+        }
+        for i in 0..nt {
+            let (mut hi, mut lo) = (self.tmax[i], self.tmin[i]);
+            for o in b.outs.chunks_exact(n) {
+                let f = o[1 + i];
+                hi = if f > hi { f } else { hi };
+                lo = if f < lo { f } else { lo };
+            }
+            self.tmax[i] = hi;
+            self.tmin[i] = lo;
         }
     }
 
@@ -192,10 +206,26 @@ impl Evaluator {
     pub fn evaluate(&mut self, drive: &Drive) -> Result<RunMetrics> {
         let n = simulate(&self.model, drive, &mut self.collector)?;
         let dt = self.model.dt_s;
+        let rm = match self.weighted_at {
+            Some(i) => {
+                // Hand the weighted samples over without copying them.
+                let (weighted, wf) = match self.wf_at {
+                    Some(j) if j > i => {
+                        let (a, b) = self.collector.filtered.split_at_mut(j);
+                        (&mut a[i], Some(b[0].as_slice()))
+                    }
+                    _ => (&mut self.collector.filtered[i], None),
+                };
+                self.analyser
+                    .analyse_weighted_in(&self.collector.rider, weighted, wf)
+            }
+            None => {
+                let wf = self.wf_at.map(|j| self.collector.filtered[j].as_slice());
+                let c = &self.collector;
+                self.analyser.analyse_weighted(&c.rider, &c.rider, wf)
+            }
+        };
         let c = &self.collector;
-        let weighted = self.weighted_at.map_or(&c.rider, |i| &c.filtered[i]);
-        let wf = self.wf_at.map(|i| c.filtered[i].as_slice());
-        let rm = self.analyser.analyse_weighted(&c.rider, weighted, wf);
         let (wm, frequency_hz, msdv) = (rm.weighted, rm.frequency_hz, rm.msdv_m_s1_5);
         let tmax: Vec<f64> = c.tmax.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();
         let tmin: Vec<f64> = c.tmin.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();

@@ -120,6 +120,19 @@ impl Analyser {
         self.finish(record, wf.filter(|_| self.options.msdv))
     }
 
+    /// As [`Analyser::analyse_weighted`], taking the weighted samples by
+    /// exchanging buffers with `weighted` (no copy; `weighted` comes back
+    /// holding the previous record's buffer).
+    pub fn analyse_weighted_in(
+        &mut self,
+        record: &[f64],
+        weighted: &mut Vec<f64>,
+        wf: Option<&[f64]>,
+    ) -> RecordMetrics {
+        std::mem::swap(&mut self.weighted, weighted);
+        self.finish(record, wf.filter(|_| self.options.msdv))
+    }
+
     /// Running RMS, MTVV, RMS, VDV of `self.weighted`, the frequency of
     /// `record`, the MSDV of `wf`.
     fn finish(&mut self, record: &[f64], wf: Option<&[f64]>) -> RecordMetrics {

@@ -724,7 +724,8 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
         .unwrap_or(0);
     let (mut zeta, mut s_a, mut ds) = (Vec::with_capacity(max_np), Vec::new(), Vec::new());
     let mut sj = vec![0.0; max_np];
-    let mut ybuf = vec![0.0; 256 * n_out_all];
+    // 8 doubles of slack for the kernel's full-width stores.
+    let mut ybuf = vec![0.0; 256 * n_out_all + 8];
     let mut dxi = vec![0.0; nt];
     let mut k = 0usize;
     let n_iv = tl.starts_s.len();

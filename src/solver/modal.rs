@@ -263,17 +263,43 @@ pub fn run(
         && np <= 32
         && n_out <= MAX_AVX_OUTPUTS
         && outs.np == np
+        && y.len() >= n_steps * n_out + 8
     {
-        // SAFETY: the features were detected; sizes are checked inside.
-        match np / 4 {
-            1 => unsafe { avx_run::<1>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
-            2 => unsafe { avx_run::<2>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
-            3 => unsafe { avx_run::<3>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
-            4 => unsafe { avx_run::<4>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
-            5 => unsafe { avx_run::<5>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
-            6 => unsafe { avx_run::<6>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
-            7 => unsafe { avx_run::<7>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
-            _ => unsafe { avx_run::<8>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y) },
+        macro_rules! dispatch {
+            ($og:literal) => {
+                // SAFETY: the features were detected; sizes are checked inside.
+                match np / 4 {
+                    1 => unsafe {
+                        avx_run::<1, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                    },
+                    2 => unsafe {
+                        avx_run::<2, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                    },
+                    3 => unsafe {
+                        avx_run::<3, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                    },
+                    4 => unsafe {
+                        avx_run::<4, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                    },
+                    5 => unsafe {
+                        avx_run::<5, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                    },
+                    6 => unsafe {
+                        avx_run::<6, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                    },
+                    7 => unsafe {
+                        avx_run::<7, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                    },
+                    _ => unsafe {
+                        avx_run::<8, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                    },
+                }
+            };
+        }
+        if n_out <= 4 {
+            dispatch!(1);
+        } else {
+            dispatch!(2);
         }
         return;
     }
@@ -289,7 +315,10 @@ pub fn run(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 #[allow(clippy::too_many_arguments)]
-fn avx_run<const G: usize>(
+/// `G` groups of 4 states, `OG` groups of 4 outputs: the outputs of a step
+/// are 4·OG dot products reduced together (two horizontal adds and a lane
+/// swap per group of four) instead of one horizontal sum each.
+fn avx_run<const G: usize, const OG: usize>(
     st: &ModalStep,
     rows: &[f64],
     zeta: &mut [f64],
@@ -301,7 +330,7 @@ fn avx_run<const G: usize>(
 ) {
     use std::arch::x86_64::*;
     let n = 4 * G;
-    assert!(n_out <= MAX_AVX_OUTPUTS && rows.len() >= n * n_out && y.len() >= n_steps * n_out);
+    assert!(n_out <= 4 * OG && rows.len() >= n * n_out && y.len() >= n_steps * n_out + 4 * OG);
     assert!(
         [st.alpha.len(), st.beta.len(), zeta.len(), s.len(), ds.len()]
             .iter()
@@ -316,13 +345,16 @@ fn avx_run<const G: usize>(
     let d: [__m256d; G] = std::array::from_fn(|g| load(ds, 4 * g));
     let mut z: [__m256d; G] = std::array::from_fn(|g| load(zeta, 4 * g));
     let mut sv: [__m256d; G] = std::array::from_fn(|g| load(s, 4 * g));
-    let c: [[__m256d; G]; MAX_AVX_OUTPUTS] = std::array::from_fn(|r| {
-        std::array::from_fn(|g| {
-            if r < n_out {
-                load(rows, r * n + 4 * g)
-            } else {
-                _mm256_setzero_pd()
-            }
+    // Output rows, padded with zero rows to 4·OG.
+    let c: [[[__m256d; G]; 4]; OG] = std::array::from_fn(|og| {
+        std::array::from_fn(|r| {
+            std::array::from_fn(|g| {
+                if og * 4 + r < n_out {
+                    load(rows, (og * 4 + r) * n + 4 * g)
+                } else {
+                    _mm256_setzero_pd()
+                }
+            })
         })
     });
     for j in 0..n_steps {
@@ -331,14 +363,26 @@ fn avx_run<const G: usize>(
             z[g] = _mm256_fmadd_pd(a[g], z[g], _mm256_fmadd_pd(b[g], zs, sv[g]));
             sv[g] = _mm256_add_pd(sv[g], d[g]);
         }
-        for r in 0..n_out {
-            let mut acc = _mm256_mul_pd(c[r][0], z[0]);
-            for g in 1..G {
-                acc = _mm256_fmadd_pd(c[r][g], z[g], acc);
-            }
-            let hi = _mm256_extractf128_pd(acc, 1);
-            let sum = _mm_add_pd(hi, _mm256_castpd256_pd128(acc));
-            y[j * n_out + r] = _mm_cvtsd_f64(_mm_add_sd(sum, _mm_unpackhi_pd(sum, sum)));
+        for (og, cg) in c.iter().enumerate() {
+            let dot = |r: usize| {
+                let mut acc = _mm256_mul_pd(cg[r][0], z[0]);
+                for g in 1..G {
+                    acc = _mm256_fmadd_pd(cg[r][g], z[g], acc);
+                }
+                acc
+            };
+            let (p0, p1, p2, p3) = (dot(0), dot(1), dot(2), dot(3));
+            let t0 = _mm256_hadd_pd(p0, p1);
+            let t1 = _mm256_hadd_pd(p2, p3);
+            let lo = _mm256_permute2f128_pd(t0, t1, 0x20);
+            let hi = _mm256_permute2f128_pd(t0, t1, 0x31);
+            let sum = _mm256_add_pd(lo, hi);
+            // A full 4-lane store: lanes past this step's outputs land in
+            // the next step's slots, which its own stores overwrite (y has
+            // 4·OG doubles of slack past the last step, asserted).
+            let at = j * n_out + og * 4;
+            // SAFETY: at + 4 <= n_steps·n_out + 4·OG <= y.len() (asserted).
+            unsafe { _mm256_storeu_pd(y.as_mut_ptr().add(at), sum) };
         }
     }
     for g in 0..G {

@@ -1,0 +1,41 @@
+//! A fixed amount of work for `valgrind --tool=callgrind`, whose instruction
+//! counts repeat exactly (wall-clock medians on a shared VM drift 20–50 %):
+//! 300 Case II metric runs (Wk, no MSDV), then 30 allowable searches of
+//! Case I with the MSDV on (Wk and Wf in the state space).
+//!
+//! `cargo build --release --example instruction_count &&
+//!  valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/instruction_count`
+//! (give `case-two` or `allowable` to run one part only).
+
+use bridgebump::design::{Criteria, SearchOptions, allowable};
+use bridgebump::paper;
+
+fn main() -> Result<(), bridgebump::Error> {
+    let which = std::env::args().nth(1).unwrap_or_default();
+    if which.is_empty() || which == "case-two" {
+        let case = paper::case_two_slab().resolve()?;
+        let mut ev = case.evaluator(false)?;
+        let d = case.drive();
+        let mut mtvv = 0.0;
+        for _ in 0..300 {
+            mtvv = ev.evaluate(&d)?.mtvv_m_s2;
+        }
+        println!("case II: 300 runs, MTVV {mtvv:.6} m/s²");
+    }
+    if which.is_empty() || which == "allowable" {
+        let case = paper::case_one_step().resolve()?;
+        let mut ev = case.evaluator(true)?;
+        let mut u = 0.0;
+        for _ in 0..30 {
+            let a = allowable(
+                &case,
+                &Criteria::default(),
+                &mut ev,
+                SearchOptions::default(),
+            )?;
+            u = a.allowable_step_m.unwrap_or(f64::NAN);
+        }
+        println!("case I: 30 allowable searches, step {:.4} mm", u * 1e3);
+    }
+    Ok(())
+}
