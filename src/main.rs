@@ -879,6 +879,7 @@ fn cmd_sweep(c: SweepCmd) -> Result<()> {
         None
     };
     let mut chart_rows: Vec<(String, f64, f64)> = Vec::new();
+    let started = std::time::Instant::now();
     let mut write_rows = |w: &mut dyn Write| -> std::io::Result<()> {
         let mut wr = csv::Writer::from_writer(w);
         wr.write_record(header(c.allowable))?;
@@ -918,6 +919,16 @@ fn cmd_sweep(c: SweepCmd) -> Result<()> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    let secs = started.elapsed().as_secs_f64();
+    eprintln!(
+        "{} cases in {secs:.2} s ({:.0} µs a case){}",
+        plan.len(),
+        secs * 1e6 / plan.len().max(1) as f64,
+        c.output
+            .as_ref()
+            .map(|p| format!(", rows written to {}", p.display()))
+            .unwrap_or_default()
+    );
     if let Some(path) = &c.plot {
         let cr = criteria(&c.criteria)?;
         let chart = sweep_chart(&base, &cr, c.allowable, &chart_rows);
@@ -1172,10 +1183,15 @@ fn main() {
             ) {
                 e.exit();
             }
-            // One line: clap's first line, with a pointer to --help.
+            // One line: clap's first line, its suggestion if any, a pointer to --help.
             let text = e.render().to_string();
             let first = text.lines().next().unwrap_or("error: invalid arguments");
-            eprintln!("{first} (see --help)");
+            let tip = text
+                .lines()
+                .find_map(|l| l.trim().strip_prefix("tip: "))
+                .map(|t| format!("; {t}"))
+                .unwrap_or_default();
+            eprintln!("{first}{tip} (see --help)");
             std::process::exit(2);
         }
     };

@@ -161,8 +161,14 @@ impl Profile {
     /// Errors name the line.
     pub fn read_csv(path: &Path) -> Result<Profile> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::file(path, e))?;
+        Profile::parse_csv(&text, path)
+    }
+
+    /// Parses the text of a profile CSV (see [`Profile::read_csv`]); `path`
+    /// names the file in messages.
+    pub fn parse_csv(text: &str, path: &Path) -> Result<Profile> {
         // Spreadsheets often save UTF-8 with a byte-order mark.
-        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let name = path.display().to_string();
         let mut points = Vec::new();
         let mut header_seen = false;

@@ -285,3 +285,91 @@ fn largest_tire_force_after_a_jump_does_not_depend_on_the_lead_in() {
         );
     }
 }
+
+/// Collects every output of every sample; `dense` forces the dense path.
+struct Outs {
+    dense: bool,
+    v: Vec<f64>,
+}
+
+impl Observer for Outs {
+    fn wants_state(&self) -> bool {
+        self.dense
+    }
+    fn sample(&mut self, s: &Sample<'_>) {
+        self.v.extend_from_slice(s.out);
+    }
+}
+
+fn log_uniform(lo: f64, hi: f64) -> impl proptest::strategy::Strategy<Value = f64> {
+    (lo.ln()..hi.ln()).prop_map(f64::exp)
+}
+
+fn damping() -> impl proptest::strategy::Strategy<Value = f64> {
+    proptest::prop_oneof![proptest::strategy::Just(0.0), log_uniform(1.0, 1e6)]
+}
+
+use proptest::prelude::*;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(
+        std::env::var("BRIDGEBUMP_VEHICLE_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(64)
+    ))]
+
+    /// Random vehicles over the documented ranges (masses 1e-2…1e5 kg, J
+    /// 1e-4…1e6 kg·m², stiffnesses 1e2…1e8 N/m, dampings 0 or 1…1e6 N·s/m,
+    /// lever arms 0.1…10 m; a third of them exactly symmetric): the solver's
+    /// modal path (or its dense fallback) with the Wk filter appended equals
+    /// the dense exact step at dt/10 on every sample, to 1e-3 of the largest
+    /// output (5 times tighter than the 0.5 % a force must meet). Both are
+    /// exact up to the rounding of their matrix exponentials and eigenvectors,
+    /// which grows with the stiffness: with balancing (docs/model.md §3) 3000
+    /// cases pass; the worst seen, 1.9e-4, has a pitch eigenvalue near
+    /// −8.6e10 1/s (J = 2.6e-4 kg·m² on a 9.6e5 N·s/m damper 4.8 m out).
+    /// Without balancing a 0.02 kg body on a 1.3e5 N·s/m damper was 5.5e-3 off.
+    #[test]
+    fn random_vehicles_match_the_dense_reference(
+        m in proptest::collection::vec(log_uniform(1e-2, 1e5), 4),
+        j in log_uniform(1e-4, 1e6),
+        k in proptest::collection::vec(log_uniform(1e2, 1e8), 5),
+        c in proptest::collection::vec(damping(), 5),
+        lever in proptest::collection::vec(log_uniform(0.1, 10.0), 3),
+        symmetric in 0usize..3,
+        kind in 0usize..4,
+        slab in proptest::bool::ANY,
+    ) {
+        let mut p = VehicleParams {
+            m1: m[0], m2: m[1], m3: m[2], m: m[3], j,
+            k1: k[0], k2: k[1], k3: k[2], k4: k[3], k5: k[4],
+            c1: c[0], c2: c[1], c3: c[2], c4: c[3], c5: c[4],
+            a: lever[0], b: lever[1], d: lever[2],
+        };
+        if symmetric == 0 {
+            p.d = p.b;
+            p.m3 = p.m2; p.k4 = p.k2; p.c4 = p.c2; p.k5 = p.k3; p.c5 = p.c3;
+            p.j = p.m * p.b * p.d;
+        }
+        let kind = VehicleKind::ALL[kind];
+        let profile = if slab { Profile::slab(0.004, 8.0, 0.0) } else { Profile::step(0.01, 0.0) };
+        let filters = vec![bridgebump::comfort::Weighting::Wk.rider_filter()];
+        let build = |dt: f64| Model::with_rider_filters(Multibody::preset(kind, &p), Roadway::default(), dt, filters.clone());
+        let (Ok(model), Ok(fine)) = (build(1e-3), build(1e-4)) else {
+            return Ok(()); // refused with an error (e.g. an undamped massless DOF): not silently wrong
+        };
+        let d = drive(&profile, 20.0, 0.7, 2.0);
+        // Reference: the dense exact step at a tenth of dt, every tenth sample.
+        let mut a = Outs { dense: true, v: Vec::new() };
+        let mut b = Outs { dense: false, v: Vec::new() };
+        let ra = bridgebump::solver::simulate(&fine, &d, &mut a);
+        let rb = bridgebump::solver::simulate(&model, &d, &mut b);
+        prop_assert_eq!(ra.is_ok(), rb.is_ok());
+        let n_out = fine.config(0).out_matrix.nrows();
+        let reference: Vec<f64> = a.v.chunks_exact(n_out).step_by(10).flatten().copied().collect();
+        prop_assert_eq!(reference.len(), b.v.len());
+        let a = Outs { dense: true, v: reference };
+        let scale = a.v.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+        prop_assume!(scale.is_finite());
+        let diff = a.v.iter().zip(&b.v).fold(0.0f64, |s, (x, y)| s.max((x - y).abs()));
+        prop_assert!(diff <= 1e-3 * scale, "{:?} {:?}: {:e} of {:e}", kind, p, diff, scale);
+    }
+}

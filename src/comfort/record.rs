@@ -55,8 +55,19 @@ fn acceleration_factor(name: &str) -> std::result::Result<f64, &'static str> {
 /// first acceleration column. Units by suffix: `_m_s2`, or `_g` (×9.80665).
 pub fn read_record(path: &Path, column: Option<&str>, fs_hz: Option<f64>) -> Result<Record> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::file(path, e))?;
+    parse_record(&text, path, column, fs_hz)
+}
+
+/// Parses the text of an acceleration record CSV (see [`read_record`]);
+/// `path` names the file in messages.
+pub fn parse_record(
+    text: &str,
+    path: &Path,
+    column: Option<&str>,
+    fs_hz: Option<f64>,
+) -> Result<Record> {
     // Spreadsheets often save UTF-8 with a byte-order mark.
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()

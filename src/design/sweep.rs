@@ -122,8 +122,13 @@ impl Grid {
             ));
         }
         if !is_slab && (!self.slab_slopes.is_empty() || !self.slab_lengths_m.is_empty()) {
+            let flag = if self.slab_slopes.is_empty() {
+                "--slab-lengths"
+            } else {
+                "--slab-slopes"
+            };
             return Err(Error::invalid(
-                "--slab-slopes",
+                flag,
                 "a step sweep has no slab: give --approach slab to vary slab slopes or lengths",
             ));
         }

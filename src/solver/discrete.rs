@@ -35,7 +35,7 @@ impl Step {
         for j in 0..nu {
             m[(nz + j, nz + nu + j)] = h_s;
         }
-        let e = m.exp();
+        let e = balanced_exp(&m);
         // h·[[A, B, 0], [0, 0, I], [0, 0, 0]] is the generator of (z, ξ, ξ̇)
         // with ξ̇ constant, so its exponential's top rows act on [z; ξ0; ξ̇].
         let g = e.rows(0, nz).into_owned();
@@ -48,6 +48,71 @@ impl Step {
     pub fn apply(&self, w: &[f64], out: &mut [f64]) {
         self.rows.apply(w, out);
     }
+}
+
+/// `exp(m)` computed on the balanced matrix `D⁻¹·m·D` (D diagonal, powers
+/// of two, so the scaling is exact): for a stiff vehicle whose states differ
+/// by many orders of magnitude (positions, integrated forces, tiny masses on
+/// stiff dampers) balancing keeps the scaling-and-squaring exponential
+/// accurate relative to each entry (Parlett–Reinsch, as LAPACK's gebal).
+pub fn balanced_exp(m: &DMatrix<f64>) -> DMatrix<f64> {
+    let (b, d) = balance(m);
+    let mut e = b.exp();
+    let n = m.nrows();
+    for i in 0..n {
+        for j in 0..n {
+            e[(i, j)] *= d[i] / d[j];
+        }
+    }
+    e
+}
+
+/// Balances `m`: returns `(D⁻¹·m·D, diag D)` with D a diagonal of powers of
+/// two that makes each row and column of similar size (Parlett–Reinsch).
+pub fn balance(m: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
+    let n = m.nrows();
+    let mut b = m.clone();
+    let mut d = vec![1.0f64; n];
+    for _ in 0..32 {
+        let mut converged = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0f64, 0.0f64);
+            for j in 0..n {
+                if j != i {
+                    c += b[(j, i)].abs();
+                    r += b[(i, j)].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 || !c.is_finite() || !r.is_finite() {
+                continue;
+            }
+            let mut f = 1.0f64;
+            let s = c + r;
+            let (mut c2, mut r2) = (c, r);
+            while c2 < r2 / 2.0 {
+                c2 *= 2.0;
+                r2 /= 2.0;
+                f *= 2.0;
+            }
+            while c2 >= r2 * 2.0 {
+                c2 /= 2.0;
+                r2 *= 2.0;
+                f /= 2.0;
+            }
+            if (c2 + r2) < 0.95 * s {
+                converged = false;
+                d[i] *= f;
+                for j in 0..n {
+                    b[(i, j)] /= f;
+                    b[(j, i)] *= f;
+                }
+            }
+        }
+        if converged {
+            break;
+        }
+    }
+    (b, d)
 }
 
 /// A dense matrix stored by columns padded to a multiple of 4 rows, for

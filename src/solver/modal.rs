@@ -55,14 +55,18 @@ pub struct Modal {
 
 impl Modal {
     /// The real modal basis of `a`, or `None` if it would be ill conditioned.
-    pub fn new(a: &DMatrix<f64>) -> Option<Modal> {
-        let n = a.nrows();
+    pub fn new(a_in: &DMatrix<f64>) -> Option<Modal> {
+        let n = a_in.nrows();
         if n == 0 {
             return None;
         }
-        if !a.iter().all(|v| v.is_finite()) {
+        if !a_in.iter().all(|v| v.is_finite()) {
             return None;
         }
+        // Decompose the balanced matrix D⁻¹·A·D (exact powers-of-two scaling):
+        // states of very different magnitudes keep their eigenvectors accurate.
+        let (a_bal, dscale) = super::discrete::balance(a_in);
+        let a = &a_bal;
         // A bounded Schur iteration: a basis that does not converge is declined.
         let eig = nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, 10_000)?
             .complex_eigenvalues();
@@ -125,8 +129,19 @@ impl Modal {
         if err.is_nan() || err > 1e-9 * check.norm().max(1e-300) {
             return None;
         }
+        // Back to the original coordinates: V = D·V_b, V⁻¹ = V_b⁻¹·D⁻¹.
+        for i in 0..n {
+            for j in 0..np {
+                vm[(i, j)] *= dscale[i];
+            }
+        }
         let mut vinv = DMatrix::zeros(np, n);
         vinv.view_mut((0, 0), (n, n)).copy_from(&vinv_sq);
+        for j in 0..n {
+            for i in 0..n {
+                vinv[(i, j)] /= dscale[j];
+            }
+        }
         Some(Modal {
             n,
             np,
