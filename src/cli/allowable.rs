@@ -1,0 +1,105 @@
+//! `bridgebump allowable`: the allowable step or slab slope.
+
+use anyhow::{Result, bail};
+use bridgebump::design::{Allowable, Criteria, Governing, SearchOptions};
+use bridgebump::report::html::criteria_summary;
+use bridgebump::scenario::Approach;
+use bridgebump::scenario::Case;
+use clap::Args;
+
+use super::args::*;
+use super::*;
+
+#[derive(Args)]
+pub(crate) struct AllowableCmd {
+    #[command(flatten)]
+    pub(crate) case: CaseArgs,
+    #[command(flatten)]
+    pub(crate) criteria: CriteriaArgs,
+    /// Print one JSON object on stdout
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+pub(crate) fn allowable_sentence(case: &Case, cr: &Criteria, a: &Allowable) -> String {
+    let veh = case.vehicle.name();
+    let speed = format!(
+        "{:.2} m/s ({:.0} km/h)",
+        case.speed_m_s,
+        case.speed_m_s * 3.6
+    );
+    let crit = criteria_summary(cr);
+    let m = &a.metrics;
+    let gov = match a.governing {
+        Governing::Mtvv => format!(
+            "the MTVV limit governs (MTVV {:.3} m/s² at {:.2} Hz)",
+            m.mtvv_m_s2, m.frequency_hz
+        ),
+        Governing::MaxTireForce => format!(
+            "the tire-force limit governs (F_max {:.2} kN)",
+            m.max_tire_force_n / 1e3
+        ),
+        Governing::DynamicLoadFactor => format!(
+            "the dynamic-load-factor limit governs (F_max/P_static {:.3})",
+            bridgebump::design::allowable::dynamic_load_factor(m)
+        ),
+        Governing::LiftOff => "wheel lift-off governs".to_string(),
+    };
+    match (a.allowable_step_m, a.allowable_slope) {
+        (Some(u), _) => format!(
+            "For the {veh} vehicle driving {} at {speed}, the allowable step at the bridge joint is {:.1} mm ({crit}, {} weighting); {gov}. Found in {} simulations.",
+            case.direction.name(),
+            u * 1e3,
+            m.weighting,
+            a.simulations
+        ),
+        (None, Some(t)) => format!(
+            "For the {veh} vehicle driving {} at {speed}, the allowable approach-slab slope is {:.4} (1/{:.0}), i.e. a differential settlement of {:.1} mm over the {} m slab ({crit}, {} weighting); {gov}. Found in {} simulations.",
+            case.direction.name(),
+            t,
+            1.0 / t,
+            a.allowable_settlement_m.unwrap_or(f64::NAN) * 1e3,
+            match case.approach {
+                Approach::Slab { length_m, .. } => length_m,
+                _ => f64::NAN,
+            },
+            m.weighting,
+            a.simulations
+        ),
+        _ => "no allowable value".into(),
+    }
+}
+
+pub(crate) fn cmd_allowable(c: AllowableCmd) -> Result<()> {
+    let case = c.case.scenario()?.resolve()?;
+    match case.approach {
+        Approach::Step { .. } if c.case.road.step.is_some() => bail!(
+            "--step: allowable solves for the step height; drop --step (or give --approach slab to solve for the slab slope)"
+        ),
+        Approach::Slab { .. } if c.case.road.slab_slope.is_some() => {
+            bail!("--slab-slope: allowable solves for the slab slope; drop --slab-slope")
+        }
+        _ => {}
+    }
+    print_warnings(&case);
+    let cr = criteria(&c.criteria)?;
+    let mut ev = case.evaluator(true)?;
+    let a = bridgebump::design::allowable(&case, &cr, &mut ev, SearchOptions::default())?;
+    if a.metrics.lift_off && !cr.no_lift_off {
+        eprintln!(
+            "warning: at the allowable value a wheel lifts off; the linear model no longer holds (add --no-lift-off)"
+        );
+    }
+    if c.json {
+        let mut v = serde_json::to_value(&a)?;
+        if let Some(o) = v.as_object_mut() {
+            o.insert("inputs".into(), case.inputs_json());
+            o.insert("criteria".into(), serde_json::json!(criteria_summary(&cr)));
+            o.insert("warnings".into(), serde_json::json!(case.warnings()));
+        }
+        outln!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        outln!("{}", allowable_sentence(&case, &cr, &a));
+    }
+    Ok(())
+}

@@ -1,0 +1,198 @@
+//! The argument groups shared by several commands: vehicle, road, comfort
+//! and criteria flags, and their merging into a scenario.
+
+use anyhow::{Result, bail};
+use bridgebump::design::{Criteria, LimitCurve, MtvvLimit};
+use bridgebump::scenario::Scenario;
+use bridgebump::units::{self, Kind};
+use clap::Args;
+use std::path::PathBuf;
+
+/// Everything that defines a crossing: vehicle, road, timing, comfort.
+#[derive(Args, Clone, Default)]
+pub(crate) struct CaseArgs {
+    #[command(flatten)]
+    pub(crate) vehicle: VehicleArgs,
+    #[command(flatten)]
+    pub(crate) road: RoadArgs,
+    #[command(flatten)]
+    pub(crate) comfort: ComfortArgs,
+}
+
+impl CaseArgs {
+    pub(crate) fn scenario(&self) -> Result<Scenario> {
+        scenario(&self.vehicle, &self.road, &self.comfort)
+    }
+}
+
+/// Vehicle flags shared by every command that builds a vehicle.
+#[derive(Args, Clone, Default)]
+pub(crate) struct VehicleArgs {
+    /// Vehicle model: five-dof, half-car, three-dof, quarter-car [default: five-dof]
+    #[arg(long)]
+    pub(crate) vehicle: Option<String>,
+    /// Set a vehicle parameter by the paper's symbol (m1 m2 m3 m J k1..k5 c1..c5 a b d), SI units; repeatable
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub(crate) set: Vec<String>,
+    /// TOML scenario file (see examples/scenario.toml); flags override it
+    #[arg(long, value_name = "FILE.toml")]
+    pub(crate) scenario: Option<PathBuf>,
+}
+
+/// Road, speed and timing flags of a run.
+#[derive(Args, Clone, Default)]
+pub(crate) struct RoadArgs {
+    /// Approach: step (Case I) or slab (Case II) [default: step]
+    #[arg(long)]
+    pub(crate) approach: Option<String>,
+    /// Step height at the joint u, m [default: 0.01]
+    #[arg(long, value_name = "M", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
+    pub(crate) step: Option<f64>,
+    /// Approach slab slope θ (Δi), m/m [default: 0.005]
+    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Slope), allow_hyphen_values = true)]
+    pub(crate) slab_slope: Option<f64>,
+    /// Approach slab length L', m [default: 10]
+    #[arg(long, value_name = "M", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
+    pub(crate) slab_length: Option<f64>,
+    /// Bridge deck slope θ1, m/m (positive: the deck falls towards the joint) [default: 0]
+    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Slope), allow_hyphen_values = true)]
+    pub(crate) deck_slope: Option<f64>,
+    /// Surveyed profile CSV with header x_m,z_m (x = 0 at the joint; repeated x = jump)
+    #[arg(long, value_name = "FILE.csv")]
+    pub(crate) profile: Option<PathBuf>,
+    /// Approach roadway stiffness k, N/m (default: rigid)
+    #[arg(long, value_name = "N/M", value_parser = units::clap_parser(Kind::Stiffness), allow_hyphen_values = true)]
+    pub(crate) roadway_stiffness: Option<f64>,
+    /// Approach roadway damping c, N·s/m (default: c/c_t = k/k_t)
+    #[arg(long, value_name = "N·S/M", value_parser = units::clap_parser(Kind::Damping), allow_hyphen_values = true)]
+    pub(crate) roadway_damping: Option<f64>,
+    /// Compliance model: switched (physical) or series (the paper's new tires) [default: switched]
+    #[arg(long)]
+    pub(crate) compliance: Option<String>,
+    /// Tire-damper impulse at a road jump: include (exact) or neglect (the paper) [default: include]
+    #[arg(long)]
+    pub(crate) step_impulse: Option<String>,
+    /// Speed, m/s [default: 33.33]
+    #[arg(long, value_name = "M/S", value_parser = units::clap_parser(Kind::Speed), allow_hyphen_values = true)]
+    pub(crate) speed: Option<f64>,
+    /// Speed, km/h (instead of --speed)
+    #[arg(long, value_name = "KM/H", value_parser = units::clap_parser(Kind::Number), allow_hyphen_values = true)]
+    pub(crate) speed_kmh: Option<f64>,
+    /// Direction: down (off the bridge) or up [default: down]
+    #[arg(long)]
+    pub(crate) direction: Option<String>,
+    /// Front wheel distance before the first breakpoint at t = 0, m [default: 0]
+    #[arg(long, value_name = "M", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
+    pub(crate) lead_in: Option<f64>,
+    /// Record length, s [default: until the rear axle is 5 s past the last breakpoint]
+    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Time), allow_hyphen_values = true)]
+    pub(crate) duration: Option<f64>,
+    /// Sampling interval, s [default: 0.001]
+    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Time), allow_hyphen_values = true)]
+    pub(crate) dt: Option<f64>,
+}
+
+/// Comfort flags.
+#[derive(Args, Clone, Default)]
+pub(crate) struct ComfortArgs {
+    /// Frequency weighting: Wk, Wd, Wf, Wc, We, Wj, Wb or none [default: Wk]
+    #[arg(long)]
+    pub(crate) weighting: Option<String>,
+    /// Running-RMS averaging: linear or exponential [default: linear]
+    #[arg(long)]
+    pub(crate) averaging: Option<String>,
+    /// Running-RMS integration time τ, s [default: 1]
+    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Time), allow_hyphen_values = true)]
+    pub(crate) tau: Option<f64>,
+}
+
+/// Criteria of an allowable search (docs/model.md §5).
+#[derive(Args, Clone, Default)]
+pub(crate) struct CriteriaArgs {
+    /// MTVV limit, m/s² [default: 1.0]
+    #[arg(long, value_name = "M/S2", value_parser = units::clap_parser(Kind::Acceleration), allow_hyphen_values = true)]
+    pub(crate) mtvv_limit: Option<f64>,
+    /// Frequency-dependent MTVV limit "f1:a1,f2:a2,…" (Hz:m/s², log–log interpolation, flat outside)
+    #[arg(long, value_name = "F:A,…")]
+    pub(crate) mtvv_limit_curve: Option<String>,
+    /// Limit on the largest tire force F_max, N
+    #[arg(long, value_name = "N", value_parser = units::clap_parser(Kind::Force), allow_hyphen_values = true)]
+    pub(crate) max_tire_force_n: Option<f64>,
+    /// Limit on the dynamic load factor F_max/P_static (largest over tires)
+    #[arg(long, value_name = "X", value_parser = units::clap_parser(Kind::Number), allow_hyphen_values = true)]
+    pub(crate) max_dynamic_load_factor: Option<f64>,
+    /// Require that no wheel lifts off (every tire force ≥ 0)
+    #[arg(long)]
+    pub(crate) no_lift_off: bool,
+}
+
+pub(crate) fn parse_set(items: &[String]) -> Result<std::collections::BTreeMap<String, f64>> {
+    let mut m = std::collections::BTreeMap::new();
+    for it in items {
+        let Some((k, v)) = it.split_once('=') else {
+            bail!("--set: expected NAME=VALUE, got '{it}'");
+        };
+        let k = k.trim();
+        let v = units::parse(&format!("--set {k}"), v, units::param_kind(k))?;
+        m.insert(k.to_string(), v);
+    }
+    Ok(m)
+}
+
+pub(crate) fn scenario(v: &VehicleArgs, r: &RoadArgs, c: &ComfortArgs) -> Result<Scenario> {
+    let base = match &v.scenario {
+        Some(p) => Scenario::from_toml_file(p)?,
+        None => Scenario::default(),
+    };
+    let flags = Scenario {
+        vehicle: v.vehicle.clone(),
+        set: parse_set(&v.set)?,
+        approach: r.approach.clone(),
+        step_m: r.step,
+        slab_slope: r.slab_slope,
+        slab_length_m: r.slab_length,
+        deck_slope: r.deck_slope,
+        profile: r.profile.clone(),
+        roadway_stiffness_n_m: r.roadway_stiffness,
+        roadway_damping_n_s_m: r.roadway_damping,
+        compliance: r.compliance.clone(),
+        step_impulse: r.step_impulse.clone(),
+        speed_m_s: r.speed,
+        speed_kmh: r.speed_kmh,
+        direction: r.direction.clone(),
+        lead_in_m: r.lead_in,
+        duration_s: r.duration,
+        dt_s: r.dt,
+        weighting: c.weighting.clone(),
+        averaging: c.averaging.clone(),
+        tau_s: c.tau,
+    };
+    if flags.speed_m_s.is_some() && flags.speed_kmh.is_some() {
+        bail!("--speed-kmh: give either --speed or --speed-kmh, not both");
+    }
+    Ok(base.merged(&flags))
+}
+
+pub(crate) fn criteria(c: &CriteriaArgs) -> Result<Criteria> {
+    use bridgebump::error::positive;
+    let mtvv = match (&c.mtvv_limit, &c.mtvv_limit_curve) {
+        (Some(_), Some(_)) => {
+            bail!("--mtvv-limit-curve: give either --mtvv-limit or --mtvv-limit-curve, not both")
+        }
+        (Some(a), None) => MtvvLimit::Constant(positive("--mtvv-limit", *a)?),
+        (None, Some(s)) => MtvvLimit::Curve(LimitCurve::parse("--mtvv-limit-curve", s)?),
+        (None, None) => MtvvLimit::Constant(1.0),
+    };
+    Ok(Criteria {
+        mtvv,
+        max_tire_force_n: c
+            .max_tire_force_n
+            .map(|v| positive("--max-tire-force-n", v))
+            .transpose()?,
+        max_dynamic_load_factor: c
+            .max_dynamic_load_factor
+            .map(|v| positive("--max-dynamic-load-factor", v))
+            .transpose()?,
+        no_lift_off: c.no_lift_off,
+    })
+}

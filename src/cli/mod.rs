@@ -1,0 +1,185 @@
+//! The `bridgebump` command line: one module per command, the shared
+//! argument groups in [`args`]; `main` parses (clap, then the scenario
+//! layer), dispatches and prints errors as one line.
+
+/// `println!` that ends the program quietly when stdout is closed
+/// (`bridgebump sweep | head`) instead of panicking.
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($t)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            eprintln!("error: cannot write to standard output: {e}");
+            std::process::exit(1);
+        }
+    }};
+}
+
+mod allowable;
+mod args;
+mod comfort;
+mod modes;
+mod paper;
+mod report;
+mod run;
+mod sweep;
+mod weighting;
+
+use allowable::*;
+use anyhow::Context;
+use bridgebump::scenario::Case;
+use clap::{Parser, Subcommand};
+use comfort::*;
+use modes::*;
+use paper::*;
+use report::*;
+use run::*;
+use std::io::Write;
+use sweep::*;
+use weighting::*;
+
+#[derive(Parser)]
+#[command(
+    name = "bridgebump",
+    version,
+    about = "Allowable differential settlement at bridge approaches: a vehicle model over \
+             the bump at the end of the bridge, ride comfort per ISO 2631-1.",
+    after_help = "Examples:\n  bridgebump run                         # the paper's truck over a 10 mm step at 33.33 m/s\n  \
+                  bridgebump run --approach slab --slab-slope 0.005 --slab-length 10 --json\n  \
+                  bridgebump run --speed-kmh 80 --set J=1000 --csv history.csv\n  \
+                  bridgebump modes --vehicle three-dof\n  \
+                  bridgebump weighting --name Wk --frequencies 1,4,8,16\n  \
+                  bridgebump comfort --input seat.csv --column az_m_s2"
+)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+#[derive(Subcommand)]
+pub(crate) enum Command {
+    /// Simulate one crossing and report tire forces and ride comfort.
+    #[command(
+        after_help = "Examples:\n  bridgebump run\n  bridgebump run --step 0.02 --speed-kmh 100 --json\n  \
+                            bridgebump run --approach slab --slab-slope 0.004 --slab-length 8 --csv out.csv\n  \
+                            bridgebump run --roadway-stiffness 6e6 --roadway-damping 5e4\n  \
+                            bridgebump run --scenario examples/scenario.toml --set J=0",
+        allow_negative_numbers = true
+    )]
+    Run(Box<RunCmd>),
+    /// The largest step (Case I) or slab slope (Case II) that meets the ride criteria.
+    #[command(
+        after_help = "Examples:\n  bridgebump allowable                                  # allowable step at MTVV 1.0 m/s²\n  \
+                            bridgebump allowable --approach slab --slab-length 10 --json\n  \
+                            bridgebump allowable --mtvv-limit-curve 1:0.8,4:1.2,8:1.5 --speed-kmh 80\n  \
+                            bridgebump allowable --max-dynamic-load-factor 1.3 --no-lift-off",
+        allow_negative_numbers = true
+    )]
+    Allowable(Box<AllowableCmd>),
+    /// A grid of cases (speeds, steps or slopes, slab lengths, vehicles) to CSV, optionally solved and charted.
+    #[command(
+        after_help = "Examples:\n  bridgebump sweep --speeds-kmh 40:120:9 --steps 0.01,0.02,0.03 --output runs.csv\n  \
+                            bridgebump sweep --allowable --approach slab --slab-lengths 5,10,15 --speeds-kmh 40:120:9 --plot chart.svg\n  \
+                            bridgebump sweep --allowable --vehicles five-dof,three-dof --speeds 10:35:6 --output a.csv --plot a.png",
+        allow_negative_numbers = true
+    )]
+    Sweep(Box<SweepCmd>),
+    /// Recompute every number the reference paper prints, with figures and a report.
+    #[command(
+        after_help = "Examples:\n  bridgebump paper                 # writes paper-output/ (paper.json, figures, report.html)\n  \
+                            bridgebump paper --out results/paper"
+    )]
+    Paper(PaperCmd),
+    /// One self-contained HTML report of a scenario (inputs, road, metrics, modes, figures, allowable).
+    #[command(
+        after_help = "Examples:\n  bridgebump report --out report.html\n  \
+                            bridgebump report --approach slab --slab-slope 0.004 --mtvv-limit 0.8 --out slab.html",
+        allow_negative_numbers = true
+    )]
+    Report(Box<ReportCmd>),
+    /// Natural frequencies, damping ratios and mode shapes of a vehicle.
+    #[command(
+        after_help = "Examples:\n  bridgebump modes\n  bridgebump modes --vehicle quarter-car --json"
+    )]
+    Modes(ModesCmd),
+    /// Ride-comfort metrics of a measured acceleration record (CSV).
+    #[command(after_help = "Examples:\n  bridgebump comfort --input seat.csv\n  \
+                            bridgebump comfort --input seat.csv --column az_m_s2 --weighting Wb --json\n  \
+                            bridgebump comfort --input raw.csv --fs 1000")]
+    Comfort(ComfortCmd),
+    /// Weighting factors |W(f)| of an ISO 2631-1 / BS 6841 weighting.
+    #[command(
+        after_help = "Examples:\n  bridgebump weighting --name Wk --frequencies 1,4,8,16\n  \
+                            bridgebump weighting --name Wd --json"
+    )]
+    Weighting(WeightingCmd),
+}
+
+/// Prints the plausibility warnings of `case`, one line each, on stderr.
+pub(crate) fn print_warnings(case: &Case) {
+    for w in case.warnings() {
+        eprintln!("warning: {}", w.message);
+    }
+}
+
+/// Parses the arguments, runs the command, prints errors as one line.
+pub fn main() {
+    // Ctrl-C or SIGTERM: remove the temporary files of unfinished outputs.
+    let _ = ctrlc::set_handler(|| {
+        bridgebump::io::remove_temporaries();
+        eprintln!("interrupted; no output file was left half-written");
+        std::process::exit(130);
+    });
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind as K;
+            if matches!(
+                e.kind(),
+                K::DisplayHelp | K::DisplayVersion | K::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                e.exit();
+            }
+            // One line: clap's first line, its suggestion if any, a pointer to --help.
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("error: invalid arguments");
+            let tip = text
+                .lines()
+                .find_map(|l| l.trim().strip_prefix("tip: "))
+                .map(|t| format!("; {t}"))
+                .unwrap_or_default();
+            eprintln!("{first}{tip} (see --help)");
+            std::process::exit(2);
+        }
+    };
+    let result = match cli.command {
+        Command::Run(c) => cmd_run(*c),
+        Command::Allowable(c) => cmd_allowable(*c),
+        Command::Sweep(c) => cmd_sweep(*c),
+        Command::Paper(c) => cmd_paper(c),
+        Command::Report(c) => cmd_report(*c),
+        Command::Modes(c) => cmd_modes(c),
+        Command::Comfort(c) => cmd_comfort(c),
+        Command::Weighting(c) => cmd_weighting(c),
+    };
+    let result = result.and_then(|()| {
+        std::io::stdout()
+            .flush()
+            .context("cannot write to standard output")
+    });
+    if let Err(e) = result {
+        let broken_pipe = e.chain().any(|c| {
+            c.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+                || c.to_string().contains("Broken pipe")
+        });
+        if broken_pipe {
+            std::process::exit(0);
+        }
+        let _ = std::io::stdout().flush();
+        eprintln!("error: {e:#}");
+        std::process::exit(2);
+    }
+}

@@ -1,0 +1,144 @@
+//! `bridgebump run`: one crossing, its metrics and time history.
+
+use anyhow::Result;
+use bridgebump::ride::RunMetrics;
+use bridgebump::scenario::Case;
+use clap::Args;
+use std::path::PathBuf;
+
+use super::args::*;
+use super::*;
+
+#[derive(Args)]
+pub(crate) struct RunCmd {
+    #[command(flatten)]
+    pub(crate) case: CaseArgs,
+    /// Print one JSON object on stdout
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Write the whole time history to this CSV (one column per signal, units in the header)
+    #[arg(long = "output", alias = "csv", value_name = "FILE.csv")]
+    pub(crate) csv: Option<PathBuf>,
+}
+
+pub(crate) fn metrics_json(case: &Case, m: &RunMetrics) -> serde_json::Value {
+    let mut v = serde_json::to_value(m).expect("metrics serialise");
+    if let Some(o) = v.as_object_mut() {
+        o.insert("inputs".into(), case.inputs_json());
+        o.insert("warnings".into(), serde_json::json!(case.warnings()));
+    }
+    v
+}
+
+pub(crate) fn print_summary(case: &Case, m: &RunMetrics) {
+    let what = match &case.approach {
+        bridgebump::scenario::Approach::Step { step_m } => format!("a {:.1} mm step", step_m * 1e3),
+        bridgebump::scenario::Approach::Slab { slope, length_m } => format!(
+            "a {length_m} m approach slab at slope {slope} (settlement {:.1} mm)",
+            slope * length_m * 1e3
+        ),
+        bridgebump::scenario::Approach::Profile(p, _) => format!("the profile {}", p.display()),
+    };
+    outln!(
+        "{} at {:.2} m/s ({:.1} km/h), driving {} over {what}:",
+        case.vehicle.name(),
+        case.speed_m_s,
+        case.speed_m_s * 3.6,
+        case.direction.name()
+    );
+    outln!(
+        "  MTVV ({}, τ = {} s, {}): {:.3} m/s² at t = {:.3} s — {}",
+        m.weighting,
+        case.comfort.tau_s,
+        case.comfort.averaging.name(),
+        m.mtvv_m_s2,
+        m.mtvv_time_s,
+        m.comfort
+    );
+    outln!("  vibration frequency:          {:.3} Hz", m.frequency_hz);
+    outln!(
+        "  peak rider acceleration:      {:.3} m/s² (unweighted)",
+        m.peak_rider_acceleration_m_s2
+    );
+    outln!(
+        "  weighted RMS / VDV / crest:   {:.3} m/s² / {:.3} m/s^1.75 / {:.2}",
+        m.rms_m_s2,
+        m.vdv_m_s1_75,
+        m.crest_factor
+    );
+    if let Some(msdv) = m.msdv_m_s1_5 {
+        outln!("  MSDV (Wf):                    {msdv:.4} m/s^1.5");
+    }
+    outln!(
+        "  max tire force F_max:         {:.2} kN",
+        m.max_tire_force_n / 1e3
+    );
+    let names = ["front", "rear"];
+    for i in 0..m.tire_max_force_n.len() {
+        outln!(
+            "  {:<5} tire: static {:.2} kN, min {:.2} kN, max {:.2} kN",
+            names.get(i).copied().unwrap_or("tire"),
+            m.tire_static_force_n[i] / 1e3,
+            m.tire_min_force_n[i] / 1e3,
+            m.tire_max_force_n[i] / 1e3
+        );
+    }
+    outln!("  record: {:.3} s at dt = {} s", m.duration_s, m.dt_s);
+}
+
+pub(crate) fn cmd_run(c: RunCmd) -> Result<()> {
+    if let Some(p) = &c.csv {
+        bridgebump::io::check_output_path("--output", p)?;
+    }
+    let case = c.case.scenario()?.resolve()?;
+    print_warnings(&case);
+    // With --csv the recorded run's metrics are the run's: simulate once for them.
+    let rec = match &c.csv {
+        Some(_) => Some(bridgebump::report::figures::record_run(&case)?),
+        None => None,
+    };
+    let m = match &rec {
+        Some(r) => r.metrics.clone(),
+        None => case.evaluator(true)?.evaluate(&case.drive())?,
+    };
+    if m.lift_off {
+        eprintln!(
+            "warning: a tire force fell below zero (wheel lift-off); the linear model no longer holds past that instant"
+        );
+    }
+    if let (Some(path), Some(rec)) = (&c.csv, &rec) {
+        bridgebump::io::write_atomic(path, |w| {
+            let mut wr = csv::Writer::from_writer(w);
+            let mut header = vec!["time_s".to_string()];
+            header.extend(rec.response.signals.iter().map(|s| s.name.clone()));
+            header.push("rider_acc_weighted_m_s2".into());
+            header.push("running_rms_m_s2".into());
+            wr.write_record(&header)?;
+            let mut row = Vec::with_capacity(header.len());
+            for k in 0..rec.response.time_s.len() {
+                row.clear();
+                row.push(format!("{}", rec.response.time_s[k]));
+                for s in &rec.response.signals {
+                    row.push(format!("{}", s.values[k]));
+                }
+                row.push(format!("{}", rec.weighted_m_s2[k]));
+                row.push(format!("{}", rec.running_rms_m_s2[k]));
+                wr.write_record(&row)?;
+            }
+            wr.flush()?;
+            Ok(())
+        })?;
+    }
+    if c.json {
+        outln!(
+            "{}",
+            serde_json::to_string_pretty(&metrics_json(&case, &m))?
+        );
+    } else {
+        print_summary(&case, &m);
+        if let Some(p) = &c.csv {
+            outln!("  time history written to {}", p.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,283 @@
+//! `bridgebump sweep`: grids of cases to CSV and a chart.
+
+use anyhow::{Result, bail};
+use bridgebump::design::{
+    Criteria, Grid, MtvvLimit, Outcome, SearchOptions, Task, parse_axis, run_sweep,
+};
+use bridgebump::report::html::criteria_summary;
+use bridgebump::scenario::Approach;
+use bridgebump::scenario::Case;
+use bridgebump::vehicle::VehicleKind;
+use clap::Args;
+use std::io::Write;
+use std::path::PathBuf;
+
+use super::args::*;
+use super::*;
+
+#[derive(Args)]
+pub(crate) struct SweepCmd {
+    #[command(flatten)]
+    pub(crate) case: CaseArgs,
+    #[command(flatten)]
+    pub(crate) criteria: CriteriaArgs,
+    /// Speeds, m/s: START:STOP:COUNT or a,b,c
+    #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
+    pub(crate) speeds: Option<String>,
+    /// Speeds, km/h: START:STOP:COUNT or a,b,c
+    #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
+    pub(crate) speeds_kmh: Option<String>,
+    /// Step heights, m (Case I)
+    #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
+    pub(crate) steps: Option<String>,
+    /// Slab slopes (Case II)
+    #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
+    pub(crate) slab_slopes: Option<String>,
+    /// Slab lengths, m (Case II)
+    #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
+    pub(crate) slab_lengths: Option<String>,
+    /// Vehicles, comma-separated (five-dof,half-car,three-dof,quarter-car)
+    #[arg(long, value_name = "LIST")]
+    pub(crate) vehicles: Option<String>,
+    /// Solve each grid point for its allowable value instead of simulating it
+    #[arg(long)]
+    pub(crate) allowable: bool,
+    /// Output CSV (stdout without it)
+    #[arg(long, value_name = "FILE.csv")]
+    pub(crate) output: Option<PathBuf>,
+    /// Draw a chart (.svg or .png): allowable value (or MTVV) against speed
+    #[arg(long, value_name = "FILE")]
+    pub(crate) plot: Option<PathBuf>,
+    /// Worker threads [default: all cores]
+    #[arg(long, value_name = "N")]
+    pub(crate) threads: Option<usize>,
+}
+
+pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
+    use bridgebump::design::sweep::{header, row};
+    use std::io::IsTerminal;
+    if let Some(p) = &c.plot {
+        let ext = p
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        if ext != "svg" && ext != "png" {
+            bail!("--plot: {} must end in .svg or .png", p.display());
+        }
+        bridgebump::io::check_output_path("--plot", p)?;
+    }
+    if let Some(p) = &c.output {
+        bridgebump::io::check_output_path("--output", p)?;
+    }
+    let base = c.case.scenario()?.resolve()?;
+    print_warnings(&base);
+    let axis = |flag: &str, v: &Option<String>| -> Result<Vec<f64>> {
+        Ok(match v {
+            Some(s) => parse_axis(flag, s)?,
+            None => Vec::new(),
+        })
+    };
+    let mut speeds = axis("--speeds", &c.speeds)?;
+    if let Some(s) = &c.speeds_kmh {
+        if !speeds.is_empty() {
+            bail!("--speeds-kmh: give either --speeds or --speeds-kmh, not both");
+        }
+        speeds = parse_axis("--speeds-kmh", s)?
+            .into_iter()
+            .map(|v| v / 3.6)
+            .collect();
+    }
+    let vehicles = match &c.vehicles {
+        Some(s) => s
+            .split(',')
+            .map(|v| Ok(VehicleKind::parse("--vehicles", v.trim())?))
+            .collect::<Result<Vec<_>>>()?,
+        None => Vec::new(),
+    };
+    let grid = Grid {
+        vehicles,
+        slab_lengths_m: axis("--slab-lengths", &c.slab_lengths)?,
+        steps_m: axis("--steps", &c.steps)?,
+        slab_slopes: axis("--slab-slopes", &c.slab_slopes)?,
+        speeds_m_s: speeds,
+    };
+    if c.allowable && (!grid.steps_m.is_empty() || !grid.slab_slopes.is_empty()) {
+        bail!(
+            "--allowable: the step or slab slope is what --allowable solves for; drop --steps/--slab-slopes"
+        );
+    }
+    let plan = grid.plan(&base)?;
+    let task = if c.allowable {
+        Task::Allowable(criteria(&c.criteria)?, SearchOptions::default())
+    } else {
+        Task::Simulate
+    };
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = c.threads {
+            if n == 0 {
+                bail!("--threads: must be at least 1");
+            }
+            b = b.num_threads(n);
+        }
+        b.build()?
+    };
+    let bar = if std::io::stderr().is_terminal() {
+        let b = indicatif::ProgressBar::new(plan.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ETA {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let mut chart_rows: Vec<(String, f64, f64)> = Vec::new();
+    let started = std::time::Instant::now();
+    let mut write_rows = |w: &mut dyn Write| -> std::io::Result<()> {
+        let mut wr = csv::Writer::from_writer(w);
+        wr.write_record(header(c.allowable))?;
+        let res = {
+            run_sweep(
+                &plan,
+                &task,
+                Some(&pool),
+                256,
+                |p, o| {
+                    wr.write_record(row(p, o))
+                        .map_err(|e| bridgebump::Error::Model(format!("CSV: {e}")))?;
+                    if c.plot.is_some() {
+                        let (label, y) = chart_point(p, o, c.allowable);
+                        chart_rows.push((label, p.case.speed_m_s * 3.6, y));
+                    }
+                    Ok(())
+                },
+                |n| {
+                    if let Some(b) = &bar {
+                        b.set_position(n as u64);
+                    }
+                },
+            )
+        };
+        wr.flush()?;
+        res.map_err(std::io::Error::other)
+    };
+    match &c.output {
+        Some(path) => bridgebump::io::write_atomic(path, |w| write_rows(w))?,
+        None => {
+            let stdout = std::io::stdout();
+            let mut lock = stdout.lock();
+            write_rows(&mut lock)?;
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let secs = started.elapsed().as_secs_f64();
+    eprintln!(
+        "{} cases in {secs:.2} s ({:.0} µs a case){}",
+        plan.len(),
+        secs * 1e6 / plan.len().max(1) as f64,
+        c.output
+            .as_ref()
+            .map(|p| format!(", rows written to {}", p.display()))
+            .unwrap_or_default()
+    );
+    if let Some(path) = &c.plot {
+        let cr = criteria(&c.criteria)?;
+        let chart = sweep_chart(&base, &cr, c.allowable, &chart_rows);
+        bridgebump::report::plot::write_chart(path, &chart)?;
+    }
+    Ok(())
+}
+
+pub(crate) fn chart_point(
+    p: &bridgebump::design::GridPoint,
+    o: &Outcome,
+    allowable: bool,
+) -> (String, f64) {
+    let case = &p.case;
+    let mut label = case.vehicle.name().to_string();
+    if let Approach::Slab { length_m, slope } = case.approach {
+        label += &format!(", L' = {length_m} m");
+        if !allowable {
+            label += &format!(", θ = {slope}");
+        }
+    }
+    if let (Approach::Step { step_m }, false) = (&case.approach, allowable) {
+        label += &format!(", u = {:.1} mm", step_m * 1e3);
+    }
+    let y = match o {
+        Outcome::Run(m) => m.mtvv_m_s2,
+        Outcome::Allowable(a) => a
+            .allowable_step_m
+            .map(|u| u * 1e3)
+            .or(a.allowable_settlement_m.map(|s| s * 1e3))
+            .unwrap_or(f64::NAN),
+        Outcome::NoSolution(_) => f64::NAN,
+    };
+    (label, y)
+}
+
+pub(crate) fn sweep_chart(
+    base: &Case,
+    cr: &Criteria,
+    allowable: bool,
+    rows: &[(String, f64, f64)],
+) -> bridgebump::report::plot::Chart {
+    use bridgebump::report::plot::{Chart, Series};
+    let mut series: Vec<Series> = Vec::new();
+    for (label, x, y) in rows {
+        if !y.is_finite() {
+            continue;
+        }
+        match series.iter_mut().find(|s| &s.label == label) {
+            Some(s) => s.points.push((*x, *y)),
+            None => series.push(Series {
+                label: label.clone(),
+                points: vec![(*x, *y)],
+                markers: true,
+            }),
+        }
+    }
+    let slab = matches!(base.approach, Approach::Slab { .. });
+    let weighting = base.comfort.weighting.map_or("unweighted", |w| w.name());
+    let (title, y_label) = if allowable {
+        (
+            format!(
+                "Allowable {} vs speed — {} ({weighting})",
+                if slab {
+                    "settlement Δh = θ·L'"
+                } else {
+                    "step at the joint"
+                },
+                criteria_summary(cr)
+            ),
+            if slab {
+                "allowable settlement Δh (mm)".to_string()
+            } else {
+                "allowable step u (mm)".to_string()
+            },
+        )
+    } else {
+        (
+            format!("MTVV vs speed ({weighting}, τ = {} s)", base.comfort.tau_s),
+            "MTVV (m/s²)".to_string(),
+        )
+    };
+    let h_lines = match (&cr.mtvv, allowable) {
+        (MtvvLimit::Constant(a), false) => vec![(format!("limit {a} m/s²"), *a)],
+        _ => Vec::new(),
+    };
+    Chart {
+        title,
+        x_label: "speed (km/h)".into(),
+        y_label,
+        series,
+        h_lines,
+        v_lines: Vec::new(),
+    }
+}
