@@ -16,6 +16,12 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+macro_rules! merge_fields {
+    ($base:ident, $over:ident; $($f:ident),*) => {
+        $( if $over.$f.is_some() { $base.$f = $over.$f.clone(); } )*
+    };
+}
+
 /// Every setting of a run, each optional (unset = default or lower layer).
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -75,10 +81,56 @@ pub struct Scenario {
     /// Running-RMS integration time, s.
     #[serde(default, deserialize_with = "crate::units::de::time")]
     pub tau_s: Option<f64>,
+    /// The `[criteria]` table: the allowable search's criteria.
+    #[serde(default)]
+    pub criteria: CriteriaSettings,
+}
+
+/// The criteria of an allowable search as settings (the `[criteria]` table
+/// of a scenario file, or flags), each optional; resolved by
+/// `design::Criteria::from_settings` (docs/model.md §5).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CriteriaSettings {
+    /// MTVV limit, m/s².
+    #[serde(default, deserialize_with = "crate::units::de::acceleration")]
+    pub mtvv_limit_m_s2: Option<f64>,
+    /// Frequency-dependent MTVV limit `"f1:a1,f2:a2,…"` (Hz:m/s²).
+    pub mtvv_limit_curve: Option<String>,
+    /// Limit on F_max, N.
+    #[serde(default, deserialize_with = "crate::units::de::force")]
+    pub max_tire_force_n: Option<f64>,
+    /// Limit on F_max/P_static.
+    #[serde(default, deserialize_with = "crate::units::de::number")]
+    pub max_dynamic_load_factor: Option<f64>,
+    /// Require that no wheel lifts off.
+    pub no_lift_off: Option<bool>,
+}
+
+impl CriteriaSettings {
+    /// `self` with every setting of `over` that is set replacing it; an MTVV
+    /// limit and a limit curve replace each other.
+    pub fn merged(mut self, over: &CriteriaSettings) -> CriteriaSettings {
+        if over.mtvv_limit_m_s2.is_some() {
+            self.mtvv_limit_curve = None;
+        }
+        if over.mtvv_limit_curve.is_some() {
+            self.mtvv_limit_m_s2 = None;
+        }
+        merge_fields!(self, over; mtvv_limit_m_s2, mtvv_limit_curve, max_tire_force_n,
+            max_dynamic_load_factor, no_lift_off);
+        self
+    }
+
+    /// Whether any criterion is set.
+    pub fn any(&self) -> bool {
+        *self != CriteriaSettings::default()
+    }
 }
 
 /// The TOML keys a scenario accepts.
-pub const SCENARIO_KEYS: [&str; 21] = [
+pub const SCENARIO_KEYS: [&str; 22] = [
+    "criteria",
     "vehicle",
     "set",
     "approach",
@@ -101,12 +153,6 @@ pub const SCENARIO_KEYS: [&str; 21] = [
     "averaging",
     "tau_s",
 ];
-
-macro_rules! merge_fields {
-    ($base:ident, $over:ident; $($f:ident),*) => {
-        $( if $over.$f.is_some() { $base.$f = $over.$f.clone(); } )*
-    };
-}
 
 impl Scenario {
     /// Reads a TOML scenario; unknown keys are refused with the nearest valid one.
@@ -153,6 +199,7 @@ impl Scenario {
         for (k, v) in &over.set {
             self.set.insert(k.clone(), *v);
         }
+        self.criteria = self.criteria.clone().merged(&over.criteria);
         self
     }
 

@@ -288,3 +288,41 @@ fn interrupted_sweep_leaves_no_temporary() {
         "a temporary was left"
     );
 }
+
+#[test]
+fn criteria_in_a_scenario_file_equal_the_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("c.toml");
+    std::fs::write(
+        &f,
+        "[criteria]\nmtvv_limit_m_s2 = \"0.5m/s2\"\nmax_tire_force_n = \"60kN\"\n",
+    )
+    .unwrap();
+    let file = json(&["allowable", "--json", "--scenario", f.to_str().unwrap()]);
+    let flags = json(&[
+        "allowable",
+        "--json",
+        "--mtvv-limit",
+        "0.5",
+        "--max-tire-force-n",
+        "60000",
+    ]);
+    assert_eq!(file["allowable_step_m"], flags["allowable_step_m"]);
+    assert_eq!(file["governing"], flags["governing"]);
+    // A flag overrides the file.
+    let over = json(&[
+        "allowable",
+        "--json",
+        "--scenario",
+        f.to_str().unwrap(),
+        "--max-tire-force-n",
+        "1e9",
+    ]);
+    let only_mtvv = json(&["allowable", "--json", "--mtvv-limit", "0.5"]);
+    assert_eq!(over["allowable_step_m"], only_mtvv["allowable_step_m"]);
+    std::fs::write(&f, "[criteria]\nmtvv_limt_m_s2 = 1\n").unwrap();
+    one_line_error(
+        &["allowable", "--scenario", f.to_str().unwrap()],
+        "mtvv_limt_m_s2",
+    );
+}

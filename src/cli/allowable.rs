@@ -71,7 +71,8 @@ pub(crate) fn allowable_sentence(case: &Case, cr: &Criteria, a: &Allowable) -> S
 }
 
 pub(crate) fn cmd_allowable(c: AllowableCmd) -> Result<()> {
-    let case = c.case.scenario()?.resolve()?;
+    let sc = c.case.scenario()?;
+    let case = sc.resolve()?;
     match case.approach {
         Approach::Step { .. } if c.case.road.step.is_some() => bail!(
             "--step: allowable solves for the step height; drop --step (or give --approach slab to solve for the slab slope)"
@@ -82,7 +83,7 @@ pub(crate) fn cmd_allowable(c: AllowableCmd) -> Result<()> {
         _ => {}
     }
     print_warnings(&case);
-    let cr = criteria(&c.criteria)?;
+    let cr = criteria(&c.criteria, &sc.criteria)?;
     let mut ev = case.evaluator(true)?;
     let a = bridgebump::design::allowable(&case, &cr, &mut ev, SearchOptions::default())?;
     if a.metrics.lift_off && !cr.no_lift_off {

@@ -2,8 +2,8 @@
 //! and criteria flags, and their merging into a scenario.
 
 use anyhow::{Result, bail};
-use bridgebump::design::{Criteria, LimitCurve, MtvvLimit};
-use bridgebump::scenario::Scenario;
+use bridgebump::design::Criteria;
+use bridgebump::scenario::{CriteriaSettings, Scenario};
 use bridgebump::units::{self, Kind};
 use clap::Args;
 use std::path::PathBuf;
@@ -17,6 +17,19 @@ pub(crate) struct CaseArgs {
     pub(crate) road: RoadArgs,
     #[command(flatten)]
     pub(crate) comfort: ComfortArgs,
+}
+
+impl CriteriaArgs {
+    /// The criteria flags as settings (unset flags stay unset).
+    pub(crate) fn settings(&self) -> CriteriaSettings {
+        CriteriaSettings {
+            mtvv_limit_m_s2: self.mtvv_limit,
+            mtvv_limit_curve: self.mtvv_limit_curve.clone(),
+            max_tire_force_n: self.max_tire_force_n,
+            max_dynamic_load_factor: self.max_dynamic_load_factor,
+            no_lift_off: self.no_lift_off.then_some(true),
+        }
+    }
 }
 
 impl CaseArgs {
@@ -166,6 +179,7 @@ pub(crate) fn scenario(v: &VehicleArgs, r: &RoadArgs, c: &ComfortArgs) -> Result
         weighting: c.weighting.clone(),
         averaging: c.averaging.clone(),
         tau_s: c.tau,
+        criteria: CriteriaSettings::default(),
     };
     if flags.speed_m_s.is_some() && flags.speed_kmh.is_some() {
         bail!("--speed-kmh: give either --speed or --speed-kmh, not both");
@@ -173,26 +187,8 @@ pub(crate) fn scenario(v: &VehicleArgs, r: &RoadArgs, c: &ComfortArgs) -> Result
     Ok(base.merged(&flags))
 }
 
-pub(crate) fn criteria(c: &CriteriaArgs) -> Result<Criteria> {
-    use bridgebump::error::positive;
-    let mtvv = match (&c.mtvv_limit, &c.mtvv_limit_curve) {
-        (Some(_), Some(_)) => {
-            bail!("--mtvv-limit-curve: give either --mtvv-limit or --mtvv-limit-curve, not both")
-        }
-        (Some(a), None) => MtvvLimit::Constant(positive("--mtvv-limit", *a)?),
-        (None, Some(s)) => MtvvLimit::Curve(LimitCurve::parse("--mtvv-limit-curve", s)?),
-        (None, None) => MtvvLimit::Constant(1.0),
-    };
-    Ok(Criteria {
-        mtvv,
-        max_tire_force_n: c
-            .max_tire_force_n
-            .map(|v| positive("--max-tire-force-n", v))
-            .transpose()?,
-        max_dynamic_load_factor: c
-            .max_dynamic_load_factor
-            .map(|v| positive("--max-dynamic-load-factor", v))
-            .transpose()?,
-        no_lift_off: c.no_lift_off,
-    })
+pub(crate) fn criteria(c: &CriteriaArgs, file: &CriteriaSettings) -> Result<Criteria> {
+    Ok(Criteria::from_settings(
+        &file.clone().merged(&c.settings()),
+    )?)
 }

@@ -24,17 +24,13 @@ pub(crate) struct ReportCmd {
 
 pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
     bridgebump::io::check_output_path("--output", &c.out)?;
-    let case = c.case.scenario()?.resolve()?;
+    let sc = c.case.scenario()?;
+    let case = sc.resolve()?;
     print_warnings(&case);
     let rec = bridgebump::report::figures::record_run(&case)?;
     let ms = bridgebump::modes::of_vehicle(case.vehicle, &case.params)?;
-    let given = c.allowable
-        || c.criteria.mtvv_limit.is_some()
-        || c.criteria.mtvv_limit_curve.is_some()
-        || c.criteria.max_tire_force_n.is_some()
-        || c.criteria.max_dynamic_load_factor.is_some()
-        || c.criteria.no_lift_off;
-    let cr = criteria(&c.criteria)?;
+    let given = c.allowable || c.criteria.settings().any() || sc.criteria.any();
+    let cr = criteria(&c.criteria, &sc.criteria)?;
     let allow = if given {
         let mut ev = case.evaluator(true)?;
         Some(bridgebump::design::allowable(

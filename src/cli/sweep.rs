@@ -70,7 +70,8 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
     if let Some(p) = &c.output {
         bridgebump::io::check_output_path("--output", p)?;
     }
-    let base = c.case.scenario()?.resolve()?;
+    let sc = c.case.scenario()?;
+    let base = sc.resolve()?;
     print_warnings(&base);
     let axis = |flag: &str, v: &Option<String>| -> Result<Vec<f64>> {
         Ok(match v {
@@ -109,7 +110,10 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
     }
     let plan = grid.plan(&base)?;
     let task = if c.allowable {
-        Task::Allowable(criteria(&c.criteria)?, SearchOptions::default())
+        Task::Allowable(
+            criteria(&c.criteria, &sc.criteria)?,
+            SearchOptions::default(),
+        )
     } else {
         Task::Simulate
     };
@@ -187,7 +191,7 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
             .unwrap_or_default()
     );
     if let Some(path) = &c.plot {
-        let cr = criteria(&c.criteria)?;
+        let cr = criteria(&c.criteria, &sc.criteria)?;
         let chart = sweep_chart(&base, &cr, c.allowable, &chart_rows);
         bridgebump::report::plot::write_chart(path, &chart)?;
     }

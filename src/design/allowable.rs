@@ -101,6 +101,37 @@ impl MtvvLimit {
     }
 }
 
+impl Criteria {
+    /// Checks and resolves criteria settings (flags or a `[criteria]`
+    /// table); the default MTVV limit is 1.0 m/s².
+    pub fn from_settings(c: &crate::scenario::CriteriaSettings) -> Result<Criteria> {
+        use crate::error::positive;
+        let mtvv = match (&c.mtvv_limit_m_s2, &c.mtvv_limit_curve) {
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    "--mtvv-limit-curve",
+                    "give either --mtvv-limit or --mtvv-limit-curve, not both",
+                ));
+            }
+            (Some(a), None) => MtvvLimit::Constant(positive("--mtvv-limit", *a)?),
+            (None, Some(s)) => MtvvLimit::Curve(LimitCurve::parse("--mtvv-limit-curve", s)?),
+            (None, None) => MtvvLimit::Constant(1.0),
+        };
+        Ok(Criteria {
+            mtvv,
+            max_tire_force_n: c
+                .max_tire_force_n
+                .map(|v| positive("--max-tire-force-n", v))
+                .transpose()?,
+            max_dynamic_load_factor: c
+                .max_dynamic_load_factor
+                .map(|v| positive("--max-dynamic-load-factor", v))
+                .transpose()?,
+            no_lift_off: c.no_lift_off.unwrap_or(false),
+        })
+    }
+}
+
 /// The criteria of docs/model.md §5.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Criteria {
