@@ -46,15 +46,22 @@ pub struct RunMetrics {
     pub dt_s: f64,
 }
 
-/// Collects the rider acceleration (unweighted and exactly weighted) and
-/// tire-force extremes of a run.
+/// Collects the rider acceleration (unweighted and exactly weighted), the
+/// tire forces and the outputs at breakpoint instants of a run.
 struct Collector {
     static_n: Vec<f64>,
     rider: Vec<f64>,
     /// The filtered rider accelerations, one vector per model filter.
     filtered: Vec<Vec<f64>>,
+    /// Dynamic force of each tire at every sample, N.
+    forces: Vec<Vec<f64>>,
+    dt_s: f64,
+    /// Extremes of each tire's dynamic force at breakpoint instants
+    /// (one-sided limits), N.
     tmax: Vec<f64>,
     tmin: Vec<f64>,
+    /// Breakpoint instants, s.
+    events_s: Vec<f64>,
     /// Largest |rider acceleration| at breakpoint instants (one-sided limits).
     event_peak: f64,
 }
@@ -62,57 +69,77 @@ struct Collector {
 impl Collector {
     #[inline]
     fn take(&mut self, out: &[f64]) {
-        let nt = self.tmax.len();
+        let nt = self.forces.len();
         self.rider.push(out[0]);
         for (f, v) in self.filtered.iter_mut().zip(&out[1 + nt..]) {
             f.push(*v);
         }
-        // Extremes of the dynamic part; the static loads are added at the end.
-        for ((&f, hi), lo) in out[1..1 + nt]
+        for (f, v) in self.forces.iter_mut().zip(&out[1..1 + nt]) {
+            f.push(*v);
+        }
+    }
+
+    /// The largest (`sign` = 1) or smallest (−1) dynamic force of tire `i`:
+    /// the sampled extreme refined by the parabola through it and its two
+    /// neighbours (error O(dt⁴) for a smooth force; skipped where a
+    /// breakpoint lies between the neighbours, whose one-sided limits are
+    /// counted exactly instead), and the breakpoint limits.
+    fn extreme(&self, i: usize, sign: f64) -> f64 {
+        let f = &self.forces[i];
+        let at_events = if sign > 0.0 {
+            self.tmax[i]
+        } else {
+            -self.tmin[i]
+        };
+        let Some((k, _)) = f
             .iter()
-            .zip(&mut self.tmax)
-            .zip(&mut self.tmin)
-        {
-            if f > *hi {
-                *hi = f;
-            }
-            if f < *lo {
-                *lo = f;
+            .enumerate()
+            .max_by(|a, b| (sign * a.1).total_cmp(&(sign * b.1)))
+        else {
+            return sign * at_events;
+        };
+        let mut best = sign * f[k];
+        if k > 0 && k + 1 < f.len() {
+            let (t0, t1) = ((k - 1) as f64 * self.dt_s, (k + 1) as f64 * self.dt_s);
+            let kink = self.events_s.iter().any(|&t| t > t0 && t < t1);
+            let (y0, y1, y2) = (sign * f[k - 1], sign * f[k], sign * f[k + 1]);
+            let curv = y0 - 2.0 * y1 + y2;
+            if !kink && curv < 0.0 {
+                let delta = 0.5 * (y0 - y2) / curv;
+                if delta.abs() <= 1.0 {
+                    best = best.max(y1 - 0.25 * (y0 - y2) * delta);
+                }
             }
         }
+        sign * best.max(at_events)
     }
 }
 
 impl Observer for Collector {
     fn block(&mut self, b: &Block<'_>) {
-        // Column by column: exact-size extends and branch-free extremes.
+        // Column by column: exact-size extends.
         let n = b.n_out;
-        let nt = self.tmax.len();
+        let nt = self.forces.len();
         self.rider.extend(b.outs.chunks_exact(n).map(|o| o[0]));
         for (j, f) in self.filtered.iter_mut().enumerate() {
             f.extend(b.outs.chunks_exact(n).map(|o| o[1 + nt + j]));
         }
-        for i in 0..nt {
-            let (mut hi, mut lo) = (self.tmax[i], self.tmin[i]);
-            for o in b.outs.chunks_exact(n) {
-                let f = o[1 + i];
-                hi = if f > hi { f } else { hi };
-                lo = if f < lo { f } else { lo };
-            }
-            self.tmax[i] = hi;
-            self.tmin[i] = lo;
+        for (i, f) in self.forces.iter_mut().enumerate() {
+            f.extend(b.outs.chunks_exact(n).map(|o| o[1 + i]));
         }
     }
 
-    fn start(&mut self, n: usize, _dt: f64) {
+    fn start(&mut self, n: usize, dt: f64) {
+        self.dt_s = dt;
         self.rider.clear();
         self.rider.reserve(n);
-        for f in &mut self.filtered {
+        for f in self.filtered.iter_mut().chain(self.forces.iter_mut()) {
             f.clear();
             f.reserve(n);
         }
         self.tmax.iter_mut().for_each(|v| *v = f64::NEG_INFINITY);
         self.tmin.iter_mut().for_each(|v| *v = f64::INFINITY);
+        self.events_s.clear();
         self.event_peak = 0.0;
     }
     #[inline]
@@ -120,8 +147,9 @@ impl Observer for Collector {
         self.take(s.out);
     }
 
-    fn event(&mut self, _t_s: f64, out: &[f64]) {
+    fn event(&mut self, t_s: f64, out: &[f64]) {
         let nt = self.tmax.len();
+        self.events_s.push(t_s);
         self.event_peak = self.event_peak.max(out[0].abs());
         for ((&f, hi), lo) in out[1..1 + nt]
             .iter()
@@ -183,6 +211,9 @@ impl Evaluator {
                 static_n: model.static_loads_n(),
                 rider: Vec::new(),
                 filtered: vec![Vec::new(); model.filters.len()],
+                forces: vec![Vec::new(); nt],
+                dt_s: model.dt_s,
+                events_s: Vec::new(),
                 tmax: vec![0.0; nt],
                 tmin: vec![0.0; nt],
                 event_peak: 0.0,
@@ -227,8 +258,12 @@ impl Evaluator {
         };
         let c = &self.collector;
         let (wm, frequency_hz, msdv) = (rm.weighted, rm.frequency_hz, rm.msdv_m_s1_5);
-        let tmax: Vec<f64> = c.tmax.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();
-        let tmin: Vec<f64> = c.tmin.iter().zip(&c.static_n).map(|(d, s)| s + d).collect();
+        let tmax: Vec<f64> = (0..c.forces.len())
+            .map(|i| c.static_n[i] + c.extreme(i, 1.0))
+            .collect();
+        let tmin: Vec<f64> = (0..c.forces.len())
+            .map(|i| c.static_n[i] + c.extreme(i, -1.0))
+            .collect();
         let max_tire = tmax.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let finite = [
             wm.mtvv_m_s2,

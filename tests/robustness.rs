@@ -373,3 +373,60 @@ proptest! {
         prop_assert!(diff <= 1e-3 * scale, "{:?} {:?}: {:e} of {:e}", kind, p, diff, scale);
     }
 }
+
+#[test]
+fn largest_tire_force_between_samples_is_refined() {
+    // A light, undamped axle (20 kg, 42 Hz) on a light body, up a short
+    // steep slab: the kink at its foot starts a 42 Hz force oscillation
+    // that peaks between samples. Reference: the largest force of a 10 µs
+    // record. The sampled maximum at 1 ms is off by ~(ω·dt)²/8 of the
+    // oscillation; the parabola through the extreme sample and its
+    // neighbours by O((ω·dt)⁴).
+    let mut p = VehicleParams::paper_truck();
+    p.m2 = 20.0;
+    p.m = 400.0;
+    p.c2 = 0.0;
+    p.c3 = 0.0;
+    let profile = Profile::slab(0.04, 2.0, 0.0);
+    let d = Drive {
+        travel: profile.travel(Direction::Up),
+        speed_m_s: 30.0,
+        lead_in_m: 0.3,
+        duration_s: Some(0.5),
+        step_impulse: StepImpulse::Include,
+    };
+    let record_max = |dt: f64| {
+        let model = Model::new(
+            Multibody::preset(VehicleKind::QuarterCar, &p),
+            Roadway::default(),
+            dt,
+        )
+        .unwrap();
+        let r = forced_response(&model, &d).unwrap();
+        r.get("tire_force_front_n")
+            .unwrap()
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let fine = record_max(1e-5);
+    let sampled = record_max(1e-3);
+    let m = evaluate(VehicleKind::QuarterCar, &p, &d);
+    let static_n = m.tire_static_force_n[0];
+    let (dyn_fine, dyn_sampled, dyn_refined) = (
+        fine - static_n,
+        sampled - static_n,
+        m.max_tire_force_n - static_n,
+    );
+    let err_sampled = (dyn_sampled / dyn_fine - 1.0).abs();
+    let err_refined = (dyn_refined / dyn_fine - 1.0).abs();
+    // Here the sampled peak is 1.0e-4 low, the refined one 3.6e-6.
+    assert!(
+        err_refined < 2e-5,
+        "refined dynamic peak {dyn_refined} vs {dyn_fine} ({err_refined:e}); sampled {err_sampled:e}"
+    );
+    assert!(
+        err_sampled > 5.0 * err_refined,
+        "refined {err_refined:e} not clearly better than sampled {err_sampled:e}"
+    );
+}
