@@ -91,11 +91,12 @@ impl Collector {
         } else {
             -self.tmin[i]
         };
-        let Some((k, _)) = f
-            .iter()
-            .enumerate()
-            .max_by(|a, b| (sign * a.1).total_cmp(&(sign * b.1)))
-        else {
+        // The extreme value by a vectorisable reduction, then its first index.
+        let top = f.iter().fold(f64::NEG_INFINITY, |m, &v| {
+            let v = sign * v;
+            if v > m { v } else { m }
+        });
+        let Some(k) = f.iter().position(|&v| sign * v == top) else {
             return sign * at_events;
         };
         let mut best = sign * f[k];
