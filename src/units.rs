@@ -299,3 +299,111 @@ mod tests {
         assert!(!parse("--step", "10mm", Kind::Length).unwrap().is_nan());
     }
 }
+
+/// The units of text and CSV outputs (`--units si|us`); JSON is always SI.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum System {
+    /// m, mm, km/h, kN (default).
+    #[default]
+    Si,
+    /// ft, in, mph, kip (1 kip = 1000 lbf).
+    Us,
+}
+
+impl System {
+    /// Parses `si` or `us`.
+    pub fn parse(what: &str, s: &str) -> Result<System> {
+        match s.to_ascii_lowercase().as_str() {
+            "si" => Ok(System::Si),
+            "us" => Ok(System::Us),
+            _ => Err(Error::invalid(
+                what,
+                format!("expected 'si' or 'us', got '{s}'"),
+            )),
+        }
+    }
+
+    /// A length of metres, `m` or `ft`, with `digits` decimals.
+    pub fn length(self, m: f64, digits: usize) -> String {
+        match self {
+            System::Si => format!("{m:.digits$} m"),
+            System::Us => format!("{:.digits$} ft", m / FT),
+        }
+    }
+
+    /// A small length (step, settlement), `mm` or `in`.
+    pub fn small_length(self, m: f64) -> String {
+        match self {
+            System::Si => format!("{:.1} mm", m * 1e3),
+            System::Us => format!("{:.2} in", m / IN),
+        }
+    }
+
+    /// A speed, `km/h` or `mph`, with the SI m/s beside it.
+    pub fn speed(self, m_s: f64) -> String {
+        match self {
+            System::Si => format!("{m_s:.2} m/s ({:.1} km/h)", m_s * 3.6),
+            System::Us => format!("{:.1} mph ({m_s:.2} m/s)", m_s / 0.44704),
+        }
+    }
+
+    /// A force, `kN` or `kip`.
+    pub fn force(self, n: f64) -> String {
+        match self {
+            System::Si => format!("{:.2} kN", n / 1e3),
+            System::Us => format!("{:.3} kip", n / (1e3 * LBF)),
+        }
+    }
+
+    /// The CSV column `name` (SI unit suffix) in this system, with the factor
+    /// from SI: `_m` → `_in` (÷0.0254), `_m_s` → `_in_s`, `_n` → `_lbf`,
+    /// `speed_kmh` → `speed_mph`, `slab_length_m` → `slab_length_ft`; `speed_m_s`,
+    /// accelerations stay m/s² (ISO 2631-1 is SI) and anything else as is.
+    pub fn column(self, name: &str) -> (String, f64) {
+        if self == System::Si {
+            return (name.to_string(), 1.0);
+        }
+        let swap = |suffix: &str, new: &str, f: f64| {
+            name.strip_suffix(suffix)
+                .map(|stem| (format!("{stem}{new}"), f))
+        };
+        if name == "speed_kmh" {
+            return ("speed_mph".into(), 1.0 / 1.609_344);
+        }
+        if name == "slab_length_m" {
+            return ("slab_length_ft".into(), 1.0 / FT);
+        }
+        if name == "speed_m_s"
+            || name.ends_with("_m_s2")
+            || name.ends_with("_rad_s2")
+            || name.ends_with("_rad_s")
+        {
+            return (name.to_string(), 1.0);
+        }
+        swap("_m_s", "_in_s", 1.0 / IN)
+            .or_else(|| swap("_m", "_in", 1.0 / IN))
+            .or_else(|| swap("_n", "_lbf", 1.0 / LBF))
+            .unwrap_or((name.to_string(), 1.0))
+    }
+}
+
+#[cfg(test)]
+mod system_tests {
+    use super::*;
+
+    #[test]
+    fn us_columns_and_text() {
+        let us = System::Us;
+        assert_eq!(us.column("y1_m"), ("y1_in".to_string(), 1.0 / 0.0254));
+        assert_eq!(us.column("y1_vel_m_s").0, "y1_vel_in_s");
+        assert_eq!(us.column("rider_acc_m_s2").0, "rider_acc_m_s2");
+        assert_eq!(us.column("tire_force_front_n").0, "tire_force_front_lbf");
+        assert_eq!(us.column("time_s").0, "time_s");
+        assert_eq!(us.column("speed_kmh").0, "speed_mph");
+        // 1 in = 25.4 mm, 1 mph = 0.44704 m/s, 1 kip = 4448.2216 N.
+        assert_eq!(us.small_length(0.0254), "1.00 in");
+        assert_eq!(us.speed(0.44704 * 75.0), "75.0 mph (33.53 m/s)");
+        assert_eq!(us.force(4448.221_615_260_5), "1.000 kip");
+        assert!(System::parse("--units", "metric").is_err());
+    }
+}

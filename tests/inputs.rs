@@ -326,3 +326,66 @@ fn criteria_in_a_scenario_file_equal_the_flags() {
         "mtvv_limt_m_s2",
     );
 }
+
+#[test]
+fn us_units_in_text_and_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let (si, us) = (dir.path().join("si.csv"), dir.path().join("us.csv"));
+    for (p, u) in [(&si, "si"), (&us, "us")] {
+        let out = bin()
+            .args([
+                "run",
+                "--duration",
+                "2",
+                "--units",
+                u,
+                "--output",
+                p.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+    }
+    let read = |p: &std::path::Path| {
+        let text = std::fs::read_to_string(p).unwrap();
+        let mut lines = text.lines();
+        let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+            .collect();
+        (head, rows)
+    };
+    let ((hs, rs), (hu, ru)) = (read(&si), read(&us));
+    let col = |h: &[String], n: &str| h.iter().position(|x| x == n).unwrap();
+    // 1 in = 0.0254 m; 1 lbf = 4.4482216152605 N; accelerations stay m/s².
+    for (a, b, f) in [
+        ("y2_m", "y2_in", 1.0 / 0.0254),
+        (
+            "tire_force_rear_n",
+            "tire_force_rear_lbf",
+            1.0 / 4.448_221_615_260_5,
+        ),
+        ("rider_acc_m_s2", "rider_acc_m_s2", 1.0),
+    ] {
+        let (i, j) = (col(&hs, a), col(&hu, b));
+        for (x, y) in rs.iter().zip(&ru) {
+            assert!(
+                (x[i] * f - y[j]).abs() <= 1e-9 * y[j].abs().max(1e-12),
+                "{a} -> {b}"
+            );
+        }
+    }
+    let text = String::from_utf8(
+        bin()
+            .args(["allowable", "--units", "us"])
+            .output()
+            .unwrap()
+            .stdout,
+    )
+    .unwrap();
+    let si_json = json(&["allowable", "--json"]);
+    let inches = si_json["allowable_step_m"].as_f64().unwrap() / 0.0254;
+    assert!(text.contains(&format!("{inches:.2} in")), "{text}");
+    assert!(text.contains("mph"), "{text}");
+    one_line_error(&["run", "--units", "metric"], "--units");
+}

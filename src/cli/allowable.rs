@@ -15,19 +15,22 @@ pub(crate) struct AllowableCmd {
     #[command(flatten)]
     pub(crate) case: CaseArgs,
     #[command(flatten)]
+    pub(crate) units: UnitsArg,
+    #[command(flatten)]
     pub(crate) criteria: CriteriaArgs,
     /// Print one JSON object on stdout
     #[arg(long)]
     pub(crate) json: bool,
 }
 
-pub(crate) fn allowable_sentence(case: &Case, cr: &Criteria, a: &Allowable) -> String {
+pub(crate) fn allowable_sentence(
+    case: &Case,
+    cr: &Criteria,
+    a: &Allowable,
+    u: bridgebump::units::System,
+) -> String {
     let veh = case.vehicle.name();
-    let speed = format!(
-        "{:.2} m/s ({:.0} km/h)",
-        case.speed_m_s,
-        case.speed_m_s * 3.6
-    );
+    let speed = u.speed(case.speed_m_s);
     let crit = criteria_summary(cr);
     let m = &a.metrics;
     let gov = match a.governing {
@@ -36,8 +39,8 @@ pub(crate) fn allowable_sentence(case: &Case, cr: &Criteria, a: &Allowable) -> S
             m.mtvv_m_s2, m.frequency_hz
         ),
         Governing::MaxTireForce => format!(
-            "the tire-force limit governs (F_max {:.2} kN)",
-            m.max_tire_force_n / 1e3
+            "the tire-force limit governs (F_max {})",
+            u.force(m.max_tire_force_n)
         ),
         Governing::DynamicLoadFactor => format!(
             "the dynamic-load-factor limit governs (F_max/P_static {:.3})",
@@ -46,23 +49,26 @@ pub(crate) fn allowable_sentence(case: &Case, cr: &Criteria, a: &Allowable) -> S
         Governing::LiftOff => "wheel lift-off governs".to_string(),
     };
     match (a.allowable_step_m, a.allowable_slope) {
-        (Some(u), _) => format!(
-            "For the {veh} vehicle driving {} at {speed}, the allowable step at the bridge joint is {:.1} mm ({crit}, {} weighting); {gov}. Found in {} simulations.",
+        (Some(step), _) => format!(
+            "For the {veh} vehicle driving {} at {speed}, the allowable step at the bridge joint is {} ({crit}, {} weighting); {gov}. Found in {} simulations.",
             case.direction.name(),
-            u * 1e3,
+            u.small_length(step),
             m.weighting,
             a.simulations
         ),
         (None, Some(t)) => format!(
-            "For the {veh} vehicle driving {} at {speed}, the allowable approach-slab slope is {:.4} (1/{:.0}), i.e. a differential settlement of {:.1} mm over the {} m slab ({crit}, {} weighting); {gov}. Found in {} simulations.",
+            "For the {veh} vehicle driving {} at {speed}, the allowable approach-slab slope is {:.4} (1/{:.0}), i.e. a differential settlement of {} over the {} slab ({crit}, {} weighting); {gov}. Found in {} simulations.",
             case.direction.name(),
             t,
             1.0 / t,
-            a.allowable_settlement_m.unwrap_or(f64::NAN) * 1e3,
-            match case.approach {
-                Approach::Slab { length_m, .. } => length_m,
-                _ => f64::NAN,
-            },
+            u.small_length(a.allowable_settlement_m.unwrap_or(f64::NAN)),
+            u.length(
+                match case.approach {
+                    Approach::Slab { length_m, .. } => length_m,
+                    _ => f64::NAN,
+                },
+                1
+            ),
             m.weighting,
             a.simulations
         ),
@@ -100,7 +106,7 @@ pub(crate) fn cmd_allowable(c: AllowableCmd) -> Result<()> {
         }
         outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        outln!("{}", allowable_sentence(&case, &cr, &a));
+        outln!("{}", allowable_sentence(&case, &cr, &a, c.units.system()?));
     }
     Ok(())
 }

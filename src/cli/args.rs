@@ -19,6 +19,24 @@ pub(crate) struct CaseArgs {
     pub(crate) comfort: ComfortArgs,
 }
 
+/// The units of text and CSV outputs.
+#[derive(Args, Clone, Default)]
+pub(crate) struct UnitsArg {
+    /// Units of text and CSV outputs: si (m, mm, km/h, kN) or us (ft, in, mph, kip; accelerations stay m/s²); JSON is always SI [default: si]
+    #[arg(long = "units", value_name = "SI|US")]
+    pub(crate) units: Option<String>,
+}
+
+impl UnitsArg {
+    /// The parsed system.
+    pub(crate) fn system(&self) -> Result<units::System> {
+        Ok(match &self.units {
+            Some(s) => units::System::parse("--units", s)?,
+            None => units::System::Si,
+        })
+    }
+}
+
 impl CriteriaArgs {
     /// The criteria flags as settings (unset flags stay unset).
     pub(crate) fn settings(&self) -> CriteriaSettings {

@@ -3,6 +3,7 @@
 use anyhow::Result;
 use bridgebump::ride::RunMetrics;
 use bridgebump::scenario::Case;
+use bridgebump::units;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -13,6 +14,8 @@ use super::*;
 pub(crate) struct RunCmd {
     #[command(flatten)]
     pub(crate) case: CaseArgs,
+    #[command(flatten)]
+    pub(crate) units: UnitsArg,
     /// Print one JSON object on stdout
     #[arg(long)]
     pub(crate) json: bool,
@@ -30,20 +33,22 @@ pub(crate) fn metrics_json(case: &Case, m: &RunMetrics) -> serde_json::Value {
     v
 }
 
-pub(crate) fn print_summary(case: &Case, m: &RunMetrics) {
+pub(crate) fn print_summary(case: &Case, m: &RunMetrics, u: units::System) {
     let what = match &case.approach {
-        bridgebump::scenario::Approach::Step { step_m } => format!("a {:.1} mm step", step_m * 1e3),
+        bridgebump::scenario::Approach::Step { step_m } => {
+            format!("a {} step", u.small_length(*step_m))
+        }
         bridgebump::scenario::Approach::Slab { slope, length_m } => format!(
-            "a {length_m} m approach slab at slope {slope} (settlement {:.1} mm)",
-            slope * length_m * 1e3
+            "a {} approach slab at slope {slope} (settlement {})",
+            u.length(*length_m, 1),
+            u.small_length(slope * length_m)
         ),
         bridgebump::scenario::Approach::Profile(p, _) => format!("the profile {}", p.display()),
     };
     outln!(
-        "{} at {:.2} m/s ({:.1} km/h), driving {} over {what}:",
+        "{} at {}, driving {} over {what}:",
         case.vehicle.name(),
-        case.speed_m_s,
-        case.speed_m_s * 3.6,
+        u.speed(case.speed_m_s),
         case.direction.name()
     );
     outln!(
@@ -70,23 +75,24 @@ pub(crate) fn print_summary(case: &Case, m: &RunMetrics) {
         outln!("  MSDV (Wf):                    {msdv:.4} m/s^1.5");
     }
     outln!(
-        "  max tire force F_max:         {:.2} kN",
-        m.max_tire_force_n / 1e3
+        "  max tire force F_max:         {}",
+        u.force(m.max_tire_force_n)
     );
     let names = ["front", "rear"];
     for i in 0..m.tire_max_force_n.len() {
         outln!(
-            "  {:<5} tire: static {:.2} kN, min {:.2} kN, max {:.2} kN",
+            "  {:<5} tire: static {}, min {}, max {}",
             names.get(i).copied().unwrap_or("tire"),
-            m.tire_static_force_n[i] / 1e3,
-            m.tire_min_force_n[i] / 1e3,
-            m.tire_max_force_n[i] / 1e3
+            u.force(m.tire_static_force_n[i]),
+            u.force(m.tire_min_force_n[i]),
+            u.force(m.tire_max_force_n[i])
         );
     }
     outln!("  record: {:.3} s at dt = {} s", m.duration_s, m.dt_s);
 }
 
 pub(crate) fn cmd_run(c: RunCmd) -> Result<()> {
+    let u = c.units.system()?;
     if let Some(p) = &c.csv {
         bridgebump::io::check_output_path("--output", p)?;
     }
@@ -110,7 +116,13 @@ pub(crate) fn cmd_run(c: RunCmd) -> Result<()> {
         bridgebump::io::write_atomic(path, |w| {
             let mut wr = csv::Writer::from_writer(w);
             let mut header = vec!["time_s".to_string()];
-            header.extend(rec.response.signals.iter().map(|s| s.name.clone()));
+            let conv: Vec<(String, f64)> = rec
+                .response
+                .signals
+                .iter()
+                .map(|s| u.column(&s.name))
+                .collect();
+            header.extend(conv.iter().map(|(n, _)| n.clone()));
             header.push("rider_acc_weighted_m_s2".into());
             header.push("running_rms_m_s2".into());
             wr.write_record(&header)?;
@@ -118,8 +130,8 @@ pub(crate) fn cmd_run(c: RunCmd) -> Result<()> {
             for k in 0..rec.response.time_s.len() {
                 row.clear();
                 row.push(format!("{}", rec.response.time_s[k]));
-                for s in &rec.response.signals {
-                    row.push(format!("{}", s.values[k]));
+                for (s, (_, f)) in rec.response.signals.iter().zip(&conv) {
+                    row.push(format!("{}", s.values[k] * f));
                 }
                 row.push(format!("{}", rec.weighted_m_s2[k]));
                 row.push(format!("{}", rec.running_rms_m_s2[k]));
@@ -135,7 +147,7 @@ pub(crate) fn cmd_run(c: RunCmd) -> Result<()> {
             serde_json::to_string_pretty(&metrics_json(&case, &m))?
         );
     } else {
-        print_summary(&case, &m);
+        print_summary(&case, &m, u);
         if let Some(p) = &c.csv {
             outln!("  time history written to {}", p.display());
         }

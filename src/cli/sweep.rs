@@ -20,6 +20,8 @@ pub(crate) struct SweepCmd {
     #[command(flatten)]
     pub(crate) case: CaseArgs,
     #[command(flatten)]
+    pub(crate) units: UnitsArg,
+    #[command(flatten)]
     pub(crate) criteria: CriteriaArgs,
     /// Speeds, m/s: START:STOP:COUNT or a,b,c
     #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
@@ -54,6 +56,7 @@ pub(crate) struct SweepCmd {
 }
 
 pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
+    let u = c.units.system()?;
     use bridgebump::design::sweep::{header, row};
     use std::io::IsTerminal;
     if let Some(p) = &c.plot {
@@ -143,7 +146,8 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
     let started = std::time::Instant::now();
     let mut write_rows = |w: &mut dyn Write| -> std::io::Result<()> {
         let mut wr = csv::Writer::from_writer(w);
-        wr.write_record(header(c.allowable))?;
+        let conv: Vec<(String, f64)> = header(c.allowable).iter().map(|h| u.column(h)).collect();
+        wr.write_record(conv.iter().map(|(n, _)| n))?;
         let res = {
             run_sweep(
                 &plan,
@@ -151,7 +155,13 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
                 Some(&pool),
                 256,
                 |p, o| {
-                    wr.write_record(row(p, o))
+                    let cells = row(p, o).into_iter().zip(&conv).map(|(cell, (_, f))| {
+                        match cell.parse::<f64>() {
+                            Ok(v) if *f != 1.0 => format!("{}", v * f),
+                            _ => cell,
+                        }
+                    });
+                    wr.write_record(cells)
                         .map_err(|e| bridgebump::Error::Model(format!("CSV: {e}")))?;
                     if c.plot.is_some() {
                         let (label, y) = chart_point(p, o, c.allowable);
