@@ -403,7 +403,7 @@ mod system_tests {
         // 1 in = 25.4 mm, 1 mph = 0.44704 m/s, 1 kip = 4448.2216 N.
         assert_eq!(us.small_length(0.0254), "1.00 in");
         assert_eq!(us.speed(0.44704 * 75.0), "75.0 mph (33.53 m/s)");
-        assert_eq!(us.force(4448.221_615_260_5), "1.000 kip");
+        assert_eq!(us.force(4_448.221_615_260_5), "1.000 kip");
         assert!(System::parse("--units", "metric").is_err());
     }
 }
