@@ -326,7 +326,16 @@ impl System {
     /// A length of metres, `m` or `ft`, with `digits` decimals.
     pub fn length(self, m: f64, digits: usize) -> String {
         match self {
-            System::Si => format!("{m:.digits$} m"),
+            // As typed: 10 m, 12.5 m (trailing zeros dropped).
+            System::Si => {
+                let t = format!("{m:.digits$}");
+                let t = if t.contains('.') {
+                    t.trim_end_matches('0').trim_end_matches('.').to_string()
+                } else {
+                    t
+                };
+                format!("{t} m")
+            }
             System::Us => format!("{:.digits$} ft", m / FT),
         }
     }

@@ -48,7 +48,7 @@ use weighting::*;
              the bump at the end of the bridge, ride comfort per ISO 2631-1.",
     after_help = "Examples:\n  bridgebump run                         # the paper's truck over a 10 mm step at 33.33 m/s\n  \
                   bridgebump run --approach slab --slab-slope 0.005 --slab-length 10 --json\n  \
-                  bridgebump run --speed-kmh 80 --set J=1000 --csv history.csv\n  \
+                  bridgebump run --speed 80km/h --set J=1000 --output history.csv\n  \
                   bridgebump modes --vehicle three-dof\n  \
                   bridgebump weighting --name Wk --frequencies 1,4,8,16\n  \
                   bridgebump comfort --input seat.csv --column az_m_s2"
@@ -62,9 +62,9 @@ pub(crate) struct Cli {
 pub(crate) enum Command {
     /// Simulate one crossing and report tire forces and ride comfort.
     #[command(
-        after_help = "Examples:\n  bridgebump run\n  bridgebump run --step 0.02 --speed-kmh 100 --json\n  \
-                            bridgebump run --approach slab --slab-slope 0.004 --slab-length 8 --csv out.csv\n  \
-                            bridgebump run --roadway-stiffness 6e6 --roadway-damping 5e4\n  \
+        after_help = "Examples:\n  bridgebump run\n  bridgebump run --step 20mm --speed 100km/h --json\n  \
+                            bridgebump run --approach slab --slab-slope 1/250 --slab-length 25ft --output out.csv --units us\n  \
+                            bridgebump run --roadway-stiffness 6MN/m --roadway-damping 50kN·s/m\n  \
                             bridgebump run --scenario examples/scenario.toml --set J=0",
         allow_negative_numbers = true
     )]
@@ -89,13 +89,13 @@ pub(crate) enum Command {
     /// Recompute every number the reference paper prints, with figures and a report.
     #[command(
         after_help = "Examples:\n  bridgebump paper                 # writes paper-output/ (paper.json, figures, report.html)\n  \
-                            bridgebump paper --out results/paper"
+                            bridgebump paper --output results/paper"
     )]
     Paper(PaperCmd),
     /// One self-contained HTML report of a scenario (inputs, road, metrics, modes, figures, allowable).
     #[command(
-        after_help = "Examples:\n  bridgebump report --out report.html\n  \
-                            bridgebump report --approach slab --slab-slope 0.004 --mtvv-limit 0.8 --out slab.html",
+        after_help = "Examples:\n  bridgebump report --output report.html\n  \
+                            bridgebump report --approach slab --slab-slope 0.004 --mtvv-limit 0.8 --output slab.html",
         allow_negative_numbers = true
     )]
     Report(Box<ReportCmd>),
