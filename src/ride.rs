@@ -176,6 +176,8 @@ pub struct Evaluator {
     pub comfort: ComfortOptions,
     analyser: Analyser,
     collector: Collector,
+    /// Inputs to name when a result overflows (see `Case::extreme_inputs`).
+    pub suspects: Vec<String>,
     /// Index in the filtered outputs of the weighting and of Wf.
     weighted_at: Option<usize>,
     wf_at: Option<usize>,
@@ -208,6 +210,7 @@ impl Evaluator {
             analyser: Analyser::new(comfort, model.dt_s)?,
             weighted_at,
             wf_at,
+            suspects: Vec::new(),
             collector: Collector {
                 static_n: model.static_loads_n(),
                 rider: Vec::new(),
@@ -277,11 +280,14 @@ impl Evaluator {
         .chain(&tmin)
         .all(|v| v.is_finite());
         if !finite {
-            return Err(crate::Error::Model(
-                "the response is not finite (it overflowed): an input is far out of range — \
-                 check the step, slopes, profile heights, speed and every --set value"
-                    .into(),
-            ));
+            let culprit = if self.suspects.is_empty() {
+                "an input is far out of range — check the step, slopes, profile heights, speed and every --set value".to_string()
+            } else {
+                format!("caused by {}", self.suspects.join(", "))
+            };
+            return Err(crate::Error::Model(format!(
+                "the response is not finite (it overflowed): {culprit}"
+            )));
         }
         let lift_off = tmin.iter().any(|&v| v < 0.0);
         Ok(RunMetrics {

@@ -465,6 +465,58 @@ impl Case {
         w
     }
 
+    /// The inputs whose magnitude is extreme (above 1e100, or a positive
+    /// quantity below 1e-100), by flag: named when a result overflows.
+    pub fn extreme_inputs(&self) -> Vec<String> {
+        let big = |v: f64| v.abs() > 1e100;
+        let tiny = |v: f64| v != 0.0 && v.abs() < 1e-100;
+        let mut out = Vec::new();
+        for (name, _) in crate::vehicle::PARAM_NAMES {
+            if let Some(v) = self.params.get(name)
+                && (big(v) || tiny(v))
+            {
+                out.push(format!("--set {name}={v:e}"));
+            }
+        }
+        let mut profile_note = None;
+        let mut flags: Vec<String> = Vec::new();
+        let mut flag = |name: &str, v: f64| {
+            if big(v) || tiny(v) {
+                flags.push(format!("{name} {v:e}"));
+            }
+        };
+        match &self.approach {
+            Approach::Step { step_m } => flag("--step", *step_m),
+            Approach::Slab { slope, length_m } => {
+                flag("--slab-slope", *slope);
+                flag("--slab-length", *length_m);
+            }
+            Approach::Profile(path, p) => {
+                if p.breaks
+                    .iter()
+                    .any(|b| big(b.z_before_m) || big(b.z_after_m) || big(b.x_m))
+                {
+                    profile_note = Some(format!(
+                        "--profile {} (a height or station above 1e100)",
+                        path.display()
+                    ));
+                }
+            }
+        }
+        flag("--deck-slope", self.deck_slope);
+        flag("--speed", self.speed_m_s);
+        flag("--dt", self.dt_s);
+        if let Some(k) = self.roadway.stiffness_n_m {
+            flag("--roadway-stiffness", k);
+        }
+        if let Some(c) = self.roadway.damping_n_s_m {
+            flag("--roadway-damping", c);
+        }
+        out.extend(flags);
+        out.extend(profile_note);
+        out
+    }
+
     /// The road profile in road coordinates.
     pub fn profile(&self) -> Profile {
         match &self.approach {
@@ -474,15 +526,18 @@ impl Case {
         }
     }
 
-    /// An evaluator for this case (MSDV included when `msdv`).
+    /// An evaluator for this case (MSDV included when `msdv`); a result that
+    /// overflows names the extreme inputs.
     pub fn evaluator(&self, msdv: bool) -> Result<crate::ride::Evaluator> {
-        crate::ride::Evaluator::new(
+        let mut ev = crate::ride::Evaluator::new(
             self.model()?,
             ComfortOptions {
                 msdv,
                 ..self.comfort
             },
-        )
+        )?;
+        ev.suspects = self.extreme_inputs();
+        Ok(ev)
     }
 
     /// The vehicle prepared for the solver.

@@ -130,8 +130,8 @@ fn bad_inputs_give_one_line() {
     let c = dir.path().join("c.csv");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["run", "--step", "10parsecs"], "--step"),
-        (vec!["run", "--step", "1e308"], "not finite"),
-        (vec!["run", "--set", "m=1e308"], "not finite"),
+        (vec!["run", "--step", "1e308"], "caused by --step"),
+        (vec!["run", "--set", "m=1e308"], "caused by --set m="),
         (vec!["run", "--set", "k1=1e308"], "not finite"),
         (vec!["run", "--set", "a=1e200"], "overflow"),
         (vec!["run", "--set", "d=1e200"], "overflow"),
@@ -154,6 +154,8 @@ fn bad_inputs_give_one_line() {
             "--plot",
         ),
         (vec!["allowable", "--step", "0.05"], "--step"),
+        (vec!["sweep", "--speed-kmh", "40:120:9"], "--speeds-kmh"),
+        (vec!["run", "--sped", "3"], "--speed"),
         (
             vec!["comfort", "--input", "/nonexistent.csv"],
             "nonexistent",

@@ -150,7 +150,19 @@ pub fn main() {
                 .find_map(|l| l.trim().strip_prefix("tip: "))
                 .map(|t| format!("; {t}"))
                 .unwrap_or_default();
-            eprintln!("{first}{tip} (see --help)");
+            // A grid given to a single-value flag: name the grid flag.
+            let grid_hint = [
+                ("'--speed-kmh ", "--speeds-kmh"),
+                ("'--speed ", "--speeds"),
+                ("'--step ", "--steps"),
+                ("'--slab-slope ", "--slab-slopes"),
+                ("'--slab-length ", "--slab-lengths"),
+            ]
+            .iter()
+            .find(|(flag, _)| first.contains(flag) && (first.contains(':') || first.contains(',')))
+            .map(|(_, grid)| format!("; for a grid of values use {grid} (sweep)"))
+            .unwrap_or_default();
+            eprintln!("{first}{tip}{grid_hint} (see --help)");
             std::process::exit(2);
         }
     };
