@@ -62,6 +62,39 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// The Okabe–Ito colour-blind-safe palette (without its yellow, too faint
+/// on white), in order of use.
+const PALETTE: [(u8, u8, u8); 7] = [
+    (0, 114, 178),   // blue
+    (213, 94, 0),    // vermillion
+    (0, 158, 115),   // bluish green
+    (204, 121, 167), // reddish purple
+    (230, 159, 0),   // orange
+    (86, 180, 233),  // sky blue
+    (0, 0, 0),       // black
+];
+
+fn colour(i: usize) -> RGBColor {
+    let (r, g, b) = PALETTE[i % PALETTE.len()];
+    RGBColor(r, g, b)
+}
+
+/// A tick label with the decimals the axis span needs (no `-0.0`, no
+/// `40.0` on an axis of tens).
+fn tick(v: f64, span: f64) -> String {
+    let step = span.abs().max(1e-300) / 10.0;
+    let decimals = (-step.log10().floor()).clamp(0.0, 9.0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        "0".to_string()
+    } else {
+        s
+    }
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     c: &Chart,
@@ -94,11 +127,13 @@ where
         .x_desc(&c.x_label)
         .y_desc(&c.y_label)
         .label_style(("sans-serif", 14))
+        .x_label_formatter(&|v| tick(*v, x1 - x0))
+        .y_label_formatter(&|v| tick(*v, y1 - y0))
         .axis_desc_style(("sans-serif", 16))
         .draw()
         .map_err(|e| e.to_string())?;
     for (i, s) in c.series.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
+        let color = colour(i).to_rgba();
         chart
             .draw_series(LineSeries::new(
                 s.points.iter().copied(),
@@ -173,30 +208,93 @@ pub fn write_chart(path: &Path, c: &Chart) -> Result<()> {
             crate::io::write_atomic(path, |w| w.write_all(s.as_bytes()))
         }
         "png" => {
-            register_font();
-            let mut buf = vec![0u8; (size.0 * size.1 * 3) as usize];
-            {
-                let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
-                draw(root, c).map_err(|e| Error::file(path, format!("chart: {e}")))?;
-            }
-            let img = image_png(&buf, size)?;
-            crate::io::write_atomic(path, |w| w.write_all(&img))
+            let png = png_bytes(&svg_string(c, size)?)?;
+            crate::io::write_atomic(path, |w| w.write_all(&png))
         }
         _ => Err(Error::file(path, "a chart is written as .svg or .png")),
     }
 }
 
-/// Encodes an RGB buffer as PNG.
-fn image_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>> {
-    let mut out = std::io::Cursor::new(Vec::new());
-    image::write_buffer_with_format(
-        &mut out,
-        rgb,
-        w,
-        h,
-        image::ColorType::Rgb8,
-        image::ImageOutputFormat::Png,
-    )
-    .map_err(|e| Error::Model(format!("PNG encoding: {e}")))?;
-    Ok(out.into_inner())
+/// The embedded font, for the SVG rasteriser.
+fn font_db() -> std::sync::Arc<resvg::usvg::fontdb::Database> {
+    static DB: std::sync::OnceLock<std::sync::Arc<resvg::usvg::fontdb::Database>> =
+        std::sync::OnceLock::new();
+    DB.get_or_init(|| {
+        let mut db = resvg::usvg::fontdb::Database::new();
+        db.load_font_data(include_bytes!("../../assets/fonts/DejaVuSans.ttf").to_vec());
+        db.set_sans_serif_family("DejaVu Sans");
+        std::sync::Arc::new(db)
+    })
+    .clone()
+}
+
+/// Rasterises an SVG document to PNG at twice its size (print sharpness)
+/// with resvg and the embedded font, so that the PNG is the SVG typeset.
+pub fn png_bytes(svg: &str) -> Result<Vec<u8>> {
+    let opt = resvg::usvg::Options {
+        fontdb: font_db(),
+        font_family: "DejaVu Sans".into(),
+        ..Default::default()
+    };
+    let tree = resvg::usvg::Tree::from_str(svg, &opt)
+        .map_err(|e| Error::Model(format!("chart SVG: {e}")))?;
+    let size = tree.size();
+    let (w, h) = (
+        (size.width() * 2.0).round() as u32,
+        (size.height() * 2.0).round() as u32,
+    );
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(w.max(1), h.max(1))
+        .ok_or_else(|| Error::Model("chart: cannot allocate the PNG".into()))?;
+    pixmap.fill(resvg::tiny_skia::Color::WHITE);
+    resvg::render(
+        &tree,
+        resvg::tiny_skia::Transform::from_scale(2.0, 2.0),
+        &mut pixmap.as_mut(),
+    );
+    pixmap
+        .encode_png()
+        .map_err(|e| Error::Model(format!("PNG encoding: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_have_the_precision_the_span_needs() {
+        assert_eq!(tick(40.0, 80.0), "40");
+        assert_eq!(tick(100.0, 800.0), "100");
+        assert_eq!(tick(-0.0001, 2.0), "0");
+        assert_eq!(tick(0.25, 1.0), "0.2");
+        assert_eq!(tick(0.318, 0.1), "0.32");
+        assert_eq!(tick(38.12, 20.0), "38");
+    }
+
+    #[test]
+    fn png_is_the_svg_at_twice_its_size_with_text() {
+        let chart = Chart {
+            title: "running RMS 0.318 m/s²".into(),
+            x_label: "time (s)".into(),
+            y_label: "a (m/s²)".into(),
+            series: vec![Series {
+                label: "front tire".into(),
+                points: (0..50)
+                    .map(|i| (i as f64 * 0.1, (i as f64 * 0.3).sin()))
+                    .collect(),
+                markers: false,
+            }],
+            ..Chart::default()
+        };
+        let svg = svg_string(&chart, (900, 560)).unwrap();
+        assert!(svg.contains("width=\"900\"") && svg.contains("height=\"560\""));
+        let png = png_bytes(&svg).unwrap();
+        let img = image::load_from_memory(&png).unwrap().to_rgb8();
+        assert_eq!((img.width(), img.height()), (1800, 1120));
+        // The title band (top 50 px at 2×) holds dark text pixels, not only white.
+        let dark = (0..img.width())
+            .flat_map(|x| (0..50).map(move |y| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0.iter().all(|&c| c < 100))
+            .count();
+        assert!(dark > 200, "title text has {dark} dark pixels");
+    }
 }
