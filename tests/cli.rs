@@ -334,7 +334,8 @@ fn sweep_csv_and_charts() {
         csv.to_str().unwrap(),
     ]);
     let img = image::open(&png).unwrap();
-    assert_eq!((img.width(), img.height()), (900, 560));
+    // The PNG is the 900 × 560 SVG rasterised at twice its size.
+    assert_eq!((img.width(), img.height()), (1800, 1120));
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.lines().nth(1).unwrap().contains("mtvv"));
     // Bad grids.

@@ -266,7 +266,7 @@ mod tests {
         assert_eq!(tick(100.0, 800.0), "100");
         assert_eq!(tick(-0.0001, 2.0), "0");
         assert_eq!(tick(0.25, 1.0), "0.2");
-        assert_eq!(tick(0.318, 0.1), "0.32");
+        assert_eq!(tick(0.327, 0.1), "0.33");
         assert_eq!(tick(38.12, 20.0), "38");
     }
 
