@@ -29,7 +29,7 @@ pub struct Scenario {
     /// `five-dof`, `half-car`, `three-dof` or `quarter-car`.
     pub vehicle: Option<String>,
     /// Vehicle parameters by paper symbol (`J`, `k3`, …).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::units::de::params")]
     pub set: BTreeMap<String, f64>,
     /// `step` (Case I) or `slab` (Case II).
     pub approach: Option<String>,

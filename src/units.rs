@@ -221,6 +221,31 @@ pub mod de {
         }
     }
 
+    /// Deserializes the `[set]` table: each value a number (SI) or text with
+    /// the unit of that parameter (`m = "7.885t"`, `k3 = "480kN/m"`).
+    pub fn params<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<std::collections::BTreeMap<String, f64>, D::Error> {
+        let raw = std::collections::BTreeMap::<String, NumOrText>::deserialize(d)?;
+        raw.into_iter()
+            .map(|(k, v)| {
+                let x = match v {
+                    NumOrText::Num(x) => x,
+                    NumOrText::Int(i) => i as f64,
+                    NumOrText::Text(s) => {
+                        parse("value", &s, super::param_kind(&k)).map_err(|e| {
+                            serde::de::Error::custom(format!(
+                                "[set] {k}: {}",
+                                e.to_string().trim_start_matches("value: ")
+                            ))
+                        })?
+                    }
+                };
+                Ok((k, x))
+            })
+            .collect()
+    }
+
     macro_rules! kinds {
         ($($f:ident => $k:ident),*) => {$(
             #[doc = concat!("Deserializes an optional ", stringify!($k), " (number in SI or text with a unit).")]

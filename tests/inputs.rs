@@ -391,3 +391,40 @@ fn us_units_in_text_and_csv() {
     assert!(text.contains("mph"), "{text}");
     one_line_error(&["run", "--units", "metric"], "--units");
 }
+
+#[test]
+fn scenario_values_take_units_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("s.toml");
+    std::fs::write(
+        &f,
+        "step_m = \"20mm\"\nspeed_m_s = \"100km/h\"\n[set]\nm = \"7.885t\"\nk3 = \"480kN/m\"\n",
+    )
+    .unwrap();
+    let a = json(&[
+        "run",
+        "--json",
+        "--duration",
+        "3",
+        "--scenario",
+        f.to_str().unwrap(),
+    ]);
+    let b = json(&[
+        "run",
+        "--json",
+        "--duration",
+        "3",
+        "--step",
+        "0.02",
+        "--speed-kmh",
+        "100",
+        "--set",
+        "m=7885",
+        "--set",
+        "k3=480000",
+    ]);
+    assert_eq!(a["mtvv_m_s2"], b["mtvv_m_s2"]);
+    assert_eq!(a["max_tire_force_n"], b["max_tire_force_n"]);
+    std::fs::write(&f, "[set]\nm = \"7.885 parsecs\"\n").unwrap();
+    one_line_error(&["run", "--scenario", f.to_str().unwrap()], "[set] m");
+}

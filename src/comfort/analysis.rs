@@ -66,8 +66,8 @@ impl Analyser {
             return Err(crate::error::Error::invalid(
                 "--tau",
                 format!(
-                    "a running RMS over τ = {:.3e} s at dt = {dt_s} s spans {window:.3e} samples, over the limit of {}; \
-                     shorten --tau or sample more coarsely",
+                    "a running RMS over τ = {:.3e} s at dt = {dt_s:.3e} s spans {window:.3e} samples, over the limit of {}; \
+                     shorten --tau or sample more coarsely (--dt, or --fs for a record)",
                     options.tau_s,
                     crate::solver::MAX_SAMPLES
                 ),
