@@ -179,7 +179,7 @@ fn report_of_a_scenario() {
     );
     let html = std::fs::read_to_string(&f).unwrap();
     check_self_contained(&html);
-    assert!(html.contains("allowable slab slope"));
+    assert!(html.contains("Allowable approach-slab slope"));
     // Without criteria there is no allowable section.
     let out = bin()
         .args(["report", "--out", f.to_str().unwrap()])
@@ -189,4 +189,67 @@ fn report_of_a_scenario() {
     let html = std::fs::read_to_string(&f).unwrap();
     check_self_contained(&html);
     assert!(!html.contains("Allowable differential settlement"));
+}
+
+#[test]
+fn report_header_verdict_first_and_print_styling() {
+    let dir = outdir("report-meta");
+    std::fs::create_dir_all(&*dir).unwrap();
+    let f = dir.join("r.html");
+    let out = bin()
+        .env("SOURCE_DATE_EPOCH", "1700000000") // 2023-11-14 (UTC)
+        .args([
+            "report",
+            "--approach",
+            "slab",
+            "--allowable",
+            "--title",
+            "Bridge 42 <south> approach",
+            "--project",
+            "SR-99 over Mill Creek",
+            "--author",
+            "A. Engineer",
+            "--output",
+            f.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(&f).unwrap();
+    check_self_contained(&html);
+    assert!(html.contains("<title>Bridge 42 &lt;south&gt; approach</title>"));
+    assert!(html.contains("SR-99 over Mill Creek") && html.contains("A. Engineer"));
+    assert!(html.contains("2023-11-14"), "the date of SOURCE_DATE_EPOCH");
+    let (v, i) = (
+        html.find("id=\"verdict\"").unwrap(),
+        html.find("id=\"inputs\"").unwrap(),
+    );
+    assert!(v < i, "the verdict comes before the inputs");
+    assert!(html.contains("@media print") && html.contains("@page"));
+    assert!(
+        html.contains("at the allowable value"),
+        "figures of the allowable case"
+    );
+    assert!(html.contains("AASHTO LRFD"));
+    assert!(
+        !html.contains("roadway_stiffness_n_m"),
+        "raw keys in the report"
+    );
+    assert!(html.contains("rigid"));
+    let out = bin()
+        .args([
+            "report",
+            "--date",
+            "16/12/2026",
+            "--output",
+            f.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--date"));
 }

@@ -114,11 +114,22 @@ pub(crate) fn cmd_paper(c: PaperCmd) -> Result<()> {
     let cr = Criteria::default();
     let mut ev = case.evaluator(true)?;
     let a = bridgebump::design::allowable(&case, &cr, &mut ev, SearchOptions::default())?;
+    let at_allowable = match bridgebump::design::allowable::allowable_case(&case, &a) {
+        Some(ca) => Some(record_run(&ca)?),
+        None => None,
+    };
+    let meta = bridgebump::report::html::ReportMeta {
+        title: "The paper's worked example, Case I (10 mm step, k = 6e6 N/m)".into(),
+        project: Some("reproduction of the reference paper".into()),
+        author: None,
+        date: bridgebump::report::html::today(),
+    };
     let html = bridgebump::report::html::render(
         &rec,
+        at_allowable.as_ref().unwrap_or(&rec),
         &bridgebump::modes::of_vehicle(case.vehicle, &case.params)?,
         Some((&cr, &a)),
-        "The paper's worked example, Case I (10 mm step, k = 6e6 N/m)",
+        &meta,
     )?;
     let report = c.out.join("report.html");
     bridgebump::io::write_atomic(&report, |w| w.write_all(html.as_bytes()))?;

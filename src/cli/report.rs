@@ -20,10 +20,27 @@ pub(crate) struct ReportCmd {
     /// Output HTML file
     #[arg(long = "output", alias = "out", value_name = "FILE.html")]
     pub(crate) out: PathBuf,
+    /// Page title [default: one made from the scenario]
+    #[arg(long, value_name = "TEXT")]
+    pub(crate) title: Option<String>,
+    /// Project (e.g. the bridge) in the page header
+    #[arg(long, value_name = "TEXT")]
+    pub(crate) project: Option<String>,
+    /// Author in the page header
+    #[arg(long, value_name = "TEXT")]
+    pub(crate) author: Option<String>,
+    /// Date in the header, YYYY-MM-DD [default: today, or SOURCE_DATE_EPOCH's date]
+    #[arg(long, value_name = "YYYY-MM-DD")]
+    pub(crate) date: Option<String>,
 }
 
 pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
     bridgebump::io::check_output_path("--output", &c.out)?;
+    if let Some(d) = &c.date
+        && d.is_empty()
+    {
+        anyhow::bail!("--date: expected YYYY-MM-DD");
+    }
     let sc = c.case.scenario()?;
     let case = sc.resolve()?;
     print_warnings(&case);
@@ -42,13 +59,59 @@ pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
     } else {
         None
     };
-    let title = format!(
-        "bridgebump report — {} at {:.1} km/h",
-        case.vehicle.name(),
-        case.speed_m_s * 3.6
-    );
-    let html =
-        bridgebump::report::html::render(&rec, &ms, allow.as_ref().map(|a| (&cr, a)), &title)?;
+    let title = c.title.clone().unwrap_or_else(|| {
+        let what = match &case.approach {
+            bridgebump::scenario::Approach::Step { step_m } => {
+                format!("a {:.1} mm step", step_m * 1e3)
+            }
+            bridgebump::scenario::Approach::Slab { slope, length_m } => {
+                format!("a {length_m} m approach slab at slope {slope}")
+            }
+            bridgebump::scenario::Approach::Profile(p, _) => format!("{}", p.display()),
+        };
+        format!(
+            "Ride over {what}: {} at {:.0} km/h",
+            case.vehicle.name(),
+            case.speed_m_s * 3.6
+        )
+    });
+    let date = match &c.date {
+        Some(d) => {
+            let ok = d.len() == 10
+                && d.chars().enumerate().all(|(i, ch)| {
+                    if i == 4 || i == 7 {
+                        ch == '-'
+                    } else {
+                        ch.is_ascii_digit()
+                    }
+                });
+            if !ok {
+                anyhow::bail!("--date: expected YYYY-MM-DD, got '{d}'");
+            }
+            d.clone()
+        }
+        None => bridgebump::report::html::today(),
+    };
+    let meta = bridgebump::report::html::ReportMeta {
+        title,
+        project: c.project.clone(),
+        author: c.author.clone(),
+        date,
+    };
+    // The figures show the case at its allowable value when one was solved.
+    let at_allowable = match &allow {
+        Some(a) => bridgebump::design::allowable::allowable_case(&case, a)
+            .map(|ca| bridgebump::report::figures::record_run(&ca))
+            .transpose()?,
+        None => None,
+    };
+    let html = bridgebump::report::html::render(
+        &rec,
+        at_allowable.as_ref().unwrap_or(&rec),
+        &ms,
+        allow.as_ref().map(|a| (&cr, a)),
+        &meta,
+    )?;
     bridgebump::io::write_atomic(&c.out, |w| w.write_all(html.as_bytes()))?;
     outln!("report written to {}", c.out.display());
     Ok(())

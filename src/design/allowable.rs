@@ -436,6 +436,27 @@ pub fn allowable(
     })
 }
 
+/// The case at its allowable value: the step or slab slope replaced by the
+/// answer (for figures of the allowable crossing); `None` without one.
+pub fn allowable_case(
+    case: &crate::scenario::Case,
+    a: &Allowable,
+) -> Option<crate::scenario::Case> {
+    use crate::scenario::Approach;
+    let approach = match (&case.approach, a.allowable_step_m, a.allowable_slope) {
+        (Approach::Step { .. }, Some(u), _) => Approach::Step { step_m: u },
+        (Approach::Slab { length_m, .. }, _, Some(t)) => Approach::Slab {
+            slope: t,
+            length_m: *length_m,
+        },
+        _ => return None,
+    };
+    Some(crate::scenario::Case {
+        approach,
+        ..case.clone()
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

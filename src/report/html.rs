@@ -17,24 +17,6 @@ pub fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>) {
-    match v {
-        serde_json::Value::Object(m) => {
-            for (k, x) in m {
-                let key = if prefix.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{prefix}.{k}")
-                };
-                flatten(&key, x, out);
-            }
-        }
-        serde_json::Value::Null => out.push((prefix.to_string(), "—".into())),
-        serde_json::Value::String(s) => out.push((prefix.to_string(), s.clone())),
-        other => out.push((prefix.to_string(), other.to_string())),
-    }
-}
-
 fn table(rows: &[(String, String)]) -> String {
     let mut s = String::from("<table>\n");
     for (k, v) in rows {
@@ -43,37 +25,282 @@ fn table(rows: &[(String, String)]) -> String {
     s + "</table>\n"
 }
 
-/// Renders the report page of `r`, with its `modes` and, if given, the
+/// What heads a report page: title, project, author and date.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ReportMeta {
+    /// Page title.
+    pub title: String,
+    /// Project (e.g. the bridge), if any.
+    pub project: Option<String>,
+    /// Author, if any.
+    pub author: Option<String>,
+    /// Date as YYYY-MM-DD.
+    pub date: String,
+}
+
+/// Today's date (UTC) as YYYY-MM-DD, or the date of `SOURCE_DATE_EPOCH`
+/// when it is set (reproducible pages).
+pub fn today() -> String {
+    let secs = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|v| v.trim().parse::<i64>().ok())
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs() as i64)
+        });
+    civil_date(secs.div_euclid(86_400))
+}
+
+/// The proleptic Gregorian date of `days` since 1970-01-01 (H. Hinnant's
+/// civil-from-days algorithm).
+fn civil_date(days: i64) -> String {
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!("{y:04}-{m:02}-{d:02}")
+}
+
+/// A number in engineering notation with 3 significant digits where it is
+/// large or small (`1.90e6`, `37.4e3`, `5.00e-3`), plainly otherwise.
+pub fn eng(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if (0.01..10_000.0).contains(&a) {
+        let s = format!("{v:.4}");
+        return s.trim_end_matches('0').trim_end_matches('.').to_string();
+    }
+    let e3 = (a.log10() / 3.0).floor() as i32 * 3;
+    let mant = v / 10f64.powi(e3);
+    let digits = 2 - (mant.abs().log10().floor() as i32).clamp(0, 2);
+    format!("{mant:.*}e{e3}", digits as usize)
+}
+
+/// What each DOF name means, for the modes table.
+fn coordinate(dof: &str) -> &'static str {
+    match dof {
+        "y1" => "rider (on the seat) bounce",
+        "y2" => "front axle bounce",
+        "y3" => "rear axle bounce",
+        "y" => "sprung mass bounce",
+        "phi" => "sprung mass pitch",
+        "y4" => "sprung mass (the quarter truck's) bounce",
+        _ => "roadway node under a tire",
+    }
+}
+
+/// Human labels for the resolved inputs (`Case::inputs_json` keys).
+fn input_rows(v: &serde_json::Value) -> Vec<(String, String)> {
+    let num = |k: &str| v.get(k).and_then(|x| x.as_f64());
+    let text = |k: &str| v.get(k).and_then(|x| x.as_str()).unwrap_or("").to_string();
+    let mut rows = vec![("vehicle model".to_string(), text("vehicle"))];
+    let approach = match text("approach").as_str() {
+        "step" => "step at the joint (Case I)".to_string(),
+        "slab" => "approach slab (Case II)".to_string(),
+        _ => format!("surveyed profile {}", text("profile")),
+    };
+    rows.push(("approach".into(), approach));
+    if let Some(u) = num("step_m") {
+        rows.push(("step at the joint u (mm)".into(), eng(u * 1e3)));
+    }
+    if let Some(t) = num("slab_slope") {
+        rows.push((
+            "approach slab slope θ".into(),
+            format!("{} (1/{:.0})", eng(t), 1.0 / t),
+        ));
+    }
+    if let Some(l) = num("slab_length_m") {
+        rows.push(("approach slab length L′ (m)".into(), eng(l)));
+    }
+    if let Some(dh) = num("settlement_m") {
+        rows.push((
+            "differential settlement Δh = θ·L′ (mm)".into(),
+            eng(dh * 1e3),
+        ));
+    }
+    rows.push((
+        "bridge deck slope θ1".into(),
+        eng(num("deck_slope").unwrap_or(0.0)),
+    ));
+    rows.push((
+        "approach roadway stiffness k (N/m)".into(),
+        num("roadway_stiffness_n_m").map_or("rigid".into(), eng),
+    ));
+    let damping = match (num("roadway_damping_n_s_m"), num("roadway_stiffness_n_m")) {
+        (Some(c), _) => eng(c),
+        (None, Some(_)) => "c/c_t = k/k_t (the paper's hypothesis)".into(),
+        (None, None) => "rigid".into(),
+    };
+    rows.push(("approach roadway damping c (N·s/m)".into(), damping));
+    rows.push(("compliance model".into(), text("compliance")));
+    rows.push((
+        "tire damper impulse at a road jump".into(),
+        text("step_impulse"),
+    ));
+    if let Some(v) = num("speed_m_s") {
+        rows.push((
+            "speed".into(),
+            format!("{v:.2} m/s = {:.1} km/h = {:.1} mph", v * 3.6, v / 0.44704),
+        ));
+    }
+    let direction = match text("direction").as_str() {
+        "down" => "down (leaving the bridge)".to_string(),
+        other => format!("{other} (onto the bridge)"),
+    };
+    rows.push(("direction".into(), direction));
+    rows.push((
+        "lead-in of the front wheel (m)".into(),
+        eng(num("lead_in_m").unwrap_or(0.0)),
+    ));
+    rows.push((
+        "sampling interval dt (s)".into(),
+        eng(num("dt_s").unwrap_or(f64::NAN)),
+    ));
+    rows.push((
+        "frequency weighting".into(),
+        format!(
+            "{} ({} running RMS, τ = {} s)",
+            text("weighting"),
+            text("averaging"),
+            eng(num("tau_s").unwrap_or(1.0))
+        ),
+    ));
+    if let Some(p) = v.get("params").and_then(|p| p.as_object()) {
+        for (name, unit) in crate::vehicle::PARAM_NAMES {
+            if let Some(x) = p.get(name).and_then(|x| x.as_f64()) {
+                rows.push((format!("vehicle parameter {name} ({unit})"), eng(x)));
+            }
+        }
+    }
+    rows
+}
+
+/// The verdict box: the answer, the scenario's use of each criterion, and
+/// what the model's validity rests on.
+fn verdict(r: &RunRecord, allowable: Option<(&Criteria, &Allowable)>) -> String {
+    let m = &r.metrics;
+    let mut s = String::from("<section id=\"verdict\" class=\"verdict\">\n<h2>Verdict</h2>\n");
+    match allowable {
+        Some((cr, a)) => {
+            let answer = match (a.allowable_step_m, a.allowable_slope) {
+                (Some(u), _) => format!("Allowable step at the joint: <b>{:.1} mm</b>", u * 1e3),
+                (None, Some(t)) => format!(
+                    "Allowable approach-slab slope: <b>{t:.4} (1/{:.0})</b>, a differential settlement of <b>{:.1} mm</b>",
+                    1.0 / t,
+                    a.allowable_settlement_m.unwrap_or(f64::NAN) * 1e3
+                ),
+                _ => "No allowable value".into(),
+            };
+            let gov = match a.governing.name() {
+                "mtvv" => "the MTVV limit",
+                "max_tire_force" => "the tire-force limit",
+                "dynamic_load_factor" => "the dynamic-load-factor limit",
+                _ => "wheel lift-off",
+            };
+            s += &format!(
+                "<p class=\"answer\">{answer} — {gov} governs ({}).</p>\n",
+                escape(&criteria_summary(cr))
+            );
+            let limit = cr.mtvv.at(m.frequency_hz);
+            let mut rows = vec![(
+                "MTVV of this scenario".to_string(),
+                format!(
+                    "{:.3} m/s² against {limit:.3} m/s² at {:.2} Hz: {:.0} % of the limit",
+                    m.mtvv_m_s2,
+                    m.frequency_hz,
+                    100.0 * m.mtvv_m_s2 / limit
+                ),
+            )];
+            if let Some(f) = cr.max_tire_force_n {
+                rows.push((
+                    "F_max of this scenario".into(),
+                    format!(
+                        "{:.2} kN against {:.2} kN: {:.0} %",
+                        m.max_tire_force_n / 1e3,
+                        f / 1e3,
+                        100.0 * m.max_tire_force_n / f
+                    ),
+                ));
+            }
+            if let Some(x) = cr.max_dynamic_load_factor {
+                let d = dynamic_load_factor(m);
+                rows.push((
+                    "dynamic load factor of this scenario".into(),
+                    format!("{d:.3} against {x}: {:.0} %", 100.0 * d / x),
+                ));
+            }
+            rows.push((
+                "wheel lift-off at the allowable value".into(),
+                if a.metrics.lift_off {
+                    "yes — a tire force goes negative there: the linear tire no longer holds".into()
+                } else {
+                    "no".into()
+                },
+            ));
+            s += &table(&rows);
+        }
+        None => {
+            s += &format!(
+                "<p class=\"answer\">MTVV <b>{:.3} m/s²</b> ({}) at {:.2} Hz; F_max <b>{:.1} kN</b>. \
+                 No criteria were given: add them (or <code>--allowable</code>) for an allowable value.</p>\n",
+                m.mtvv_m_s2,
+                escape(&m.comfort),
+                m.frequency_hz,
+                m.max_tire_force_n / 1e3
+            );
+        }
+    }
+    let dlf = dynamic_load_factor(m);
+    let mut validity = vec![
+        (
+            "tire contact model".to_string(),
+            "linear (the tire may pull on the road; a negative force means the wheel would leave it)"
+                .to_string(),
+        ),
+        (
+            "wheel lift-off in this scenario".into(),
+            if m.lift_off {
+                "yes — results past that instant are outside the model".into()
+            } else {
+                "no".into()
+            },
+        ),
+        (
+            "dynamic load factor F_max/P_static".into(),
+            format!(
+                "{dlf:.3}, an increment of {:.0} % (for reference: AASHTO LRFD's dynamic load allowance IM is 33 %, 75 % at deck joints)",
+                100.0 * (dlf - 1.0)
+            ),
+        ),
+    ];
+    for w in r.case.warnings() {
+        validity.push(("plausibility warning".into(), w.message));
+    }
+    s += "<h3>Validity</h3>\n";
+    s += &table(&validity);
+    s + "</section>\n"
+}
+
+/// Renders the report page of `r` (the figures are of `figures`, the
+/// allowable case when one was solved), with its `modes` and, if given, the
 /// allowable answer under `criteria`.
 pub fn render(
     r: &RunRecord,
+    figures: &RunRecord,
     modes: &[Mode],
     allowable: Option<(&Criteria, &Allowable)>,
-    title: &str,
+    meta: &ReportMeta,
 ) -> Result<String> {
     let m = &r.metrics;
-    let mut inputs = Vec::new();
-    flatten("", &r.case.inputs_json(), &mut inputs);
-    // Vehicle parameters by the paper's symbol, with units, in the paper's order.
-    let (mut params, mut other): (Vec<_>, Vec<_>) = inputs
-        .into_iter()
-        .partition(|(k, _)| k.starts_with("params."));
-    params.sort_by_key(|(k, _)| {
-        crate::vehicle::PARAM_NAMES
-            .iter()
-            .position(|(n, _)| Some(*n) == k.strip_prefix("params."))
-            .unwrap_or(usize::MAX)
-    });
-    for (k, _) in params.iter_mut() {
-        let name = k.trim_start_matches("params.").to_string();
-        let unit = crate::vehicle::PARAM_NAMES
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map_or("", |(_, u)| *u);
-        *k = format!("vehicle parameter {name} ({unit})");
-    }
-    other.extend(params);
-    let inputs = other;
+    let inputs = input_rows(&r.case.inputs_json());
     let mut metrics = vec![
         (
             "MTVV (m/s²)".to_string(),
@@ -140,7 +367,7 @@ pub fn render(
         ));
     }
     let mut modal = String::from(
-        "<table>\n<tr><th>damped f (Hz)</th><th>undamped f (Hz)</th><th>damping ratio</th><th>dominant DOF</th><th>note</th></tr>\n",
+        "<table>\n<tr><th>damped frequency (Hz)</th><th>undamped frequency (Hz)</th><th>damping ratio</th><th>dominant coordinate</th><th>note</th></tr>\n",
     );
     for md in modes {
         let (z, note) = match (md.damping_ratio, md.time_constant_s) {
@@ -148,12 +375,17 @@ pub fn render(
             (None, Some(tc)) => ("—".into(), format!("overdamped, time constant {tc:.5} s")),
             _ => ("—".into(), String::new()),
         };
+        let damped = if md.overdamped {
+            "overdamped".to_string()
+        } else {
+            format!("{:.4}", md.damped_frequency_hz)
+        };
         modal += &format!(
-            "<tr><td>{:.4}</td><td>{:.4}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            md.damped_frequency_hz,
+            "<tr><td>{damped}</td><td>{:.4}</td><td>{}</td><td>{} ({})</td><td>{}</td></tr>\n",
             md.undamped_frequency_hz,
             z,
             escape(&md.dominant_dof),
+            coordinate(&md.dominant_dof),
             escape(&note)
         );
     }
@@ -197,9 +429,34 @@ pub fn render(
         }
     };
     let size = (860, 440);
-    let road = svg_string(&road_chart(r, "Road height under each wheel"), size)?;
-    let acc = svg_string(&acceleration_chart(r, "Rider acceleration"), size)?;
-    let force = svg_string(&tire_force_chart(r, "Tire forces"), size)?;
+    let at = if std::ptr::eq(r, figures) {
+        String::new()
+    } else {
+        " — at the allowable value".to_string()
+    };
+    let road = svg_string(
+        &road_chart(figures, &format!("Road height under each wheel{at}")),
+        size,
+    )?;
+    let acc = svg_string(
+        &acceleration_chart(figures, &format!("Rider acceleration{at}")),
+        size,
+    )?;
+    let force = svg_string(
+        &tire_force_chart(figures, &format!("Tire forces{at}")),
+        size,
+    )?;
+    let mut byline = vec![format!("<span>{}</span>", escape(&meta.date))];
+    if let Some(p) = &meta.project {
+        byline.insert(0, format!("<span>project: {}</span>", escape(p)));
+    }
+    if let Some(a) = &meta.author {
+        byline.push(format!("<span>by {}</span>", escape(a)));
+    }
+    byline.push(format!(
+        "<span>bridgebump {}</span>",
+        env!("CARGO_PKG_VERSION")
+    ));
     Ok(format!(
         r#"<!DOCTYPE html>
 <html lang="en">
@@ -207,32 +464,51 @@ pub fn render(
 <meta charset="utf-8">
 <title>{title}</title>
 <style>
-body {{ font-family: sans-serif; max-width: 920px; margin: 2em auto; color: #222; }}
+body {{ font-family: "DejaVu Sans", Arial, sans-serif; max-width: 920px; margin: 2em auto; color: #222; line-height: 1.35; }}
+header {{ border-bottom: 2px solid #0072b2; margin-bottom: 1em; }}
+header h1 {{ margin: 0 0 0.2em; font-size: 1.6em; }}
+header .byline span {{ margin-right: 1.5em; color: #555; }}
 table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; }}
-th, td {{ border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: left; }}
+th, td {{ border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: left; vertical-align: top; }}
 th {{ background: #f2f2f2; font-weight: normal; }}
+.verdict {{ border: 2px solid #0072b2; background: #f3f8fc; padding: 0.4em 1em 0.2em; margin: 1em 0 1.5em; }}
+.verdict .answer {{ font-size: 1.15em; }}
 figure {{ margin: 1em 0; }}
+figure svg {{ max-width: 100%; height: auto; }}
+@page {{ size: auto; margin: 16mm 14mm 18mm; @bottom-center {{ content: "page " counter(page) " of " counter(pages); font-size: 9pt; color: #555; }} }}
+@media print {{
+  body {{ max-width: none; margin: 0; font-size: 10pt; }}
+  table, figure, .verdict {{ break-inside: avoid; page-break-inside: avoid; }}
+  h2, h3 {{ break-after: avoid; page-break-after: avoid; }}
+}}
 </style>
 </head>
 <body>
+<header>
 <h1>{title}</h1>
-<p>bridgebump {version}: a vehicle model over a bridge approach, solved exactly; the rider's acceleration weighted per ISO 2631-1. Definitions of every number: docs/model.md in the bridgebump repository.</p>
-<h2>Inputs</h2>
-{inputs}
-<h2>Ride metrics</h2>
-{metrics}
-{allow}
-<h2>Vibration modes (rigid road)</h2>
-{modal}
+<p class="byline">{byline}</p>
+</header>
+{verdict}
 <h2>Figures</h2>
 <figure>{road}<figcaption>The road under each wheel as the vehicle crosses the approach.</figcaption></figure>
 <figure>{acc}<figcaption>Rider acceleration: unweighted, weighted, running RMS; the MTVV marked.</figcaption></figure>
 <figure>{force}<figcaption>Tire forces (compression positive, static loads marked).</figcaption></figure>
+<section id="inputs">
+<h2>Inputs</h2>
+{inputs}
+</section>
+<h2>Ride metrics of the scenario</h2>
+{metrics}
+{allow}
+<h2>Vibration modes (rigid road)</h2>
+{modal}
+<p>A vehicle model over a bridge approach, solved exactly; the rider's acceleration weighted per ISO 2631-1. Definitions of every number: docs/model.md in the bridgebump repository.</p>
 </body>
 </html>
 "#,
-        title = escape(title),
-        version = env!("CARGO_PKG_VERSION"),
+        title = escape(&meta.title),
+        byline = byline.join(""),
+        verdict = verdict(r, allowable),
         inputs = table(&inputs),
         metrics = table(&metrics),
     ))
