@@ -74,16 +74,19 @@ fn run_in(dir: &Path, args: &[String]) -> String {
 fn readme_commands_run_and_print_what_the_readme_shows() {
     let readme =
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
-    // Code blocks in order: (language, body).
-    let mut blocks: Vec<(String, String)> = Vec::new();
-    let mut cur: Option<(String, String)> = None;
-    for line in readme.lines() {
+    // Code blocks in order: (language, body, first line, last line).
+    let mut blocks: Vec<(String, String, usize, usize)> = Vec::new();
+    let mut cur: Option<(String, String, usize, usize)> = None;
+    for (n, line) in readme.lines().enumerate() {
         if let Some(lang) = line.strip_prefix("```") {
             match cur.take() {
-                Some(b) => blocks.push(b),
-                None => cur = Some((lang.trim().to_string(), String::new())),
+                Some(mut b) => {
+                    b.3 = n;
+                    blocks.push(b);
+                }
+                None => cur = Some((lang.trim().to_string(), String::new(), n, n)),
             }
-        } else if let Some((_, body)) = cur.as_mut() {
+        } else if let Some((_, body, _, _)) = cur.as_mut() {
             body.push_str(line);
             body.push('\n');
         }
@@ -91,7 +94,7 @@ fn readme_commands_run_and_print_what_the_readme_shows() {
     let dir = workdir();
     let mut ran = 0;
     let mut compared = 0;
-    for (i, (lang, body)) in blocks.iter().enumerate() {
+    for (i, (lang, body, _, end)) in blocks.iter().enumerate() {
         if lang != "sh" {
             continue;
         }
@@ -104,8 +107,10 @@ fn readme_commands_run_and_print_what_the_readme_shows() {
             let args = words(rest);
             let out = run_in(dir.path(), &args);
             ran += 1;
-            if let Some((lang, expected)) = blocks.get(i + 1)
+            // The output shown is the text block right after (a blank line between).
+            if let Some((lang, expected, start, _)) = blocks.get(i + 1)
                 && lang == "text"
+                && *start <= end + 2
                 && body.lines().filter(|l| l.starts_with("cargo run")).count() == 1
             {
                 assert_eq!(fold(&out), fold(expected), "README output of {args:?}");
