@@ -126,10 +126,42 @@ fn paper_writes_every_printed_number_figures_and_report() {
             assert!(img.width() > 100 && img.height() > 100);
         }
     }
-    // The report is self-contained and holds its figures.
-    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    // The worked example's scenario report is self-contained and holds its figures.
+    let html = std::fs::read_to_string(dir.join("case_one.html")).unwrap();
     check_self_contained(&html);
     assert!(html.contains("Allowable differential settlement"));
+    // The paper's page: every printed number beside ours, Figs. 4–7 for both models.
+    let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    check_no_external_references(&page);
+    for &(_, _, value) in PRINTED {
+        assert!(
+            page.contains(&format!("<td>{value:.4}</td>")),
+            "printed {value} missing from report.html"
+        );
+    }
+    for r in rows {
+        let ours = r["ours"].as_f64().unwrap();
+        assert!(
+            page.contains(&format!("<td>{ours:.4}</td>")),
+            "ours {ours} missing"
+        );
+    }
+    assert_eq!(page.matches("<svg").count(), 8, "Figs. 4–7 for both models");
+    for fig in ["fig4", "fig5", "fig6", "fig7"] {
+        assert!(page.contains(&format!("({fig} of the paper)")), "{fig}");
+    }
+    assert!(page.contains("id=\"verdict\"") && page.contains("@media print"));
+}
+
+fn check_no_external_references(html: &str) {
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    let without_ns = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
+    for bad in ["http://", "https://", "<script", "<link", "<img", "url("] {
+        assert!(
+            !without_ns.contains(bad),
+            "page refers outside itself: {bad}"
+        );
+    }
 }
 
 fn check_self_contained(html: &str) {
@@ -141,7 +173,7 @@ fn check_self_contained(html: &str) {
             "report refers outside itself: {bad}"
         );
     }
-    assert_eq!(html.matches("<svg").count(), 3, "three inline figures");
+    assert_eq!(html.matches("<svg").count(), 4, "four inline figures");
     for part in ["Inputs", "Ride metrics", "Vibration modes", "comfort"] {
         assert!(html.contains(part), "missing {part}");
     }

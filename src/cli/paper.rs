@@ -70,6 +70,7 @@ pub(crate) fn cmd_paper(c: PaperCmd) -> Result<()> {
         w.write_all(serde_json::to_string_pretty(&json)?.as_bytes())
     })?;
     let mut written = vec![json_path.display().to_string()];
+    let mut page_figures: Vec<(String, String)> = Vec::new();
     // Figures like the paper's Figs. 4–7, for the five-dof and three-dof models.
     for (vehicle, tag) in [("five-dof", "five_dof"), ("three-dof", "three_dof")] {
         for (sc, slope, figs) in [
@@ -105,6 +106,10 @@ pub(crate) fn cmd_paper(c: PaperCmd) -> Result<()> {
                     write_chart(&p, &chart)?;
                     written.push(p.display().to_string());
                 }
+                page_figures.push((
+                    format!("{} ({name} of the paper)", chart.title),
+                    bridgebump::report::plot::svg_string(&chart, (900, 560))?,
+                ));
             }
         }
     }
@@ -131,8 +136,24 @@ pub(crate) fn cmd_paper(c: PaperCmd) -> Result<()> {
         Some((&cr, &a)),
         &meta,
     )?;
+    let case_page = c.out.join("case_one.html");
+    bridgebump::io::write_atomic(&case_page, |w| w.write_all(html.as_bytes()))?;
+    written.push(case_page.display().to_string());
+    // The paper's page: findings, every printed number, Figs. 4–7.
+    let page = bridgebump::report::html::paper_report(
+        &rows,
+        &discussion,
+        &page_figures,
+        "case_one.html",
+        &bridgebump::report::html::ReportMeta {
+            title: "The reference paper, recomputed".into(),
+            project: None,
+            author: None,
+            date: bridgebump::report::html::today(),
+        },
+    );
     let report = c.out.join("report.html");
-    bridgebump::io::write_atomic(&report, |w| w.write_all(html.as_bytes()))?;
+    bridgebump::io::write_atomic(&report, |w| w.write_all(page.as_bytes()))?;
     written.push(report.display().to_string());
     outln!("written to {}: {} files", c.out.display(), written.len());
     Ok(())

@@ -208,6 +208,18 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
     Ok(())
 }
 
+/// A number for a legend: 4 significant digits, trailing zeros dropped
+/// (5.151515… m prints as 5.152 m).
+fn short(v: f64) -> String {
+    let digits = (3 - v.abs().max(1e-300).log10().floor() as i32).clamp(0, 9) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 pub(crate) fn chart_point(
     p: &bridgebump::design::GridPoint,
     o: &Outcome,
@@ -216,9 +228,9 @@ pub(crate) fn chart_point(
     let case = &p.case;
     let mut label = case.vehicle.name().to_string();
     if let Approach::Slab { length_m, slope } = case.approach {
-        label += &format!(", L' = {length_m} m");
+        label += &format!(", L' = {} m", short(length_m));
         if !allowable {
-            label += &format!(", θ = {slope}");
+            label += &format!(", θ = {}", short(slope));
         }
     }
     if let (Approach::Step { step_m }, false) = (&case.approach, allowable) {

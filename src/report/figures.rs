@@ -152,6 +152,38 @@ pub fn road_chart(r: &RunRecord, title: &str) -> Chart {
     }
 }
 
+/// The road height against station (distance from the joint, m), the
+/// joint marked: what the engineer surveys, independent of speed.
+pub fn road_profile_chart(case: &Case, title: &str) -> Chart {
+    let p = case.profile();
+    let xs: Vec<f64> = p.breaks.iter().map(|b| b.x_m).collect();
+    let (lo, hi) = (
+        xs.first().copied().unwrap_or(0.0).min(0.0),
+        xs.last().copied().unwrap_or(0.0).max(0.0),
+    );
+    let pad = ((hi - lo) * 0.25).max(5.0);
+    let mut pts = vec![(lo - pad, p.height_m(lo - pad) * 1e3)];
+    for b in &p.breaks {
+        pts.push((b.x_m, b.z_before_m * 1e3));
+        if b.z_after_m != b.z_before_m {
+            pts.push((b.x_m, b.z_after_m * 1e3));
+        }
+    }
+    pts.push((hi + pad, p.height_m(hi + pad) * 1e3));
+    Chart {
+        title: title.to_string(),
+        x_label: "station from the joint (m; the bridge at negative stations)".into(),
+        y_label: "road height (mm)".into(),
+        series: vec![Series {
+            label: "road surface".into(),
+            points: pts,
+            markers: false,
+        }],
+        h_lines: Vec::new(),
+        v_lines: vec![("bridge joint (x = 0)".into(), 0.0)],
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,7 +3,9 @@
 //! the time-history figures as inline SVG, and the allowable value when
 //! criteria are given. No scripts, no external resources.
 
-use super::figures::{RunRecord, acceleration_chart, road_chart, tire_force_chart};
+use super::figures::{
+    RunRecord, acceleration_chart, road_chart, road_profile_chart, tire_force_chart,
+};
 use super::plot::svg_string;
 use crate::design::allowable::{Allowable, Criteria, dynamic_load_factor};
 use crate::error::Result;
@@ -434,6 +436,10 @@ pub fn render(
     } else {
         " — at the allowable value".to_string()
     };
+    let station = svg_string(
+        &road_profile_chart(&figures.case, &format!("The approach against station{at}")),
+        size,
+    )?;
     let road = svg_string(
         &road_chart(figures, &format!("Road height under each wheel{at}")),
         size,
@@ -490,6 +496,7 @@ figure svg {{ max-width: 100%; height: auto; }}
 </header>
 {verdict}
 <h2>Figures</h2>
+<figure>{station}<figcaption>The road surface against station, the bridge joint marked.</figcaption></figure>
 <figure>{road}<figcaption>The road under each wheel as the vehicle crosses the approach.</figcaption></figure>
 <figure>{acc}<figcaption>Rider acceleration: unweighted, weighted, running RMS; the MTVV marked.</figcaption></figure>
 <figure>{force}<figcaption>Tire forces (compression positive, static loads marked).</figcaption></figure>
@@ -527,4 +534,117 @@ pub fn criteria_summary(cr: &Criteria) -> String {
         parts.push("no wheel lift-off".into());
     }
     parts.join(", ")
+}
+
+/// The `paper` command's page: the findings, every number the paper prints
+/// beside ours and the alternatives, and the paper's Figs. 4–7 for both
+/// models (`figures`: caption and SVG), with a link to the worked example's
+/// scenario report (`case_page`, relative).
+pub fn paper_report(
+    rows: &[crate::paper::PaperRow],
+    discussion: &str,
+    figures: &[(String, String)],
+    case_page: &str,
+    meta: &ReportMeta,
+) -> String {
+    let alt = |r: &crate::paper::PaperRow, k: &str| {
+        r.alternatives
+            .get(k)
+            .map_or("—".to_string(), |v| format!("{v:.4}"))
+    };
+    let mut t = String::from(
+        "<table class=\"numbers\">\n<tr><th>table</th><th>case</th><th>quantity</th><th>paper</th><th>ours (Wk)</th><th>difference</th><th>Wd</th><th>unweighted</th><th>paper's step assumption</th><th>series tires</th></tr>\n",
+    );
+    for r in rows {
+        t += &format!(
+            "<tr><td>{}</td><td>{}</td><td>{} ({})</td><td>{:.4}</td><td>{:.4}</td><td>{:+.1} %</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(&r.table),
+            escape(&r.case),
+            escape(&r.quantity),
+            escape(&r.unit),
+            r.paper,
+            r.ours,
+            100.0 * r.relative_difference,
+            alt(r, "Wd"),
+            alt(r, "unweighted"),
+            alt(r, "neglect_impulse"),
+            alt(r, "series"),
+        );
+    }
+    t += "</table>\n";
+    let figs: String = figures
+        .iter()
+        .map(|(cap, svg)| {
+            format!(
+                "<figure>{svg}<figcaption>{}</figcaption></figure>\n",
+                escape(cap)
+            )
+        })
+        .collect();
+    // Paragraphs, and lines starting with "- " as a list.
+    let mut paras = String::new();
+    let mut in_list = false;
+    for line in discussion.lines().map(str::trim).filter(|l| !l.is_empty()) {
+        match (line.strip_prefix("- "), in_list) {
+            (Some(item), false) => {
+                paras += &format!("<ul>\n<li>{}</li>\n", escape(item));
+                in_list = true;
+            }
+            (Some(item), true) => paras += &format!("<li>{}</li>\n", escape(item)),
+            (None, true) => {
+                paras += &format!("</ul>\n<p>{}</p>\n", escape(line));
+                in_list = false;
+            }
+            (None, false) => paras += &format!("<p>{}</p>\n", escape(line)),
+        }
+    }
+    if in_list {
+        paras += "</ul>\n";
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>{title}</title>
+<style>
+body {{ font-family: "DejaVu Sans", Arial, sans-serif; max-width: 1100px; margin: 2em auto; color: #222; line-height: 1.35; }}
+header {{ border-bottom: 2px solid #0072b2; margin-bottom: 1em; }}
+header .byline span {{ margin-right: 1.5em; color: #555; }}
+table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }}
+th, td {{ border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: left; }}
+th {{ background: #f2f2f2; font-weight: normal; }}
+.verdict {{ border: 2px solid #0072b2; background: #f3f8fc; padding: 0.4em 1em; margin: 1em 0 1.5em; }}
+figure svg {{ max-width: 100%; height: auto; }}
+@page {{ size: auto; margin: 14mm 12mm 16mm; @bottom-center {{ content: "page " counter(page) " of " counter(pages); font-size: 9pt; color: #555; }} }}
+@media print {{
+  body {{ max-width: none; margin: 0; font-size: 9pt; }}
+  tr, figure, .verdict {{ break-inside: avoid; page-break-inside: avoid; }}
+  h2 {{ break-after: avoid; page-break-after: avoid; }}
+}}
+</style>
+</head>
+<body>
+<header>
+<h1>{title}</h1>
+<p class="byline"><span>{date}</span><span>bridgebump {version}</span></p>
+</header>
+<section id="verdict" class="verdict">
+<h2>Findings</h2>
+{paras}
+<p>The worked example as a scenario report, with its allowable step: <a href="{case_page}">{case_page}</a>.</p>
+</section>
+<h2>Every number the paper prints, beside ours</h2>
+<p>Ours: the definitions of docs/model.md (Wk weighting, linear running RMS with τ = 1 s, the tire damper's impulse at a step, switched compliance). Alternatives: the Wd weighting, no weighting, the paper's assumption that a step changes no velocity, and its "new tires" throughout. Nothing is tuned to a printed value.</p>
+{t}
+<h2>The paper's Figs. 4–7, recomputed for both models</h2>
+{figs}
+</body>
+</html>
+"#,
+        title = escape(&meta.title),
+        date = escape(&meta.date),
+        version = env!("CARGO_PKG_VERSION"),
+        case_page = escape(case_page),
+    )
 }

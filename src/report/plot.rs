@@ -95,6 +95,17 @@ fn tick(v: f64, span: f64) -> String {
     }
 }
 
+/// The most legend entries drawn; beyond, the last line says how many
+/// more series there are.
+pub const MAX_LEGEND: usize = 10;
+
+/// One legend entry: label, colour, dashed or not.
+struct Entry {
+    label: String,
+    color: RGBAColor,
+    dashed: bool,
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     c: &Chart,
@@ -115,7 +126,47 @@ where
             .flat_map(|s| s.points.iter().map(|p| p.1))
             .chain(c.h_lines.iter().map(|h| h.1)),
     );
-    let mut chart = ChartBuilder::on(&root)
+    let mut entries: Vec<Entry> = Vec::new();
+    for (i, s) in c.series.iter().enumerate() {
+        if !s.label.is_empty() {
+            entries.push(Entry {
+                label: s.label.clone(),
+                color: colour(i).to_rgba(),
+                dashed: false,
+            });
+        }
+    }
+    let h_style = |i: usize| {
+        if i == 0 {
+            RGBColor(60, 60, 60).to_rgba()
+        } else {
+            colour(i + 3).to_rgba()
+        }
+    };
+    for (i, (label, _)) in c.h_lines.iter().enumerate() {
+        entries.push(Entry {
+            label: label.clone(),
+            color: h_style(i),
+            dashed: true,
+        });
+    }
+    for (label, _) in &c.v_lines {
+        entries.push(Entry {
+            label: label.clone(),
+            color: RGBColor(120, 120, 120).to_rgba(),
+            dashed: true,
+        });
+    }
+    // The legend goes in its own column to the right of the plot, so that
+    // it never covers data.
+    let (w, _) = root.dim_in_pixel();
+    let legend_w = if entries.is_empty() {
+        0
+    } else {
+        230.min(w / 3)
+    };
+    let (plot_area, legend_area) = root.split_horizontally(w - legend_w);
+    let mut chart = ChartBuilder::on(&plot_area)
         .caption(&c.title, ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(45)
@@ -139,44 +190,57 @@ where
                 s.points.iter().copied(),
                 color.stroke_width(2),
             ))
-            .map_err(|e| e.to_string())?
-            .label(&s.label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+            .map_err(|e| e.to_string())?;
         if s.markers {
             chart
                 .draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
                 .map_err(|e| e.to_string())?;
         }
     }
-    for (label, y) in &c.h_lines {
-        let style = BLACK.mix(0.6).stroke_width(1);
+    for (i, (_, y)) in c.h_lines.iter().enumerate() {
+        let style = h_style(i).stroke_width(2);
         chart
-            .draw_series(DashedLineSeries::new(vec![(x0, *y), (x1, *y)], 6, 4, style))
-            .map_err(|e| e.to_string())?
-            .label(label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            .draw_series(DashedLineSeries::new(vec![(x0, *y), (x1, *y)], 8, 5, style))
+            .map_err(|e| e.to_string())?;
     }
-    for (label, x) in &c.v_lines {
-        let style = RED.mix(0.7).stroke_width(1);
+    for (_, x) in &c.v_lines {
+        let style = RGBColor(120, 120, 120).stroke_width(2);
         chart
-            .draw_series(DashedLineSeries::new(vec![(*x, y0), (*x, y1)], 6, 4, style))
-            .map_err(|e| e.to_string())?
-            .label(label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            .draw_series(DashedLineSeries::new(vec![(*x, y0), (*x, y1)], 8, 5, style))
+            .map_err(|e| e.to_string())?;
     }
-    if c.series.iter().any(|s| !s.label.is_empty())
-        || !c.h_lines.is_empty()
-        || !c.v_lines.is_empty()
-    {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.4))
-            .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
+    let shown = if entries.len() > MAX_LEGEND {
+        MAX_LEGEND - 1
+    } else {
+        entries.len()
+    };
+    let top = 50;
+    for (k, e) in entries.iter().take(shown).enumerate() {
+        let y = top + 22 * k as i32;
+        let style = e.color.stroke_width(2);
+        if e.dashed {
+            for (a, b) in [(4, 11), (15, 22), (26, 32)] {
+                legend_area
+                    .draw(&PathElement::new(vec![(a, y), (b, y)], style))
+                    .map_err(|e| e.to_string())?;
+            }
+        } else {
+            legend_area
+                .draw(&PathElement::new(vec![(4, y), (32, y)], style))
+                .map_err(|e| e.to_string())?;
+        }
+        legend_area
+            .draw(&Text::new(e.label.clone(), (40, y - 7), ("sans-serif", 13)))
+            .map_err(|e| e.to_string())?;
+    }
+    if entries.len() > shown {
+        let y = top + 22 * shown as i32;
+        legend_area
+            .draw(&Text::new(
+                format!("… and {} more series", entries.len() - shown),
+                (4, y - 7),
+                ("sans-serif", 13),
+            ))
             .map_err(|e| e.to_string())?;
     }
     root.present().map_err(|e| e.to_string())?;
@@ -268,6 +332,43 @@ mod tests {
         assert_eq!(tick(0.25, 1.0), "0.2");
         assert_eq!(tick(0.327, 0.1), "0.33");
         assert_eq!(tick(38.12, 20.0), "38");
+    }
+
+    #[test]
+    fn many_series_keep_their_ticks_and_a_capped_legend() {
+        let chart = Chart {
+            title: "MTVV vs speed".into(),
+            x_label: "speed (km/h)".into(),
+            y_label: "MTVV (m/s²)".into(),
+            series: (0..100)
+                .map(|i| Series {
+                    label: format!("L' = {i} m"),
+                    points: vec![(40.0, 0.1 + 0.001 * i as f64), (120.0, 0.6)],
+                    markers: true,
+                })
+                .collect(),
+            h_lines: vec![("limit 1 m/s²".into(), 1.0)],
+            ..Chart::default()
+        };
+        let svg = svg_string(&chart, (900, 560)).unwrap();
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let texts: Vec<String> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("text"))
+            .map(|n| n.text().unwrap_or("").trim().to_string())
+            .collect();
+        let legend = texts.iter().filter(|t| t.starts_with("L' = ")).count();
+        assert_eq!(legend, MAX_LEGEND - 1, "legend entries: {texts:?}");
+        assert!(
+            texts.iter().any(|t| t == "… and 92 more series"),
+            "{texts:?}"
+        );
+        for tick in ["40", "80", "120"] {
+            assert!(
+                texts.iter().any(|t| t == tick),
+                "tick {tick} missing: {texts:?}"
+            );
+        }
     }
 
     #[test]
