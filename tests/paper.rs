@@ -153,7 +153,19 @@ fn paper_writes_every_printed_number_figures_and_report() {
     assert!(page.contains("id=\"verdict\"") && page.contains("@media print"));
 }
 
+/// The page parses (it is written as well-formed XHTML-compatible HTML).
+fn check_parses(html: &str) {
+    let opt = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..Default::default()
+    };
+    let doc = roxmltree::Document::parse_with_options(html, opt)
+        .unwrap_or_else(|e| panic!("the page does not parse: {e}"));
+    assert_eq!(doc.root_element().tag_name().name(), "html");
+}
+
 fn check_no_external_references(html: &str) {
+    check_parses(html);
     assert!(html.starts_with("<!DOCTYPE html>"));
     let without_ns = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
     for bad in ["http://", "https://", "<script", "<link", "<img", "url("] {
@@ -165,6 +177,7 @@ fn check_no_external_references(html: &str) {
 }
 
 fn check_self_contained(html: &str) {
+    check_parses(html);
     assert!(html.starts_with("<!DOCTYPE html>"));
     let without_ns = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
     for bad in ["http://", "https://", "<script", "<link", "<img", "url("] {

@@ -185,6 +185,17 @@ fn input_rows(v: &serde_json::Value) -> Vec<(String, String)> {
     rows
 }
 
+/// The governing criterion in words.
+fn governing_label(g: crate::design::allowable::Governing) -> &'static str {
+    use crate::design::allowable::Governing;
+    match g {
+        Governing::Mtvv => "MTVV limit",
+        Governing::MaxTireForce => "tire-force limit",
+        Governing::DynamicLoadFactor => "dynamic-load-factor limit",
+        Governing::LiftOff => "no-lift-off criterion",
+    }
+}
+
 /// The verdict box: the answer, the scenario's use of each criterion, and
 /// what the model's validity rests on.
 fn verdict(r: &RunRecord, allowable: Option<(&Criteria, &Allowable)>) -> String {
@@ -201,12 +212,7 @@ fn verdict(r: &RunRecord, allowable: Option<(&Criteria, &Allowable)>) -> String 
                 ),
                 _ => "No allowable value".into(),
             };
-            let gov = match a.governing.name() {
-                "mtvv" => "the MTVV limit",
-                "max_tire_force" => "the tire-force limit",
-                "dynamic_load_factor" => "the dynamic-load-factor limit",
-                _ => "wheel lift-off",
-            };
+            let gov = format!("the {}", governing_label(a.governing));
             s += &format!(
                 "<p class=\"answer\">{answer} — {gov} governs ({}).</p>\n",
                 escape(&criteria_summary(cr))
@@ -411,7 +417,10 @@ pub fn render(
                     format!("{:.2}", dh * 1e3),
                 ));
             }
-            rows.push(("governing criterion".into(), a.governing.name().into()));
+            rows.push((
+                "governing criterion".into(),
+                governing_label(a.governing).into(),
+            ));
             rows.push((
                 "MTVV at the allowable value (m/s²)".into(),
                 format!(
@@ -467,7 +476,7 @@ pub fn render(
         r#"<!DOCTYPE html>
 <html lang="en">
 <head>
-<meta charset="utf-8">
+<meta charset="utf-8"/>
 <title>{title}</title>
 <style>
 body {{ font-family: "DejaVu Sans", Arial, sans-serif; max-width: 920px; margin: 2em auto; color: #222; line-height: 1.35; }}
@@ -605,7 +614,7 @@ pub fn paper_report(
         r#"<!DOCTYPE html>
 <html lang="en">
 <head>
-<meta charset="utf-8">
+<meta charset="utf-8"/>
 <title>{title}</title>
 <style>
 body {{ font-family: "DejaVu Sans", Arial, sans-serif; max-width: 1100px; margin: 2em auto; color: #222; line-height: 1.35; }}
