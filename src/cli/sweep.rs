@@ -112,6 +112,22 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
         );
     }
     let plan = grid.plan(&base)?;
+    if plan.len() > 1_000_000 {
+        // A rough figure from the measured ~150 µs a case on one core.
+        let cores = c.threads.unwrap_or_else(rayon::current_num_threads).max(1);
+        let hours = plan.len() as f64 * 150e-6 * if c.allowable { 6.0 } else { 1.0 }
+            / cores as f64
+            / 3600.0;
+        let time = if hours < 1.0 {
+            format!("{:.0} min", hours * 60.0)
+        } else {
+            format!("{hours:.1} h")
+        };
+        eprintln!(
+            "warning: {} cases, roughly {time} on {cores} core(s); Ctrl-C stops it and removes the partial output",
+            plan.len()
+        );
+    }
     let task = if c.allowable {
         Task::Allowable(
             criteria(&c.criteria, &sc.criteria)?,
