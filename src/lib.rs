@@ -29,6 +29,7 @@ pub mod paper;
 pub mod profile;
 pub mod report;
 pub mod ride;
+pub mod roughness;
 pub mod scenario;
 pub mod solver;
 pub mod units;
