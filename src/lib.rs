@@ -24,6 +24,7 @@ pub mod comfort;
 pub mod design;
 pub mod error;
 pub mod io;
+pub mod measured;
 pub mod modes;
 pub mod paper;
 pub mod profile;

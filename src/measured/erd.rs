@@ -1,0 +1,296 @@
+//! ERD files (UMTRI's Engineering Research Division format). Line 1
+//! `ERDFILEV2.00`; line 2 comma-separated numbers — channels, records (−1:
+//! to the end of the data), …, and the sample interval in the sixth field;
+//! a text file has 7 fields (`NCHAN, NREC, -1, 1, 5, DX, -1,`), a binary one
+//! 6 (`NCHAN, NREC, -1, 4·NCHAN, 1, DX`) with its data as little-endian
+//! 4-byte floats in `NAME.bin` (or `NAME.erd.bin`) beside the header. Then
+//! keyword lines, the keyword in an 8-character left-justified field:
+//! `TITLE`, `UNITSNAM` and `SHORTNAM` (an 8-character column per channel),
+//! `XUNITS`, `XSTART`, others kept as metadata; `END`; then (text) the data,
+//! whitespace-separated, one record a line.
+
+use super::{MeasuredProfile, Track, length_unit};
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// Splits an 8-character-column field into its trimmed columns.
+fn columns(s: &str, n: usize) -> Vec<String> {
+    let chars: Vec<char> = s.chars().collect();
+    let mut out: Vec<String> = chars
+        .chunks(8)
+        .map(|c| c.iter().collect::<String>().trim().to_string())
+        .collect();
+    if out.len() < n {
+        // Some writers separate with single spaces instead of padding.
+        let words: Vec<String> = s.split_whitespace().map(String::from).collect();
+        if words.len() >= n {
+            out = words;
+        }
+    }
+    out.resize(n.max(out.len()), String::new());
+    out
+}
+
+/// The binary data file beside `header`: `NAME.bin`, or `NAME.erd.bin`.
+fn bin_path(header: &Path) -> Option<PathBuf> {
+    let a = header.with_extension("bin");
+    if a.is_file() {
+        return Some(a);
+    }
+    let b = PathBuf::from(format!("{}.bin", header.display()));
+    b.is_file().then_some(b)
+}
+
+/// Reads a text or binary ERD file.
+pub fn read(path: &Path) -> Result<MeasuredProfile> {
+    let bytes = std::fs::read(path).map_err(|e| Error::file(path, e))?;
+    let text = String::from_utf8_lossy(&bytes);
+    let mut lines = text.lines().enumerate();
+    let (_, first) = lines.next().ok_or_else(|| Error::file(path, "is empty"))?;
+    if !first.trim().to_ascii_uppercase().starts_with("ERDFILE") {
+        return Err(Error::file(
+            path,
+            format!("line 1: expected ERDFILEV2.00, got '{}'", first.trim()),
+        ));
+    }
+    let (_, second) = lines
+        .next()
+        .ok_or_else(|| Error::file(path, "line 2: missing"))?;
+    let fields: Vec<&str> = second
+        .split(',')
+        .map(str::trim)
+        .filter(|f| !f.is_empty())
+        .collect();
+    let num = |k: usize, what: &str| -> Result<f64> {
+        fields
+            .get(k)
+            .ok_or_else(|| Error::file(path, format!("line 2: missing field {} ({what})", k + 1)))?
+            .parse::<f64>()
+            .map_err(|_| {
+                Error::file(
+                    path,
+                    format!(
+                        "line 2: field {} ({what}) '{}' is not a number",
+                        k + 1,
+                        fields[k]
+                    ),
+                )
+            })
+    };
+    let nchan = num(0, "channels")?;
+    let nrec = num(1, "records")?;
+    let dx = num(5, "sample interval")?;
+    if nchan.is_nan() || nchan < 1.0 || nchan.fract() != 0.0 || nchan > 10_000.0 {
+        return Err(Error::file(path, format!("line 2: {nchan} channels")));
+    }
+    let nchan = nchan as usize;
+    if !dx.is_finite() || dx <= 0.0 {
+        return Err(Error::file(
+            path,
+            format!("line 2: sample interval {dx} must be positive"),
+        ));
+    }
+    let binary = fields.len() == 6;
+    let (mut title, mut units, mut names, mut xunits, mut xstart) = (
+        String::new(),
+        vec![String::new(); nchan],
+        Vec::new(),
+        "m".to_string(),
+        0.0,
+    );
+    let mut metadata = Vec::new();
+    let mut data_start = None;
+    for (i, line) in lines.by_ref() {
+        let key: String = line
+            .chars()
+            .take(8)
+            .collect::<String>()
+            .trim()
+            .to_ascii_uppercase();
+        let rest: String = line.chars().skip(8).collect();
+        match key.as_str() {
+            "END" => {
+                data_start = Some(i + 1);
+                break;
+            }
+            "TITLE" => title = rest.trim().to_string(),
+            "UNITSNAM" => units = columns(&rest, nchan),
+            "SHORTNAM" => names = columns(&rest, nchan),
+            "XUNITS" => xunits = rest.trim().to_string(),
+            "XSTART" => {
+                xstart = rest.trim().parse().map_err(|_| {
+                    Error::file(
+                        path,
+                        format!("line {}: XSTART '{}' is not a number", i + 1, rest.trim()),
+                    )
+                })?
+            }
+            "" => {}
+            _ => metadata.push((key, rest.trim().to_string())),
+        }
+    }
+    let data_start = data_start.ok_or_else(|| Error::file(path, "no END line before the data"))?;
+    let xf = length_unit(&xunits)
+        .ok_or_else(|| Error::file(path, format!("XUNITS: unknown unit '{xunits}'")))?;
+    let scale: Vec<f64> = units
+        .iter()
+        .take(nchan)
+        .enumerate()
+        .map(|(j, u)| {
+            if u.is_empty() {
+                Ok(xf)
+            } else {
+                length_unit(u).ok_or_else(|| {
+                    Error::file(
+                        path,
+                        format!("UNITSNAM: unknown unit '{u}' for channel {}", j + 1),
+                    )
+                })
+            }
+        })
+        .collect::<Result<_>>()?;
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); nchan];
+    if binary {
+        let bp = bin_path(path).ok_or_else(|| {
+            Error::file(
+                path,
+                format!(
+                    "binary ERD: no data file {} beside it",
+                    path.with_extension("bin").display()
+                ),
+            )
+        })?;
+        let data = std::fs::read(&bp).map_err(|e| Error::file(&bp, e))?;
+        let rec = 4 * nchan;
+        if data.len() % rec != 0 {
+            return Err(Error::file(
+                &bp,
+                format!(
+                    "{} bytes is not a whole number of {rec}-byte records",
+                    data.len()
+                ),
+            ));
+        }
+        let n = data.len() / rec;
+        if nrec >= 0.0 && nrec as usize != n {
+            return Err(Error::file(
+                &bp,
+                format!("{n} records where the header says {nrec}"),
+            ));
+        }
+        for r in data.chunks_exact(rec) {
+            for (j, b) in r.chunks_exact(4).enumerate() {
+                let v = f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64;
+                cols[j].push(v * scale[j]);
+            }
+        }
+    } else {
+        for (i, line) in text.lines().enumerate().skip(data_start) {
+            let t = line.trim();
+            if t.is_empty() {
+                continue;
+            }
+            let vals: Vec<&str> = t.split_whitespace().collect();
+            if vals.len() != nchan {
+                return Err(Error::file(
+                    path,
+                    format!("line {}: {} values, expected {nchan}", i + 1, vals.len()),
+                ));
+            }
+            for (j, v) in vals.iter().enumerate() {
+                let x: f64 = v.parse().map_err(|_| {
+                    Error::file(path, format!("line {}: '{v}' is not a number", i + 1))
+                })?;
+                cols[j].push(x * scale[j]);
+            }
+        }
+        if nrec >= 0.0 && nrec as usize != cols[0].len() {
+            return Err(Error::file(
+                path,
+                format!("{} records where line 2 says {nrec}", cols[0].len()),
+            ));
+        }
+    }
+    if names.iter().all(|n| n.is_empty()) {
+        names = (1..=nchan).map(|k| format!("ch{k}")).collect();
+    }
+    let p = MeasuredProfile {
+        start_m: xstart * xf,
+        dx_m: dx * xf,
+        tracks: cols
+            .into_iter()
+            .enumerate()
+            .map(|(j, z_m)| Track {
+                name: if names[j].is_empty() {
+                    format!("ch{}", j + 1)
+                } else {
+                    names[j].clone()
+                },
+                z_m,
+            })
+            .collect(),
+        title,
+        metadata,
+    };
+    p.validate(&path.display().to_string())?;
+    Ok(p)
+}
+
+fn pad8(s: &str) -> String {
+    format!("{:<8}", s.chars().take(8).collect::<String>())
+}
+
+/// Writes a text ERD (`binary`: the header `path` and its data in
+/// `NAME.bin`), in metres.
+pub fn write(p: &MeasuredProfile, path: &Path, binary: bool) -> Result<()> {
+    p.validate("profile")?;
+    let n = p.tracks.len();
+    let mut head = String::from("ERDFILEV2.00\n");
+    if binary {
+        head += &format!("{n}, {}, -1, {}, 1, {}\n", p.len(), 4 * n, p.dx_m);
+    } else {
+        head += &format!("{n}, {}, -1, 1, 5, {}, -1,\n", p.len(), p.dx_m);
+    }
+    head += &format!("{}{}\n", pad8("TITLE"), p.title);
+    head += &format!(
+        "{}{}\n",
+        pad8("UNITSNAM"),
+        p.tracks.iter().map(|_| pad8("m")).collect::<String>()
+    );
+    head += &format!(
+        "{}{}\n",
+        pad8("SHORTNAM"),
+        p.tracks.iter().map(|t| pad8(&t.name)).collect::<String>()
+    );
+    head += &format!("{}m\n", pad8("XUNITS"));
+    head += &format!("{}{}\n", pad8("XSTART"), p.start_m);
+    for (k, v) in &p.metadata {
+        head += &format!("{}{v}\n", pad8(k));
+    }
+    head += "END\n";
+    if binary {
+        let bin = path.with_extension("bin");
+        crate::io::write_atomic(&bin, |w| {
+            for i in 0..p.len() {
+                for t in &p.tracks {
+                    w.write_all(&(t.z_m[i] as f32).to_le_bytes())?;
+                }
+            }
+            Ok(())
+        })?;
+        crate::io::write_atomic(path, |w| w.write_all(head.as_bytes()))
+    } else {
+        crate::io::write_atomic(path, |w| {
+            w.write_all(head.as_bytes())?;
+            for i in 0..p.len() {
+                let row: Vec<String> = p
+                    .tracks
+                    .iter()
+                    .map(|t| format!("{:.9e}", t.z_m[i]))
+                    .collect();
+                writeln!(w, "{}", row.join(" "))?;
+            }
+            Ok(())
+        })
+    }
+}
