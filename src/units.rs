@@ -30,6 +30,8 @@ pub enum Kind {
     Acceleration,
     /// Frequency, Hz.
     Frequency,
+    /// A roughness index, m/km.
+    Roughness,
     /// A plain number (no unit).
     Number,
 }
@@ -54,6 +56,7 @@ impl Kind {
             Kind::Time => "s",
             Kind::Acceleration => "m/s²",
             Kind::Frequency => "Hz",
+            Kind::Roughness => "m/km",
             Kind::Number => "",
         }
     }
@@ -107,6 +110,8 @@ impl Kind {
             Kind::Time => &[("ms", 1e-3), ("s", 1.0), ("min", 60.0), ("h", 3600.0)],
             Kind::Acceleration => &[("m/s^2", 1.0), ("m/s²", 1.0), ("m/s2", 1.0), ("g", G)],
             Kind::Frequency => &[("kHz", 1e3), ("Hz", 1.0)],
+            // 1 m/km = 1 mm/m; 1 in/mi = 0.0254 m / 1.609344 km.
+            Kind::Roughness => &[("m/km", 1.0), ("mm/m", 1.0), ("in/mi", 0.0254 / 1.609_344)],
             Kind::Number => &[],
         }
     }

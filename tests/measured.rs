@@ -172,3 +172,68 @@ fn csv_profiles_in_feet_and_inches_and_bad_ones() {
     let e = MeasuredProfile::read(&f).unwrap_err().to_string();
     assert!(e.contains("line 3") && e.contains("abc"), "{e}");
 }
+
+#[test]
+fn a_single_step_accumulates_3_44_times_its_height() {
+    // ASTM E1926 / Sayers: over a long flat profile a step of height h
+    // accumulates a rectified slope ∫RS dx ≈ 3.44·h with the 250 mm moving
+    // average (3.46·h without it, at 0.25 m samples).
+    use bridgebump::roughness::iri::rectified_slope;
+    let h = 0.01;
+    for (dx, factor) in [(0.025, 3.44), (0.25, 3.46)] {
+        let n = (300.0 / dx) as usize;
+        let z: Vec<f64> = (0..n)
+            .map(|i| if i as f64 * dx >= 100.0 { h } else { 0.0 })
+            .collect();
+        let rs = rectified_slope(&z, dx).unwrap();
+        let acc = rs.iter().sum::<f64>() * dx;
+        assert!(
+            (acc / (factor * h) - 1.0).abs() < 5e-3,
+            "dx {dx}: {acc} vs {factor}·h"
+        );
+    }
+}
+
+#[test]
+fn iri_command_json_follows_the_contract() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("p.csv");
+    let p = sample(4001, 0.05); // 200 m
+    p.write(&f, false).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_bridgebump"))
+        .args([
+            "iri",
+            "--input",
+            f.to_str().unwrap(),
+            "--segment",
+            "30m",
+            "--continuous",
+            "25ft",
+            "--alr",
+            "1m/km",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["tracks"], serde_json::json!(["left", "right"]));
+    assert_eq!(v["sample_interval_m"], 0.05);
+    let segs = v["segments"].as_array().unwrap();
+    assert_eq!(segs.len(), 7, "6 of 30 m and a partial one of 20 m");
+    assert_eq!(segs[0]["start_m"], 12.5);
+    assert!(segs[6]["partial"].as_bool().unwrap() && !segs[0]["partial"].as_bool().unwrap());
+    // The overall IRI is the library's; MRI is the mean of left and right.
+    let left = iri_m_km(&p.track("left").unwrap().z_m, 0.05).unwrap();
+    let right = iri_m_km(&p.track("right").unwrap().z_m, 0.05).unwrap();
+    assert!((v["overall"]["iri_m_km"]["left"].as_f64().unwrap() / left - 1.0).abs() < 1e-12);
+    assert!((v["overall"]["mri_m_km"].as_f64().unwrap() - 0.5 * (left + right)).abs() < 1e-12);
+    assert!(v["overall"]["hri_m_km"].as_f64().is_some());
+    assert!((v["continuous"]["base_length_m"].as_f64().unwrap() - 7.6).abs() < 0.05);
+    assert!(v["continuous"]["peak_m_km"]["left"].as_f64().unwrap() >= left * 0.99);
+    assert!(v["localized_roughness"].as_array().is_some());
+}

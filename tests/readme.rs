@@ -56,6 +56,16 @@ fn workdir() -> tempfile::TempDir {
         raw += &format!("{a}\n");
     }
     std::fs::write(d.path().join("seat.csv"), seat).unwrap();
+    let mut road = String::from("station_m,left_m,right_m\n");
+    for k in 0..4001 {
+        let x = k as f64 * 0.05;
+        road += &format!(
+            "{x},{},{}\n",
+            0.003 * (0.9 * x).sin(),
+            0.003 * (0.9 * x + 1.0).sin()
+        );
+    }
+    std::fs::write(d.path().join("road.csv"), road).unwrap();
     std::fs::write(d.path().join("raw.csv"), raw).unwrap();
     d
 }

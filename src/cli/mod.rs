@@ -20,6 +20,7 @@ macro_rules! outln {
 mod allowable;
 mod args;
 mod comfort;
+mod iri;
 mod modes;
 mod paper;
 mod report;
@@ -32,6 +33,7 @@ use anyhow::Context;
 use bridgebump::scenario::Case;
 use clap::{Parser, Subcommand};
 use comfort::*;
+use iri::*;
 use modes::*;
 use paper::*;
 use report::*;
@@ -109,6 +111,12 @@ pub(crate) enum Command {
                             bridgebump comfort --input seat.csv --column az_m_s2 --weighting Wb --json\n  \
                             bridgebump comfort --input raw.csv --fs 1000")]
     Comfort(ComfortCmd),
+    /// IRI, MRI and HRI of a measured profile (ERD or CSV): segments, continuous index, localized roughness.
+    #[command(
+        after_help = "Examples:\n  bridgebump iri --input road.csv --segment 20m --json\n  \
+                            bridgebump iri --input road.csv --segment 0.1mi --continuous 25ft --alr 125in/mi --units us"
+    )]
+    Iri(IriCmd),
     /// Weighting factors |W(f)| of an ISO 2631-1 / BS 6841 weighting.
     #[command(
         after_help = "Examples:\n  bridgebump weighting --name Wk --frequencies 1,4,8,16\n  \
@@ -175,6 +183,7 @@ pub fn main() {
         Command::Modes(c) => cmd_modes(c),
         Command::Comfort(c) => cmd_comfort(c),
         Command::Weighting(c) => cmd_weighting(c),
+        Command::Iri(c) => cmd_iri(c),
     };
     let result = result.and_then(|()| {
         std::io::stdout()

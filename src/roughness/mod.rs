@@ -3,4 +3,5 @@
 //! Sayers (World Bank Technical Paper 46), the quarter-car "Golden Car"
 //! simulated at 80 km/h over the profile's slope.
 
+pub mod indices;
 pub mod iri;

@@ -1,0 +1,192 @@
+//! `bridgebump iri`: IRI, MRI, HRI of a measured profile in segments, the
+//! continuous index and areas of localized roughness.
+
+use anyhow::Result;
+use bridgebump::measured::MeasuredProfile;
+use bridgebump::roughness::indices::{Stretch, indices};
+use bridgebump::units::{self, Kind};
+use clap::Args;
+use std::path::PathBuf;
+
+use super::args::*;
+
+#[derive(Args)]
+pub(crate) struct IriCmd {
+    /// Profile: .erd (text or binary) or .csv (station and one column per track, units in the headers)
+    #[arg(long, value_name = "FILE")]
+    pub(crate) input: PathBuf,
+    /// Fixed-segment length (e.g. 20m, 0.1mi, 528ft); the last, shorter segment is marked partial
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    pub(crate) segment: Option<f64>,
+    /// Continuous IRI over this base length (e.g. 25ft = 7.62 m)
+    #[arg(long, value_name = "BASE", value_parser = units::clap_parser(Kind::Length))]
+    pub(crate) continuous: Option<f64>,
+    /// Areas of localized roughness above this continuous index (e.g. 125in/mi, 2m/km); needs --continuous
+    #[arg(long, value_name = "THRESHOLD", value_parser = units::clap_parser(Kind::Roughness))]
+    pub(crate) alr: Option<f64>,
+    #[command(flatten)]
+    pub(crate) units: UnitsArg,
+    /// Print one JSON object (always SI)
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Write the segment table as CSV
+    #[arg(long, value_name = "FILE.csv")]
+    pub(crate) output: Option<PathBuf>,
+}
+
+fn stretch_json(s: &Stretch, segment: bool) -> serde_json::Value {
+    let mut v = serde_json::json!({ "iri_m_km": s.iri_m_km });
+    let o = v.as_object_mut().expect("an object");
+    if let Some(m) = s.mri_m_km {
+        o.insert("mri_m_km".into(), m.into());
+    }
+    if let Some(h) = s.hri_m_km {
+        o.insert("hri_m_km".into(), h.into());
+    }
+    if segment {
+        o.insert("start_m".into(), s.start_m.into());
+        o.insert("end_m".into(), s.end_m.into());
+        o.insert("partial".into(), s.partial.into());
+    }
+    if s.gap {
+        o.insert("gap".into(), true.into());
+    }
+    v
+}
+
+pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
+    if let Some(p) = &c.output {
+        bridgebump::io::check_output_path("--output", p)?;
+    }
+    let u = c.units.system()?;
+    let p = MeasuredProfile::read(&c.input)?;
+    let ix = indices(&p, c.segment, c.continuous, c.alr)?;
+    if let Some(path) = &c.output {
+        let (len_name, lf) = u.column("station_m");
+        let us = u == units::System::Us;
+        let (idx_unit, f) = if us { ("in_mi", 63.36) } else { ("m_km", 1.0) };
+        bridgebump::io::write_atomic(path, |w| {
+            let mut head = vec![
+                format!("start_{len_name}").replace("station_", ""),
+                format!("end_{len_name}").replace("station_", ""),
+            ];
+            for t in &ix.tracks {
+                head.push(format!("iri_{t}_{idx_unit}"));
+            }
+            head.extend([
+                format!("mri_{idx_unit}"),
+                format!("hri_{idx_unit}"),
+                "partial".into(),
+                "gap".into(),
+            ]);
+            writeln!(w, "{}", head.join(","))?;
+            let cell = |v: Option<f64>| v.map_or(String::new(), |x| format!("{}", x * f));
+            for s in &ix.segments {
+                let mut row = vec![format!("{}", s.start_m * lf), format!("{}", s.end_m * lf)];
+                for t in &ix.tracks {
+                    row.push(cell(s.iri_m_km[t]));
+                }
+                row.extend([
+                    cell(s.mri_m_km),
+                    cell(s.hri_m_km),
+                    s.partial.to_string(),
+                    s.gap.to_string(),
+                ]);
+                writeln!(w, "{}", row.join(","))?;
+            }
+            Ok(())
+        })?;
+    }
+    if c.json {
+        let mut v = serde_json::json!({
+            "input": c.input.display().to_string(),
+            "tracks": ix.tracks,
+            "sample_interval_m": p.dx_m,
+            "start_m": p.start_m,
+            "length_m": p.length_m(),
+            "overall": stretch_json(&ix.overall, false),
+            "segments": ix.segments.iter().map(|s| stretch_json(s, true)).collect::<Vec<_>>(),
+            "gaps": p.gaps().into_iter().map(|(t, n)| serde_json::json!({"track": t, "missing_samples": n})).collect::<Vec<_>>(),
+        });
+        let o = v.as_object_mut().expect("an object");
+        if let Some(cont) = &ix.continuous {
+            o.insert("continuous".into(), serde_json::to_value(cont)?);
+        }
+        if c.alr.is_some() {
+            o.insert(
+                "localized_roughness".into(),
+                serde_json::to_value(&ix.localized)?,
+            );
+        }
+        outln!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    let us = u == units::System::Us;
+    let idx = |v: Option<f64>| match v {
+        None => "—".to_string(),
+        Some(x) if us => format!("{:.1} in/mi", x * 63.36),
+        Some(x) => format!("{x:.2} m/km"),
+    };
+    outln!(
+        "{}: {} track(s) ({}), {} samples every {}, from station {} ({} long)",
+        c.input.display(),
+        ix.tracks.len(),
+        ix.tracks.join(", "),
+        p.len(),
+        u.length(p.dx_m, 4),
+        u.length(p.start_m, 2),
+        u.length(p.length_m(), 1)
+    );
+    let line = |label: &str, s: &Stretch| {
+        let mut parts: Vec<String> = ix
+            .tracks
+            .iter()
+            .map(|t| format!("{t} {}", idx(s.iri_m_km[t])))
+            .collect();
+        if s.mri_m_km.is_some() {
+            parts.push(format!("MRI {}", idx(s.mri_m_km)));
+            parts.push(format!("HRI {}", idx(s.hri_m_km)));
+        }
+        format!(
+            "  {label}: IRI {}{}",
+            parts.join(", "),
+            if s.partial { " (partial)" } else { "" }
+        )
+    };
+    outln!("{}", line("overall", &ix.overall));
+    for s in &ix.segments {
+        outln!(
+            "{}",
+            line(
+                &format!("{} – {}", u.length(s.start_m, 1), u.length(s.end_m, 1)),
+                s
+            )
+        );
+    }
+    if let Some(cont) = &ix.continuous {
+        for t in &ix.tracks {
+            if let (Some(pk), Some(at)) = (cont.peak_m_km.get(t), cont.peak_at_m.get(t)) {
+                outln!(
+                    "  continuous IRI over {} ({t}): peak {} at station {}",
+                    u.length(cont.base_length_m, 2),
+                    idx(Some(*pk)),
+                    u.length(*at, 1)
+                );
+            }
+        }
+    }
+    if c.alr.is_some() {
+        outln!("  areas of localized roughness: {}", ix.localized.len());
+        for a in &ix.localized {
+            outln!(
+                "    {}: {} – {} ({}), peak {}",
+                a.track,
+                u.length(a.start_m, 1),
+                u.length(a.end_m, 1),
+                u.length(a.length_m, 1),
+                idx(Some(a.peak_m_km))
+            );
+        }
+    }
+    Ok(())
+}
