@@ -24,6 +24,9 @@ pub(crate) struct IriCmd {
     /// Areas of localized roughness above this continuous index (e.g. 125in/mi, 2m/km); needs --continuous
     #[arg(long, value_name = "THRESHOLD", value_parser = units::clap_parser(Kind::Roughness))]
     pub(crate) alr: Option<f64>,
+    /// Rolling straightedge length (e.g. 10ft): the largest midpoint deviation from the chord
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    pub(crate) straightedge: Option<f64>,
     #[command(flatten)]
     pub(crate) units: UnitsArg,
     /// Print one JSON object (always SI)
@@ -61,6 +64,10 @@ pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
     let u = c.units.system()?;
     let p = MeasuredProfile::read(&c.input)?;
     let ix = indices(&p, c.segment, c.continuous, c.alr)?;
+    let se = match c.straightedge {
+        Some(l) => Some(bridgebump::roughness::indices::straightedge(&p, l)?),
+        None => None,
+    };
     if let Some(path) = &c.output {
         let (len_name, lf) = u.column("station_m");
         let us = u == units::System::Us;
@@ -118,6 +125,20 @@ pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
                 serde_json::to_value(&ix.localized)?,
             );
         }
+        if let (Some(l), Some(se)) = (c.straightedge, &se) {
+            let max: serde_json::Map<String, serde_json::Value> = se
+                .iter()
+                .map(|(t, d, _)| (t.clone(), (*d).into()))
+                .collect();
+            let at: serde_json::Map<String, serde_json::Value> = se
+                .iter()
+                .map(|(t, _, x)| (t.clone(), (*x).into()))
+                .collect();
+            o.insert(
+                "straightedge".into(),
+                serde_json::json!({ "length_m": l, "max_deviation_m": max, "at_m": at }),
+            );
+        }
         outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
@@ -173,6 +194,16 @@ pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
                     u.length(*at, 1)
                 );
             }
+        }
+    }
+    if let (Some(l), Some(se)) = (c.straightedge, &se) {
+        for (t, d, at) in se {
+            outln!(
+                "  straightedge {} ({t}): largest deviation {} at station {}",
+                u.length(l, 2),
+                u.small_length(*d),
+                u.length(*at, 1)
+            );
         }
     }
     if c.alr.is_some() {

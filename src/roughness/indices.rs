@@ -257,3 +257,114 @@ pub fn indices(
         localized,
     })
 }
+
+/// A rolling straightedge of `length_m` on two wheels: at each position the
+/// deviation of the profile at the midpoint from the chord joining its two
+/// ends (positive: the profile above the chord). Returns the largest
+/// |deviation| (m) and the midpoint station (m) for each track; gaps skip
+/// the positions they touch.
+pub fn straightedge(p: &MeasuredProfile, length_m: f64) -> Result<Vec<(String, f64, f64)>> {
+    crate::error::positive("--straightedge", length_m)?;
+    let w = ((length_m / p.dx_m / 2.0).round() as usize).max(1) * 2;
+    if w >= p.len() {
+        return Err(Error::invalid(
+            "--straightedge",
+            format!("{length_m} m is longer than the profile"),
+        ));
+    }
+    Ok(p.tracks
+        .iter()
+        .map(|t| {
+            let z = &t.z_m;
+            let (mut best, mut at) = (0.0f64, f64::NAN);
+            for i in 0..z.len() - w {
+                let d = z[i + w / 2] - 0.5 * (z[i] + z[i + w]);
+                if d.abs() > best {
+                    best = d.abs();
+                    at = p.start_m + (i + w / 2) as f64 * p.dx_m;
+                }
+            }
+            (t.name.clone(), best, at)
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::measured::Track;
+
+    fn profile(z: Vec<f64>, dx: f64) -> MeasuredProfile {
+        MeasuredProfile {
+            start_m: 0.0,
+            dx_m: dx,
+            tracks: vec![Track {
+                name: "left".into(),
+                z_m: z,
+            }],
+            title: String::new(),
+            metadata: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn straightedge_of_a_bump_and_a_step() {
+        let dx = 0.01;
+        // A triangular bump 5 mm high and 0.6 m long at 20 m: a 3.048 m (10 ft)
+        // straightedge centred on it rests on flat road at both ends, so the
+        // deviation at the midpoint is the bump's height, at 20 m.
+        let z: Vec<f64> = (0..4000)
+            .map(|i| {
+                let x = i as f64 * dx;
+                (0.005 * (1.0 - (x - 20.0).abs() / 0.3)).max(0.0)
+            })
+            .collect();
+        let r = straightedge(&profile(z, dx), 3.048).unwrap();
+        assert!((r[0].1 - 0.005).abs() < 1e-12, "{}", r[0].1);
+        assert!((r[0].2 - 20.0).abs() < 1e-9);
+        // A step of h: with the step between the ends, the midpoint is h/2
+        // from the chord.
+        let h = 0.008;
+        let z: Vec<f64> = (0..4000).map(|i| if i >= 2000 { h } else { 0.0 }).collect();
+        let r = straightedge(&profile(z, dx), 3.048).unwrap();
+        assert!((r[0].1 - h / 2.0).abs() < 1e-12, "{}", r[0].1);
+    }
+
+    #[test]
+    fn continuous_index_of_a_step_and_localized_roughness() {
+        // A step of h on a flat road accumulates ∫RS dx ≈ 3.44·h in all (the
+        // IRI tests), spread over the Golden Car's decay (≈ 1/(ζ·ω) = 0.33 s,
+        // 7 m at 80 km/h): a 7.62 m window can hold at most all of it,
+        // 3.44·h/7.62 m, and holds most of it. The peak must equal the
+        // largest centred window mean of the rectified slope computed
+        // directly, and the step is the only area above half the peak.
+        let dx = 0.025;
+        let h = 0.01;
+        let n = (200.0 / dx) as usize;
+        let z: Vec<f64> = (0..n)
+            .map(|i| if i as f64 * dx >= 100.0 { h } else { 0.0 })
+            .collect();
+        let p = profile(z.clone(), dx);
+        let bound = 3.44 * h / 7.625 * 1e3;
+        let rs = super::super::iri::rectified_slope(&z, dx).unwrap();
+        let w = (7.62 / dx).round() as usize;
+        let direct = (0..rs.len() - w)
+            .map(|a| 1e3 * rs[a..a + w].iter().sum::<f64>() / w as f64)
+            .fold(0.0, f64::max);
+        let ix = indices(&p, None, Some(7.62), Some(0.5 * direct)).unwrap();
+        let c = ix.continuous.unwrap();
+        let peak = c.peak_m_km["left"];
+        assert!(
+            (peak / direct - 1.0).abs() < 1e-9,
+            "peak {peak} vs direct {direct}"
+        );
+        assert!(
+            peak <= bound * 1.005 && peak > 0.6 * bound,
+            "peak {peak}, bound {bound}"
+        );
+        assert!((c.peak_at_m["left"] - 100.0).abs() < 7.62);
+        assert_eq!(ix.localized.len(), 1);
+        let a = &ix.localized[0];
+        assert!(a.start_m < 100.0 && a.end_m > 100.0, "{a:?}");
+    }
+}
