@@ -197,13 +197,30 @@ impl Evaluator {
     /// An evaluator for `model` with `comfort` settings (the model is
     /// rebuilt with the comfort filters when it lacks them).
     pub fn new(model: Model, comfort: ComfortOptions) -> Result<Evaluator> {
-        let nt = model.n_tires();
         let filters = comfort_filters(&comfort);
         let model = if model.filters == filters {
             model
         } else {
             Model::with_rider_filters(model.multibody, model.roadway, model.dt_s, filters)?
         };
+        Evaluator::with_model(model, comfort)
+    }
+
+    /// An evaluator built from the vehicle, roadway and `dt`, its model
+    /// prepared once with the comfort filters appended.
+    pub fn build(
+        multibody: crate::vehicle::Multibody,
+        roadway: crate::solver::Roadway,
+        dt_s: f64,
+        comfort: ComfortOptions,
+    ) -> Result<Evaluator> {
+        let model = Model::with_rider_filters(multibody, roadway, dt_s, comfort_filters(&comfort))?;
+        Evaluator::with_model(model, comfort)
+    }
+
+    /// The evaluator of a model that already carries `comfort`'s filters.
+    fn with_model(model: Model, comfort: ComfortOptions) -> Result<Evaluator> {
+        let nt = model.n_tires();
         let weighted_at = comfort.weighting.map(|_| 0);
         let wf_at = comfort.msdv.then_some(usize::from(weighted_at.is_some()));
         Ok(Evaluator {

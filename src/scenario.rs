@@ -529,8 +529,10 @@ impl Case {
     /// An evaluator for this case (MSDV included when `msdv`); a result that
     /// overflows names the extreme inputs.
     pub fn evaluator(&self, msdv: bool) -> Result<crate::ride::Evaluator> {
-        let mut ev = crate::ride::Evaluator::new(
-            self.model()?,
+        let mut ev = crate::ride::Evaluator::build(
+            Multibody::preset(self.vehicle, &self.params),
+            self.roadway,
+            self.dt_s,
             ComfortOptions {
                 msdv,
                 ..self.comfort

@@ -88,7 +88,7 @@ pub(crate) fn cmd_allowable(c: AllowableCmd) -> Result<()> {
         }
         _ => {}
     }
-    print_warnings(&case);
+    let warnings = print_warnings(&case);
     let cr = criteria(&c.criteria, &sc.criteria)?;
     let mut ev = case.evaluator(true)?;
     let a = bridgebump::design::allowable(&case, &cr, &mut ev, SearchOptions::default())?;
@@ -102,7 +102,7 @@ pub(crate) fn cmd_allowable(c: AllowableCmd) -> Result<()> {
         if let Some(o) = v.as_object_mut() {
             o.insert("inputs".into(), case.inputs_json());
             o.insert("criteria".into(), serde_json::json!(criteria_summary(&cr)));
-            o.insert("warnings".into(), serde_json::json!(case.warnings()));
+            o.insert("warnings".into(), serde_json::json!(warnings));
         }
         outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {

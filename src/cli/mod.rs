@@ -126,10 +126,12 @@ pub(crate) enum Command {
 }
 
 /// Prints the plausibility warnings of `case`, one line each, on stderr.
-pub(crate) fn print_warnings(case: &Case) {
-    for w in case.warnings() {
+pub(crate) fn print_warnings(case: &Case) -> Vec<bridgebump::scenario::Warning> {
+    let ws = case.warnings();
+    for w in &ws {
         eprintln!("warning: {}", w.message);
     }
+    ws
 }
 
 /// Parses the arguments, runs the command, prints errors as one line.

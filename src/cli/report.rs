@@ -43,7 +43,7 @@ pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
     }
     let sc = c.case.scenario()?;
     let case = sc.resolve()?;
-    print_warnings(&case);
+    let _ = print_warnings(&case);
     let rec = bridgebump::report::figures::record_run(&case)?;
     let ms = bridgebump::modes::of_vehicle(case.vehicle, &case.params)?;
     let given = c.allowable || c.criteria.settings().any() || sc.criteria.any();

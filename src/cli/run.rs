@@ -24,11 +24,15 @@ pub(crate) struct RunCmd {
     pub(crate) csv: Option<PathBuf>,
 }
 
-pub(crate) fn metrics_json(case: &Case, m: &RunMetrics) -> serde_json::Value {
+pub(crate) fn metrics_json(
+    case: &Case,
+    m: &RunMetrics,
+    warnings: &[bridgebump::scenario::Warning],
+) -> serde_json::Value {
     let mut v = serde_json::to_value(m).expect("metrics serialise");
     if let Some(o) = v.as_object_mut() {
         o.insert("inputs".into(), case.inputs_json());
-        o.insert("warnings".into(), serde_json::json!(case.warnings()));
+        o.insert("warnings".into(), serde_json::json!(warnings));
     }
     v
 }
@@ -97,7 +101,7 @@ pub(crate) fn cmd_run(c: RunCmd) -> Result<()> {
         bridgebump::io::check_output_path("--output", p)?;
     }
     let case = c.case.scenario()?.resolve()?;
-    print_warnings(&case);
+    let warnings = print_warnings(&case);
     // With --csv the recorded run's metrics are the run's: simulate once for them.
     let rec = match &c.csv {
         Some(_) => Some(bridgebump::report::figures::record_run(&case)?),
@@ -144,7 +148,7 @@ pub(crate) fn cmd_run(c: RunCmd) -> Result<()> {
     if c.json {
         outln!(
             "{}",
-            serde_json::to_string_pretty(&metrics_json(&case, &m))?
+            serde_json::to_string_pretty(&metrics_json(&case, &m, &warnings))?
         );
     } else {
         print_summary(&case, &m, u);

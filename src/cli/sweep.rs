@@ -75,7 +75,7 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
     }
     let sc = c.case.scenario()?;
     let base = sc.resolve()?;
-    print_warnings(&base);
+    let _ = print_warnings(&base);
     let axis = |flag: &str, v: &Option<String>| -> Result<Vec<f64>> {
         Ok(match v {
             Some(s) => parse_axis(flag, s)?,
@@ -172,9 +172,12 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
                 256,
                 |p, o| {
                     let cells = row(p, o).into_iter().zip(&conv).map(|(cell, (_, f))| {
+                        if *f == 1.0 {
+                            return cell;
+                        }
                         match cell.parse::<f64>() {
-                            Ok(v) if *f != 1.0 => format!("{}", v * f),
-                            _ => cell,
+                            Ok(v) => format!("{}", v * f),
+                            Err(_) => cell,
                         }
                     });
                     wr.write_record(cells)

@@ -26,9 +26,13 @@ pub struct RunRecord {
 
 /// Runs `case` and records it.
 pub fn record_run(case: &Case) -> Result<RunRecord> {
-    let model = case.model()?;
     let drive = case.drive();
-    let mut ev = Evaluator::new(model, case.comfort)?;
+    let mut ev = Evaluator::build(
+        crate::vehicle::Multibody::preset(case.vehicle, &case.params),
+        case.roadway,
+        case.dt_s,
+        case.comfort,
+    )?;
     let metrics = ev.evaluate(&drive)?;
     let response = forced_response(&ev.model, &drive)?;
     Ok(RunRecord {

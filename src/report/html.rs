@@ -461,49 +461,8 @@ pub fn render(
         &tire_force_chart(figures, &format!("Tire forces{at}")),
         size,
     )?;
-    let mut byline = vec![format!("<span>{}</span>", escape(&meta.date))];
-    if let Some(p) = &meta.project {
-        byline.insert(0, format!("<span>project: {}</span>", escape(p)));
-    }
-    if let Some(a) = &meta.author {
-        byline.push(format!("<span>by {}</span>", escape(a)));
-    }
-    byline.push(format!(
-        "<span>bridgebump {}</span>",
-        env!("CARGO_PKG_VERSION")
-    ));
     Ok(format!(
-        r#"<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8"/>
-<title>{title}</title>
-<style>
-body {{ font-family: "DejaVu Sans", Arial, sans-serif; max-width: 920px; margin: 2em auto; color: #222; line-height: 1.35; }}
-header {{ border-bottom: 2px solid #0072b2; margin-bottom: 1em; }}
-header h1 {{ margin: 0 0 0.2em; font-size: 1.6em; }}
-header .byline span {{ margin-right: 1.5em; color: #555; }}
-table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; }}
-th, td {{ border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: left; vertical-align: top; }}
-th {{ background: #f2f2f2; font-weight: normal; }}
-.verdict {{ border: 2px solid #0072b2; background: #f3f8fc; padding: 0.4em 1em 0.2em; margin: 1em 0 1.5em; }}
-.verdict .answer {{ font-size: 1.15em; }}
-figure {{ margin: 1em 0; }}
-figure svg {{ max-width: 100%; height: auto; }}
-@page {{ size: auto; margin: 16mm 14mm 18mm; @bottom-center {{ content: "page " counter(page) " of " counter(pages); font-size: 9pt; color: #555; }} }}
-@media print {{
-  body {{ max-width: none; margin: 0; font-size: 10pt; }}
-  table, figure, .verdict {{ break-inside: avoid; page-break-inside: avoid; }}
-  h2, h3 {{ break-after: avoid; page-break-after: avoid; }}
-}}
-</style>
-</head>
-<body>
-<header>
-<h1>{title}</h1>
-<p class="byline">{byline}</p>
-</header>
-{verdict}
+        r#"{head}{verdict}
 <h2>Figures</h2>
 <figure>{station}<figcaption>The road surface against station, the bridge joint marked.</figcaption></figure>
 <figure>{road}<figcaption>The road under each wheel as the vehicle crosses the approach.</figcaption></figure>
@@ -522,12 +481,65 @@ figure svg {{ max-width: 100%; height: auto; }}
 </body>
 </html>
 "#,
-        title = escape(&meta.title),
-        byline = byline.join(""),
+        head = page_start(meta, false),
         verdict = verdict(r, allowable),
         inputs = table(&inputs),
         metrics = table(&metrics),
     ))
+}
+
+/// The page's head, one stylesheet (screen and print) for every page, and
+/// its header: title, then project, date, author and version. `wide`: the
+/// paper's page, whose long table may break between rows.
+fn page_start(meta: &ReportMeta, wide: bool) -> String {
+    let mut byline = vec![format!("<span>{}</span>", escape(&meta.date))];
+    if let Some(p) = &meta.project {
+        byline.insert(0, format!("<span>project: {}</span>", escape(p)));
+    }
+    if let Some(a) = &meta.author {
+        byline.push(format!("<span>by {}</span>", escape(a)));
+    }
+    byline.push(format!(
+        "<span>bridgebump {}</span>",
+        env!("CARGO_PKG_VERSION")
+    ));
+    let width = if wide { 1100 } else { 920 };
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8"/>
+<title>{title}</title>
+<style>
+body {{ font-family: "DejaVu Sans", Arial, sans-serif; max-width: {width}px; margin: 2em auto; color: #222; line-height: 1.35; }}
+header {{ border-bottom: 2px solid #0072b2; margin-bottom: 1em; }}
+header h1 {{ margin: 0 0 0.2em; font-size: 1.6em; }}
+header .byline span {{ margin-right: 1.5em; color: #555; }}
+table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; }}
+table.numbers {{ font-size: 0.9em; }}
+th, td {{ border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: left; vertical-align: top; }}
+th {{ background: #f2f2f2; font-weight: normal; }}
+.verdict {{ border: 2px solid #0072b2; background: #f3f8fc; padding: 0.4em 1em 0.2em; margin: 1em 0 1.5em; }}
+.verdict .answer {{ font-size: 1.15em; }}
+figure {{ margin: 1em 0; }}
+figure svg {{ max-width: 100%; height: auto; }}
+@page {{ size: auto; margin: 16mm 14mm 18mm; @bottom-center {{ content: "page " counter(page) " of " counter(pages); font-size: 9pt; color: #555; }} }}
+@media print {{
+  body {{ max-width: none; margin: 0; font-size: 10pt; }}
+  table:not(.numbers), table.numbers tr, figure, .verdict {{ break-inside: avoid; page-break-inside: avoid; }}
+  h2, h3 {{ break-after: avoid; page-break-after: avoid; }}
+}}
+</style>
+</head>
+<body>
+<header>
+<h1>{title}</h1>
+<p class="byline">{byline}</p>
+</header>
+"#,
+        title = escape(&meta.title),
+        byline = byline.join(""),
+    )
 }
 
 /// A one-line summary of the criteria.
@@ -611,34 +623,7 @@ pub fn paper_report(
         paras += "</ul>\n";
     }
     format!(
-        r#"<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8"/>
-<title>{title}</title>
-<style>
-body {{ font-family: "DejaVu Sans", Arial, sans-serif; max-width: 1100px; margin: 2em auto; color: #222; line-height: 1.35; }}
-header {{ border-bottom: 2px solid #0072b2; margin-bottom: 1em; }}
-header .byline span {{ margin-right: 1.5em; color: #555; }}
-table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }}
-th, td {{ border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: left; }}
-th {{ background: #f2f2f2; font-weight: normal; }}
-.verdict {{ border: 2px solid #0072b2; background: #f3f8fc; padding: 0.4em 1em; margin: 1em 0 1.5em; }}
-figure svg {{ max-width: 100%; height: auto; }}
-@page {{ size: auto; margin: 14mm 12mm 16mm; @bottom-center {{ content: "page " counter(page) " of " counter(pages); font-size: 9pt; color: #555; }} }}
-@media print {{
-  body {{ max-width: none; margin: 0; font-size: 9pt; }}
-  tr, figure, .verdict {{ break-inside: avoid; page-break-inside: avoid; }}
-  h2 {{ break-after: avoid; page-break-after: avoid; }}
-}}
-</style>
-</head>
-<body>
-<header>
-<h1>{title}</h1>
-<p class="byline"><span>{date}</span><span>bridgebump {version}</span></p>
-</header>
-<section id="verdict" class="verdict">
+        r#"{head}<section id="verdict" class="verdict">
 <h2>Findings</h2>
 {paras}
 <p>The worked example as a scenario report, with its allowable step: <a href="{case_page}">{case_page}</a>.</p>
@@ -651,9 +636,7 @@ figure svg {{ max-width: 100%; height: auto; }}
 </body>
 </html>
 "#,
-        title = escape(&meta.title),
-        date = escape(&meta.date),
-        version = env!("CARGO_PKG_VERSION"),
+        head = page_start(meta, true),
         case_page = escape(case_page),
     )
 }

@@ -95,12 +95,6 @@ pub struct Continuous {
     pub peak_m_km: std::collections::BTreeMap<String, f64>,
     /// Station of the peak (window centre), m.
     pub peak_at_m: std::collections::BTreeMap<String, f64>,
-    /// Window-centre stations, m.
-    #[serde(skip)]
-    pub centres_m: Vec<f64>,
-    /// The continuous IRI of each track at each centre, m/km (NaN: gap).
-    #[serde(skip)]
-    pub series_m_km: Vec<(String, Vec<f64>)>,
 }
 
 /// The indices of a profile (see the `iri` command).
@@ -197,7 +191,6 @@ pub fn indices(
             .collect();
         let mut peak = std::collections::BTreeMap::new();
         let mut peak_at = std::collections::BTreeMap::new();
-        let mut out_series = Vec::new();
         for (name, rs) in &series {
             // Running mean over w samples (a prefix sum; NaN propagates as a gap).
             let mut c = Vec::with_capacity(n - w);
@@ -234,14 +227,11 @@ pub fn indices(
                     }
                 }
             }
-            out_series.push((name.clone(), c));
         }
         continuous = Some(Continuous {
             base_length_m: w as f64 * dx,
             peak_m_km: peak,
             peak_at_m: peak_at,
-            centres_m: centres,
-            series_m_km: out_series,
         });
     } else if threshold_m_km.is_some() {
         return Err(Error::invalid(

@@ -34,30 +34,25 @@ pub struct GoldenCar {
     pub pr: Vector4<f64>,
 }
 
+/// The Golden Car's continuous state space `(A, B)` on `[z_s, ż_s, z_u, ż_u]`
+/// (slope units), the profile slope as input.
+#[rustfmt::skip]
+pub fn state_space() -> (Matrix4<f64>, Vector4<f64>) {
+    let a = Matrix4::new(
+        0.0, 1.0, 0.0, 0.0,
+        -K2, -C, K2, C,
+        0.0, 0.0, 0.0, 1.0,
+        K2 / MU, C / MU, -(K1 + K2) / MU, -C / MU,
+    );
+    (a, Vector4::new(0.0, 0.0, 0.0, K1 / MU))
+}
+
 impl GoldenCar {
     /// The matrices for samples `dx_m` apart (ASTM E1926 eqs. for ST, PR).
     pub fn new(dx_m: f64) -> Result<GoldenCar> {
         crate::error::positive("sample interval", dx_m)?;
         let dt = dx_m / SPEED_M_S;
-        let a = Matrix4::new(
-            0.0,
-            1.0,
-            0.0,
-            0.0, //
-            -K2,
-            -C,
-            K2,
-            C, //
-            0.0,
-            0.0,
-            0.0,
-            1.0, //
-            K2 / MU,
-            C / MU,
-            -(K1 + K2) / MU,
-            -C / MU,
-        );
-        let b = Vector4::new(0.0, 0.0, 0.0, K1 / MU);
+        let (a, b) = state_space();
         let st = (a * dt).exp();
         let ainv = a
             .try_inverse()
@@ -180,26 +175,8 @@ mod tests {
         // average), the suspension slope |H(jω)| times that at ω = 2πV/λ,
         // with H = C (jωI − A)⁻¹ B, C = [−1, 0, 1, 0]; the mean of its
         // rectified steady state is 2/π of its amplitude.
-        use nalgebra::{Complex, Matrix4, Vector4};
-        let a = Matrix4::new(
-            0.0,
-            1.0,
-            0.0,
-            0.0, //
-            -K2,
-            -C,
-            K2,
-            C, //
-            0.0,
-            0.0,
-            0.0,
-            1.0, //
-            K2 / MU,
-            C / MU,
-            -(K1 + K2) / MU,
-            -C / MU,
-        );
-        let b = Vector4::new(0.0, 0.0, 0.0, K1 / MU);
+        use nalgebra::{Complex, Matrix4};
+        let (a, b) = state_space();
         let dx = 0.025;
         for (amp, lambda) in [(0.005, 5.0), (0.002, 1.5), (0.01, 12.5)] {
             let w = 2.0 * std::f64::consts::PI * SPEED_M_S / lambda;
