@@ -9,9 +9,11 @@ use crate::scenario::Scenario;
 use std::collections::BTreeMap;
 
 /// Case I of the worked example: a 10 mm step, level deck, on the paper's
-/// compliant approach roadway k = 6e6 N/m.
+/// compliant approach roadway k = 6e6 N/m, with the paper's linear tire
+/// (the force may go negative; `tire_contact = unilateral` lets it hop).
 pub fn case_one_step() -> Scenario {
     Scenario {
+        tire_contact: Some("linear".into()),
         approach: Some("step".into()),
         step_m: Some(0.01),
         deck_slope: Some(0.0),
@@ -32,6 +34,7 @@ pub fn case_one_step_rigid() -> Scenario {
 /// Case II of the worked example: a 10 m approach slab at Δi = 0.5 %.
 pub fn case_two_slab() -> Scenario {
     Scenario {
+        tire_contact: Some("linear".into()),
         approach: Some("slab".into()),
         slab_slope: Some(0.005),
         slab_length_m: Some(10.0),
@@ -60,9 +63,10 @@ pub struct PaperRow {
     pub ours: f64,
     /// (ours − paper)/paper.
     pub relative_difference: f64,
-    /// The same quantity under other assumptions: `Wd`, `unweighted`,
-    /// `neglect_impulse` (the paper's step assumption), `series` (the
-    /// paper's new tires throughout).
+    /// The same quantity under other assumptions: `unilateral` (tires that
+    /// leave the road instead of the paper's linear tire), `Wd`,
+    /// `unweighted`, `neglect_impulse` (the paper's step assumption),
+    /// `series` (the paper's new tires throughout).
     pub alternatives: BTreeMap<String, f64>,
 }
 
@@ -96,16 +100,25 @@ struct Variant {
     weighting: &'static str,
     impulse: &'static str,
     compliance: &'static str,
+    contact: &'static str,
 }
 
 const OURS: Variant = Variant {
     weighting: "Wk",
     impulse: "include",
     compliance: "switched",
+    contact: "linear",
 };
 
 fn variants(compliant: bool) -> Vec<(&'static str, Variant)> {
     let mut v = vec![
+        (
+            "unilateral",
+            Variant {
+                contact: "unilateral",
+                ..OURS
+            },
+        ),
         (
             "Wd",
             Variant {
@@ -145,6 +158,7 @@ fn apply(sc: &Scenario, v: Variant) -> Scenario {
         weighting: Some(v.weighting.into()),
         step_impulse: Some(v.impulse.into()),
         compliance: Some(v.compliance.into()),
+        tire_contact: Some(v.contact.into()),
         ..sc.clone()
     }
 }

@@ -8,9 +8,10 @@
 
 use crate::comfort::{Averaging, Weighting};
 use crate::error::{Error, Result, nearest, non_negative, positive};
+use crate::profile::Envelope;
 use crate::profile::{Direction, Profile};
 use crate::ride::ComfortOptions;
-use crate::solver::{Compliance, Drive, Model, Roadway, StepImpulse};
+use crate::solver::{Compliance, Drive, Model, Roadway, StepImpulse, TireContact};
 use crate::vehicle::{Multibody, VehicleKind, VehicleParams};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -57,6 +58,16 @@ pub struct Scenario {
     pub compliance: Option<String>,
     /// `include` or `neglect`.
     pub step_impulse: Option<String>,
+    /// `unilateral` (default) or `linear`.
+    pub tire_contact: Option<String>,
+    /// `point` (default), `footprint` or `rolling-circle`.
+    pub tire_envelope: Option<String>,
+    /// Footprint length for `footprint`, m.
+    #[serde(default, deserialize_with = "crate::units::de::length")]
+    pub footprint_length_m: Option<f64>,
+    /// Wheel radius for `rolling-circle`, m.
+    #[serde(default, deserialize_with = "crate::units::de::length")]
+    pub tire_radius_m: Option<f64>,
     /// Speed, m/s.
     #[serde(default, deserialize_with = "crate::units::de::speed")]
     pub speed_m_s: Option<f64>,
@@ -129,7 +140,7 @@ impl CriteriaSettings {
 }
 
 /// The TOML keys a scenario accepts.
-pub const SCENARIO_KEYS: [&str; 22] = [
+pub const SCENARIO_KEYS: [&str; 26] = [
     "criteria",
     "vehicle",
     "set",
@@ -143,6 +154,10 @@ pub const SCENARIO_KEYS: [&str; 22] = [
     "roadway_damping_n_s_m",
     "compliance",
     "step_impulse",
+    "tire_contact",
+    "tire_envelope",
+    "footprint_length_m",
+    "tire_radius_m",
     "speed_m_s",
     "speed_kmh",
     "direction",
@@ -188,7 +203,8 @@ impl Scenario {
     pub fn merged(mut self, over: &Scenario) -> Scenario {
         merge_fields!(self, over; vehicle, approach, step_m, slab_slope, slab_length_m,
             deck_slope, profile, roadway_stiffness_n_m, roadway_damping_n_s_m, compliance,
-            step_impulse, speed_m_s, speed_kmh, direction, lead_in_m, duration_s, dt_s,
+            step_impulse, tire_contact, tire_envelope, footprint_length_m, tire_radius_m,
+            speed_m_s, speed_kmh, direction, lead_in_m, duration_s, dt_s,
             weighting, averaging, tau_s);
         if over.speed_m_s.is_some() {
             self.speed_kmh = None;
@@ -279,10 +295,29 @@ impl Scenario {
             tau_s: positive("--tau", self.tau_s.unwrap_or(1.0))?,
             msdv: true,
         };
+        let tire = Multibody::preset(vehicle, &params).tires[0].clone();
+        let footprint_length_m = positive(
+            "--footprint-length",
+            self.footprint_length_m.unwrap_or(tire.footprint_length_m),
+        )?;
+        let tire_radius_m = positive("--tire-radius", self.tire_radius_m.unwrap_or(tire.radius_m))?;
+        let tire_envelope = Envelope::parse(
+            "--tire-envelope",
+            self.tire_envelope.as_deref().unwrap_or("point"),
+            footprint_length_m,
+            tire_radius_m,
+        )?;
         Ok(Case {
             vehicle,
             params,
             approach,
+            tire_contact: match &self.tire_contact {
+                Some(s) => TireContact::parse("--tire-contact", s)?,
+                None => TireContact::Unilateral,
+            },
+            tire_envelope,
+            footprint_length_m,
+            tire_radius_m,
             deck_slope,
             roadway,
             step_impulse: match &self.step_impulse {
@@ -355,6 +390,14 @@ pub struct Case {
     pub roadway: Roadway,
     /// Step impulse handling.
     pub step_impulse: StepImpulse,
+    /// Whether a wheel may leave the road.
+    pub tire_contact: TireContact,
+    /// The road the tires follow.
+    pub tire_envelope: Envelope,
+    /// Footprint length, m (used by the `footprint` envelope).
+    pub footprint_length_m: f64,
+    /// Wheel radius, m (used by the `rolling-circle` envelope).
+    pub tire_radius_m: f64,
     /// Speed, m/s.
     pub speed_m_s: f64,
     /// Direction of travel.
@@ -526,6 +569,11 @@ impl Case {
         }
     }
 
+    /// The road the tires follow: the profile through the tire envelope.
+    pub fn tire_road(&self) -> Profile {
+        self.tire_envelope.apply(&self.profile())
+    }
+
     /// An evaluator for this case (MSDV included when `msdv`); a result that
     /// overflows names the extreme inputs.
     pub fn evaluator(&self, msdv: bool) -> Result<crate::ride::Evaluator> {
@@ -554,11 +602,12 @@ impl Case {
     /// How the vehicle drives over the approach.
     pub fn drive(&self) -> Drive {
         Drive {
-            travel: self.profile().travel(self.direction),
+            travel: self.tire_road().travel(self.direction),
             speed_m_s: self.speed_m_s,
             lead_in_m: self.lead_in_m,
             duration_s: self.duration_s,
             step_impulse: self.step_impulse,
+            tire_contact: self.tire_contact,
         }
     }
 
@@ -592,6 +641,10 @@ impl Case {
             "roadway_damping_n_s_m": self.roadway.damping_n_s_m,
             "compliance": self.roadway.compliance.name(),
             "step_impulse": self.step_impulse.name(),
+            "tire_contact": self.tire_contact.name(),
+            "tire_envelope": self.tire_envelope.name(),
+            "footprint_length_m": self.footprint_length_m,
+            "tire_radius_m": self.tire_radius_m,
             "speed_m_s": self.speed_m_s,
             "direction": self.direction.name(),
             "lead_in_m": self.lead_in_m,

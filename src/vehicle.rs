@@ -342,7 +342,18 @@ pub struct Tire {
     pub behind_front_m: f64,
     /// Static wheel load, N (docs/model.md §1).
     pub static_load_n: f64,
+    /// Wheel radius, m, for the rolling-circle envelope (docs/model.md §2.3).
+    pub radius_m: f64,
+    /// Contact (footprint) length, m, for the footprint envelope.
+    pub footprint_length_m: f64,
 }
+
+/// Radius of the paper truck's tires, m: an 11R22.5 / 295/75R22.5 truck
+/// tire is 1.05 m in diameter (its static loaded radius is about 0.49 m).
+pub const TRUCK_TIRE_RADIUS_M: f64 = 0.5;
+/// Contact length of the paper truck's tires, m: the chord `2√(2Rδ)` of a
+/// 0.5 m wheel at a typical heavy-truck tire deflection δ ≈ 22 mm.
+pub const TRUCK_FOOTPRINT_LENGTH_M: f64 = 0.3;
 
 /// A linear multibody vehicle: the data from which M, C, K and the road-input
 /// matrices are assembled.
@@ -379,6 +390,19 @@ pub enum Contact {
         /// Roadway damping c, N·s/m.
         c_n_s_m: f64,
     },
+    /// The wheel has left the road (unilateral contact, docs/model.md §2.2):
+    /// the tire's spring and damper are out of the system and its road
+    /// input channel carries the constant unit `γ = 1` through which the
+    /// axle feels `−P_i` (in the equilibrium coordinates the tire's force
+    /// deviation is −P_i). `k_n_m` and `c_n_s_m` are the element the
+    /// wheel lands on (the tire, or tire and roadway in series), used only
+    /// to watch for the landing.
+    Airborne {
+        /// Stiffness of the element the wheel lands on, N/m.
+        k_n_m: f64,
+        /// Damping of the element the wheel lands on, N·s/m.
+        c_n_s_m: f64,
+    },
 }
 
 /// One spring–damper element of the assembled model, kept so that forces can
@@ -391,6 +415,9 @@ pub(crate) struct Element {
     pub road: Option<usize>,
     pub k: f64,
     pub c: f64,
+    /// For an airborne tire: its static load P_i, N (the constant force
+    /// `−P_i·γ` on the axle); 0 in contact.
+    pub gravity_n: f64,
 }
 
 /// The assembled second-order model `M q̈ + C q̇ + K q = Bk ξ + Bc ξ̇`, with q
@@ -469,6 +496,8 @@ impl Multibody {
                             c_n_s_m: p.c3,
                             behind_front_m: 0.0,
                             static_load_n: loads[0],
+                            radius_m: TRUCK_TIRE_RADIUS_M,
+                            footprint_length_m: TRUCK_FOOTPRINT_LENGTH_M,
                         },
                         Tire {
                             name: "rear".into(),
@@ -477,6 +506,8 @@ impl Multibody {
                             c_n_s_m: p.c5,
                             behind_front_m: p.wheelbase_m(),
                             static_load_n: loads[1],
+                            radius_m: TRUCK_TIRE_RADIUS_M,
+                            footprint_length_m: TRUCK_FOOTPRINT_LENGTH_M,
                         },
                     ],
                     rider: if rider { at(0, 0.0) } else { at(sprung, p.a) },
@@ -508,6 +539,8 @@ impl Multibody {
                         c_n_s_m: p.c3,
                         behind_front_m: 0.0,
                         static_load_n: loads[0],
+                        radius_m: TRUCK_TIRE_RADIUS_M,
+                        footprint_length_m: TRUCK_FOOTPRINT_LENGTH_M,
                     }],
                     rider: if rider { at(0, 0.0) } else { at(sprung, 0.0) },
                 }
@@ -612,6 +645,7 @@ impl Multibody {
                         road: Some(i),
                         k: kt * f,
                         c: ct * f,
+                        gravity_n: 0.0,
                     });
                 }
                 Contact::Node { k_n_m, c_n_s_m } => {
@@ -628,8 +662,23 @@ impl Multibody {
                         road: None,
                         k: kt,
                         c: ct,
+                        gravity_n: 0.0,
                     });
                     node += 1;
+                }
+                Contact::Airborne { k_n_m, c_n_s_m } => {
+                    // No element: the axle feels −P_i through the unit input γ.
+                    for r in 0..n {
+                        bk[(r, i)] -= t.static_load_n * axle[r];
+                    }
+                    tire_elements.push(Element {
+                        upper: axle,
+                        lower: None,
+                        road: None,
+                        k: k_n_m,
+                        c: c_n_s_m,
+                        gravity_n: t.static_load_n,
+                    });
                 }
             }
         }

@@ -389,6 +389,7 @@ fn check_against_rk4(profile: Profile, duration: f64, roadway: Option<(f64, bool
         lead_in_m: 0.0,
         duration_s: Some(duration),
         step_impulse: StepImpulse::Include,
+        tire_contact: bridgebump::solver::TireContact::Linear,
     };
     let resp = forced_response(&model, &drive).unwrap();
     let n = resp.time_s.len();
@@ -442,6 +443,7 @@ fn run(
         lead_in_m: 0.0,
         duration_s: Some(4.0),
         step_impulse: StepImpulse::Include,
+        tire_contact: bridgebump::solver::TireContact::Linear,
     };
     forced_response(&model, &drive).unwrap()
 }
@@ -459,6 +461,7 @@ fn static_equilibrium_at_rest() {
             lead_in_m: 100.0,
             duration_s: Some(2.0),
             step_impulse: StepImpulse::Include,
+            tire_contact: bridgebump::solver::TireContact::Linear,
         };
         let r = forced_response(&model, &drive).unwrap();
         let loads = p.static_loads_n(kind);
@@ -663,6 +666,7 @@ fn modal_stepping_equals_dense_stepping() {
                         lead_in_m: 1.3,
                         duration_s: Some(3.0),
                         step_impulse: StepImpulse::Include,
+                        tire_contact: bridgebump::solver::TireContact::Linear,
                     };
                     let mut a = Outs {
                         dense: true,
@@ -709,6 +713,7 @@ proptest::proptest! {
             lead_in_m: lead,
             duration_s: Some(2.0),
             step_impulse: StepImpulse::Include,
+            tire_contact: bridgebump::solver::TireContact::Linear,
         };
         let a = forced_response(&model, &drive(u)).unwrap();
         let b = forced_response(&model, &drive(2.5 * u)).unwrap();
@@ -818,6 +823,7 @@ fn compliant_pavement_matches_an_independent_integration() {
             lead_in_m: 0.0,
             duration_s: Some(2.0),
             step_impulse: StepImpulse::Include,
+            tire_contact: bridgebump::solver::TireContact::Linear,
         };
         let r = forced_response(&model, &drive).unwrap();
         let n = r.time_s.len();

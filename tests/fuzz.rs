@@ -78,6 +78,7 @@ fn drive_over(profile: &Profile) {
             lead_in_m: 0.5,
             duration_s: Some(0.5),
             step_impulse: StepImpulse::Include,
+            tire_contact: bridgebump::solver::TireContact::Linear,
         };
         let mut rec = Vec::new();
         let _ = simulate(&model, &d, &mut Rec(&mut rec));

@@ -186,6 +186,8 @@ fn negative_numbers_are_values() {
             "20",
             "--duration",
             "3",
+            "--tire-contact",
+            "linear",
         ])
         .output()
         .unwrap();
@@ -194,7 +196,8 @@ fn negative_numbers_are_values() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    // A step down and the same step up give the same |response| on a rigid road.
+    // A step down and the same step up give the same |response| on a rigid
+    // road with the linear tire (a unilateral tire takes no pull at the drop).
     let text = String::from_utf8(out.stdout).unwrap();
     let rows: Vec<&str> = text.lines().skip(1).collect();
     assert_eq!(rows.len(), 2);

@@ -17,6 +17,7 @@ fn drive(profile: &Profile, speed: f64, lead: f64, duration: f64) -> Drive {
         lead_in_m: lead,
         duration_s: Some(duration),
         step_impulse: StepImpulse::Include,
+        tire_contact: bridgebump::solver::TireContact::Linear,
     }
 }
 
@@ -189,6 +190,7 @@ fn exact_weighting_does_not_alias_a_stiff_seat_point() {
         lead_in_m: 0.0,
         duration_s: Some(6.0),
         step_impulse: StepImpulse::Include,
+        tire_contact: bridgebump::solver::TireContact::Linear,
     };
     let model = Model::new(Multibody::preset(VehicleKind::HalfCar, &p), roadway, 1e-3).unwrap();
     let mut ev = Evaluator::new(model, ComfortOptions::default()).unwrap();
@@ -257,6 +259,7 @@ fn largest_tire_force_after_a_jump_does_not_depend_on_the_lead_in() {
         lead_in_m: lead,
         duration_s: Some(3.0),
         step_impulse: StepImpulse::Include,
+        tire_contact: bridgebump::solver::TireContact::Linear,
     };
     let fine = {
         let model = Model::new(
@@ -394,6 +397,7 @@ fn largest_tire_force_between_samples_is_refined() {
         lead_in_m: 0.3,
         duration_s: Some(0.5),
         step_impulse: StepImpulse::Include,
+        tire_contact: bridgebump::solver::TireContact::Linear,
     };
     let record_max = |dt: f64| {
         let model = Model::new(

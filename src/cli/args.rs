@@ -103,6 +103,18 @@ pub(crate) struct RoadArgs {
     /// Tire-damper impulse at a road jump: include (exact) or neglect (the paper) [default: include]
     #[arg(long)]
     pub(crate) step_impulse: Option<String>,
+    /// Tire contact: unilateral (a wheel leaves the road and lands again) or linear (the paper: the force may go negative) [default: unilateral]
+    #[arg(long, value_name = "MODEL")]
+    pub(crate) tire_contact: Option<String>,
+    /// Road the tire follows: point (the paper), footprint (averaged over --footprint-length) or rolling-circle (a wheel of --tire-radius) [default: point]
+    #[arg(long, value_name = "ENVELOPE")]
+    pub(crate) tire_envelope: Option<String>,
+    /// Tire contact length for --tire-envelope footprint, m [default: 0.3]
+    #[arg(long, value_name = "M", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
+    pub(crate) footprint_length: Option<f64>,
+    /// Wheel radius for --tire-envelope rolling-circle, m [default: 0.5]
+    #[arg(long, value_name = "M", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
+    pub(crate) tire_radius: Option<f64>,
     /// Speed, m/s [default: 33.33]
     #[arg(long, value_name = "M/S", value_parser = units::clap_parser(Kind::Speed), allow_hyphen_values = true)]
     pub(crate) speed: Option<f64>,
@@ -188,6 +200,10 @@ pub(crate) fn scenario(v: &VehicleArgs, r: &RoadArgs, c: &ComfortArgs) -> Result
         roadway_damping_n_s_m: r.roadway_damping,
         compliance: r.compliance.clone(),
         step_impulse: r.step_impulse.clone(),
+        tire_contact: r.tire_contact.clone(),
+        tire_envelope: r.tire_envelope.clone(),
+        footprint_length_m: r.footprint_length,
+        tire_radius_m: r.tire_radius,
         speed_m_s: r.speed,
         speed_kmh: r.speed_kmh,
         direction: r.direction.clone(),

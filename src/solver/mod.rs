@@ -11,15 +11,19 @@
 //! [`forced_response`] records them all into a [`TimeResponse`] with named
 //! signals.
 
+pub mod contact;
+mod crossing;
 pub mod discrete;
 pub mod modal;
 pub mod state_space;
+
+pub use contact::TireContact;
+pub use crossing::simulate;
 
 use crate::error::{Error, Result};
 use crate::profile::Travel;
 use crate::vehicle::{Contact, Multibody};
 pub use discrete::Step;
-use nalgebra::DVector;
 pub use state_space::StateSpace;
 
 /// How the compliant roadway is applied (docs/model.md §2).
@@ -107,7 +111,8 @@ impl Default for Roadway {
 /// output rows on `w = [z; ξ; ξ̇]`.
 #[derive(Debug, Clone)]
 pub struct Config {
-    /// Which tires are on the pavement (bit i: tire i).
+    /// The configuration's index: `pavement | airborne << tires` (bit i of
+    /// `pavement`: tire i is on the pavement).
     pub mask: usize,
     /// Contacts per tire.
     pub contacts: Vec<Contact>,
@@ -116,10 +121,19 @@ pub struct Config {
     /// The exact step of length `dt`.
     pub step: Step,
     /// The outputs every sample carries, as rows on w: rider acceleration
-    /// (m/s²), then the dynamic force of each tire (N).
+    /// (m/s²), then `F_lin − P` of each tire (N; the solver hands observers
+    /// `−P`, a zero force, for an airborne wheel), then the filters.
     pub outputs: discrete::Rows,
     /// Road offset per tire, m: `−P_static/k` on a compliant pavement.
     pub offset_m: Vec<f64>,
+    /// Which wheels are airborne (bit i: tire i).
+    pub airborne: usize,
+    /// For an airborne wheel, the shift from the road as the solver sees it
+    /// to the surface it lands on, m (`P/k` of a released roadway node, else 0).
+    pub landing_shift_m: Vec<f64>,
+    /// For an airborne wheel, stiffness (N/m) and damping (N·s/m) of the
+    /// element it lands on; (0, 0) in contact.
+    pub landing_kc: Vec<(f64, f64)>,
     /// The output rows as a matrix (1 + tires) × nw.
     pub out_matrix: nalgebra::DMatrix<f64>,
     /// The modal form of this configuration's `dt` step, when well conditioned.
@@ -186,6 +200,12 @@ pub struct RiderFilter {
 
 /// A vehicle prepared for simulation on a given roadway with a given `dt`:
 /// the systems of every contact configuration and their `dt` steps.
+///
+/// A configuration is indexed by `pavement | airborne << tires`: bit i of
+/// `pavement` says tire i is on the (compliant) pavement, bit i of
+/// `airborne` that its wheel has left the road (docs/model.md §2.2). The
+/// configurations with every wheel on the road are built at once; airborne
+/// ones when a crossing first needs them.
 #[derive(Debug)]
 pub struct Model {
     /// The multibody description.
@@ -197,7 +217,7 @@ pub struct Model {
     pub roadway: Roadway,
     /// Output sampling interval, s.
     pub dt_s: f64,
-    configs: Vec<Config>,
+    configs: Vec<std::sync::OnceLock<Config>>,
     /// Partial steps (to and from breakpoint instants) by configuration and
     /// length: repeated runs at one speed (a root search) reuse them.
     partial: std::sync::Mutex<Vec<(usize, u64, std::sync::Arc<Step>)>>,
@@ -210,7 +230,17 @@ impl Clone for Model {
             filters: self.filters.clone(),
             roadway: self.roadway,
             dt_s: self.dt_s,
-            configs: self.configs.clone(),
+            configs: self
+                .configs
+                .iter()
+                .map(|c| {
+                    let cell = std::sync::OnceLock::new();
+                    if let Some(c) = c.get() {
+                        let _ = cell.set(c.clone());
+                    }
+                    cell
+                })
+                .collect(),
             partial: std::sync::Mutex::new(Vec::new()),
         }
     }
@@ -233,97 +263,168 @@ impl Model {
     ) -> Result<Model> {
         crate::error::positive("--dt", dt_s)?;
         let nt = multibody.tires.len();
-        let mut configs: Vec<Config> = Vec::with_capacity(1 << nt);
-        for mask in 0..(1usize << nt) {
-            let mut contacts = Vec::with_capacity(nt);
-            let mut offset_m = Vec::with_capacity(nt);
-            for (i, t) in multibody.tires.iter().enumerate() {
-                let on_pavement = mask & (1 << i) != 0;
-                let (contact, off) = match roadway.stiffness_n_m {
-                    None => (Contact::Rigid, 0.0),
-                    Some(k) => {
-                        let compliant = on_pavement || roadway.compliance == Compliance::Series;
-                        let contact = if !compliant {
-                            Contact::Rigid
-                        } else {
-                            match roadway.damping_n_s_m {
-                                Some(c)
-                                    if (c - k * t.c_n_s_m / t.k_n_m).abs()
-                                        > 1e-9 * c.abs().max(1.0) =>
-                                {
-                                    Contact::Node {
-                                        k_n_m: k,
-                                        c_n_s_m: c,
-                                    }
-                                }
-                                _ => Contact::Series { k_n_m: k },
-                            }
-                        };
-                        let off = if on_pavement {
-                            -t.static_load_n / k
-                        } else {
-                            0.0
-                        };
-                        (contact, off)
-                    }
-                };
-                contacts.push(contact);
-                offset_m.push(off);
-            }
-            if let Some(same) = configs.iter().find(|c| c.contacts == contacts) {
-                let mut c = same.clone();
-                c.mask = mask;
-                c.offset_m = offset_m;
-                configs.push(c);
-                continue;
-            }
-            let so = multibody.assemble(&contacts);
-            let mut ss = StateSpace::new(&so)?;
-            for f in &filters {
-                ss = ss.with_rider_filter(&f.af, &f.bf, &f.cf, f.df);
-            }
-            let step = Step::new(&ss, dt_s);
-            let nf = filters.len();
-            let mut out_rows = nalgebra::DMatrix::zeros(1 + nt + nf, ss.nz() + 2 * nt);
-            out_rows.row_mut(0).copy_from(&ss.rider_acc.transpose());
-            for t in 0..nt {
-                out_rows.row_mut(1 + t).copy_from(&ss.tire_force.row(t));
-            }
-            for f in 0..nf {
-                out_rows
-                    .row_mut(1 + nt + f)
-                    .copy_from(&ss.filter_out.row(f));
-            }
-            let outputs = discrete::Rows::new(&out_rows);
-            let modal = modal::Modal::new(&ss.a).map(|basis| {
-                let step = modal::ModalStep::new(&basis, &ss.b, dt_s);
-                let out_z = modal::ModalOutputs::new(&(out_rows.columns(0, ss.nz()) * &basis.v));
-                let b_modal = &basis.vinv * &ss.b;
-                ModalData {
-                    basis,
-                    step,
-                    out_z,
-                    b_modal,
-                }
-            });
-            configs.push(Config {
-                mask,
-                contacts,
-                ss,
-                step,
-                outputs,
-                offset_m,
-                out_matrix: out_rows,
-                modal,
-            });
+        if nt > 4 {
+            return Err(Error::Model(format!(
+                "{nt} tires: the solver handles up to 4"
+            )));
         }
-        Ok(Model {
+        let model = Model {
             multibody,
             filters,
             roadway,
             dt_s,
-            configs,
+            configs: (0..(1usize << (2 * nt)))
+                .map(|_| std::sync::OnceLock::new())
+                .collect(),
             partial: std::sync::Mutex::new(Vec::new()),
+        };
+        for mask in 0..(1usize << nt) {
+            let (contacts, offset_m, shift_m) = model.contacts(mask);
+            // Configurations that differ only in their offsets share a system.
+            let same = (0..mask)
+                .filter_map(|m| model.configs[m].get())
+                .find(|c| c.contacts == contacts)
+                .cloned();
+            let cfg = match same {
+                Some(mut c) => {
+                    c.mask = mask;
+                    c.offset_m = offset_m;
+                    c.landing_shift_m = shift_m;
+                    c
+                }
+                None => model.build(mask, contacts, offset_m, shift_m)?,
+            };
+            let _ = model.configs[mask].set(cfg);
+        }
+        Ok(model)
+    }
+
+    /// The contacts, road offsets and landing shifts of configuration `index`.
+    fn contacts(&self, index: usize) -> (Vec<Contact>, Vec<f64>, Vec<f64>) {
+        let nt = self.multibody.tires.len();
+        let (pavement, airborne) = (index & ((1 << nt) - 1), index >> nt);
+        let mut contacts = Vec::with_capacity(nt);
+        let mut offset_m = Vec::with_capacity(nt);
+        let mut shift_m = Vec::with_capacity(nt);
+        for (i, t) in self.multibody.tires.iter().enumerate() {
+            let on_pavement = pavement & (1 << i) != 0;
+            let (contact, off) = match self.roadway.stiffness_n_m {
+                None => (Contact::Rigid, 0.0),
+                Some(k) => {
+                    let compliant = on_pavement || self.roadway.compliance == Compliance::Series;
+                    let contact = if !compliant {
+                        Contact::Rigid
+                    } else {
+                        match self.roadway.damping_n_s_m {
+                            Some(c)
+                                if (c - k * t.c_n_s_m / t.k_n_m).abs()
+                                    > 1e-9 * c.abs().max(1.0) =>
+                            {
+                                Contact::Node {
+                                    k_n_m: k,
+                                    c_n_s_m: c,
+                                }
+                            }
+                            _ => Contact::Series { k_n_m: k },
+                        }
+                    };
+                    let off = if on_pavement {
+                        -t.static_load_n / k
+                    } else {
+                        0.0
+                    };
+                    (contact, off)
+                }
+            };
+            let mut shift = 0.0;
+            let contact = if airborne & (1 << i) == 0 {
+                contact
+            } else {
+                // The element the wheel lands on: the tire, or the tire and
+                // roadway in series; a roadway node is released and the
+                // wheel lands on the unloaded surface (docs/model.md §2.2).
+                let (k, c) = match contact {
+                    Contact::Series { k_n_m } => {
+                        let f = k_n_m / t.k_n_m / (k_n_m / t.k_n_m + 1.0);
+                        (t.k_n_m * f, t.c_n_s_m * f)
+                    }
+                    Contact::Node { .. } => {
+                        shift = -off;
+                        (t.k_n_m, t.c_n_s_m)
+                    }
+                    _ => (t.k_n_m, t.c_n_s_m),
+                };
+                Contact::Airborne {
+                    k_n_m: k,
+                    c_n_s_m: c,
+                }
+            };
+            contacts.push(contact);
+            offset_m.push(off);
+            shift_m.push(shift);
+        }
+        (contacts, offset_m, shift_m)
+    }
+
+    /// Builds configuration `index` with its state space and `dt` step.
+    fn build(
+        &self,
+        index: usize,
+        contacts: Vec<Contact>,
+        offset_m: Vec<f64>,
+        landing_shift_m: Vec<f64>,
+    ) -> Result<Config> {
+        let nt = self.multibody.tires.len();
+        let so = self.multibody.assemble(&contacts);
+        let mut ss = StateSpace::new(&so)?;
+        for f in &self.filters {
+            ss = ss.with_rider_filter(&f.af, &f.bf, &f.cf, f.df);
+        }
+        let step = Step::new(&ss, self.dt_s);
+        let nf = self.filters.len();
+        let mut out_rows = nalgebra::DMatrix::zeros(1 + nt + nf, ss.nz() + 2 * nt);
+        out_rows.row_mut(0).copy_from(&ss.rider_acc.transpose());
+        for t in 0..nt {
+            // F_lin − P: the tire force in contact; for an airborne wheel the
+            // element's force less the road part, which the solver adds.
+            out_rows.row_mut(1 + t).copy_from(&ss.landing_force.row(t));
+        }
+        for f in 0..nf {
+            out_rows
+                .row_mut(1 + nt + f)
+                .copy_from(&ss.filter_out.row(f));
+        }
+        let outputs = discrete::Rows::new(&out_rows);
+        let modal = modal::Modal::new(&ss.a).map(|basis| {
+            let step = modal::ModalStep::new(&basis, &ss.b, self.dt_s);
+            let out_z = modal::ModalOutputs::new(&(out_rows.columns(0, ss.nz()) * &basis.v));
+            let b_modal = &basis.vinv * &ss.b;
+            ModalData {
+                basis,
+                step,
+                out_z,
+                b_modal,
+            }
+        });
+        let landing_kc = contacts
+            .iter()
+            .map(|c| match *c {
+                Contact::Airborne { k_n_m, c_n_s_m } => (k_n_m, c_n_s_m),
+                _ => (0.0, 0.0),
+            })
+            .collect();
+        Ok(Config {
+            mask: index,
+            airborne: index >> nt,
+            contacts,
+            ss,
+            step,
+            outputs,
+            offset_m,
+            landing_shift_m,
+            landing_kc,
+            out_matrix: out_rows,
+            modal,
         })
     }
 
@@ -334,7 +435,7 @@ impl Model {
         if let Some((_, _, s)) = cache.iter().find(|(m, k, _)| *m == mask && *k == key) {
             return s.clone();
         }
-        let s = std::sync::Arc::new(Step::new(&self.configs[mask].ss, h_s));
+        let s = std::sync::Arc::new(Step::new(&self.config(mask).ss, h_s));
         if cache.len() >= 64 {
             cache.clear();
         }
@@ -342,9 +443,24 @@ impl Model {
         s
     }
 
-    /// The configuration with tires on the pavement given by `mask`.
+    /// The configuration with tires on the pavement given by `mask` and
+    /// every wheel on the road, or — for an index with airborne bits — one
+    /// already built by [`Model::config_for`].
     pub fn config(&self, mask: usize) -> &Config {
-        &self.configs[mask]
+        self.configs[mask]
+            .get()
+            .expect("an airborne configuration is built by config_for before use")
+    }
+
+    /// Configuration `index` (`pavement | airborne << tires`), built on first use.
+    pub fn config_for(&self, index: usize) -> Result<&Config> {
+        if let Some(c) = self.configs[index].get() {
+            return Ok(c);
+        }
+        let (contacts, offset_m, shift_m) = self.contacts(index);
+        let cfg = self.build(index, contacts, offset_m, shift_m)?;
+        let _ = self.configs[index].set(cfg);
+        Ok(self.configs[index].get().expect("just set"))
     }
 
     /// Static wheel loads, N, front to rear.
@@ -375,6 +491,8 @@ pub struct Drive {
     pub duration_s: Option<f64>,
     /// What a road jump does to the axle velocities.
     pub step_impulse: StepImpulse,
+    /// Whether a tire may leave the road (docs/model.md §2.2).
+    pub tire_contact: TireContact,
 }
 
 /// The time-line of a passage: the instants wheels cross breakpoints and the
@@ -508,6 +626,14 @@ pub trait Observer {
     /// (one-sided limits; they differ at a road jump). For exact extremes;
     /// the default ignores them.
     fn event(&mut self, _t_s: f64, _out: &[f64]) {}
+    /// Called when tire `tire` leaves the road (`airborne` true) or lands
+    /// at `t_s` (unilateral contact, docs/model.md §2.2); the outputs at that
+    /// instant were handed to [`Observer::event`] just before.
+    fn contact(&mut self, _t_s: f64, _tire: usize, _airborne: bool) {}
+    /// Called once at the end of a unilateral crossing with the smallest
+    /// `F_lin,i` of each tire, N (negative while its wheel was airborne):
+    /// the margin of the no-lift-off criterion.
+    fn contact_margin(&mut self, _f_lin_min_n: &[f64]) {}
     /// Whether samples must carry the whole state `w` (slower: the solver
     /// then steps densely instead of in modal form).
     fn wants_state(&self) -> bool {
@@ -560,351 +686,6 @@ pub struct Block<'a> {
     pub dxi: &'a [f64],
     /// The configuration in force.
     pub config: &'a Config,
-}
-
-/// Road inputs of interval `iv`: heights at time `t0` and rates, per wheel.
-fn road_inputs(
-    model: &Model,
-    drive: &Drive,
-    tl: &Timeline,
-    segs: &[usize],
-    t: f64,
-    xi: &mut [f64],
-    rate: &mut [f64],
-) -> usize {
-    let mut mask = 0;
-    for (i, &sg) in segs.iter().enumerate() {
-        if drive.travel.segments[sg].pavement {
-            mask |= 1 << i;
-        }
-    }
-    let cfg = model.config(mask);
-    for (i, &sg) in segs.iter().enumerate() {
-        let seg = &drive.travel.segments[sg];
-        let s = tl.s0_m + drive.speed_m_s * t - tl.behind_m[i];
-        xi[i] = seg.height_m(s) + cfg.offset_m[i];
-        rate[i] = seg.slope * drive.speed_m_s;
-    }
-    mask
-}
-
-/// Re-expresses the state of configuration `from` (road `xi_from`) in
-/// configuration `to`: displacements and massive velocities continuous, a
-/// new roadway node starting at the height its tire stood on, and the true
-/// state of every rider filter continuous (its encoded part re-expressed).
-fn transfer_state(
-    from: &Config,
-    to: &Config,
-    z: &DVector<f64>,
-    xi_from: &DVector<f64>,
-    xi_encode: &DVector<f64>,
-) -> DVector<f64> {
-    let mut z_to = transfer_vehicle_state(from, to, z, xi_from, xi_encode);
-    let nf = to.ss.n_filter;
-    if nf > 0 {
-        let z0 = to.ss.nz() - nf;
-        from.ss.filter_transfer(
-            &to.ss,
-            z.as_slice(),
-            xi_from.as_slice(),
-            xi_encode.as_slice(),
-            &mut z_to.as_mut_slice()[z0..],
-        );
-    }
-    z_to
-}
-
-fn transfer_vehicle_state(
-    from: &Config,
-    to: &Config,
-    z: &DVector<f64>,
-    xi_from: &DVector<f64>,
-    xi_encode: &DVector<f64>,
-) -> DVector<f64> {
-    let (q, vm) = from.ss.decode(z, xi_from);
-    if from.contacts == to.contacts {
-        return to.ss.encode(&q, &vm, xi_encode);
-    }
-    let nv = from.ss.dof_names.len() - node_count(&from.contacts);
-    let n_to = to.ss.dof_names.len();
-    let mut q_to = DVector::zeros(n_to);
-    q_to.rows_mut(0, nv).copy_from(&q.rows(0, nv));
-    let (mut k_from, mut k_to) = (nv, nv);
-    for (i, (cf, ct)) in from.contacts.iter().zip(&to.contacts).enumerate() {
-        let had = matches!(cf, Contact::Node { .. });
-        let has = matches!(ct, Contact::Node { .. });
-        if has {
-            q_to[k_to] = if had { q[k_from] } else { xi_from[i] };
-            k_to += 1;
-        }
-        if had {
-            k_from += 1;
-        }
-    }
-    // Vehicle massive DOFs are the same set in every configuration.
-    to.ss.encode(&q_to, &vm, xi_encode)
-}
-
-fn node_count(c: &[Contact]) -> usize {
-    c.iter()
-        .filter(|c| matches!(c, Contact::Node { .. }))
-        .count()
-}
-
-/// Simulates `model` on `drive`, handing every sample `t = k·dt`,
-/// `k = 0..=round(duration/dt)`, to `obs`. Samples at a breakpoint instant
-/// show the state just after it. Returns the number of samples.
-pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O) -> Result<usize> {
-    let behind: Vec<f64> = model
-        .multibody
-        .tires
-        .iter()
-        .map(|t| t.behind_front_m)
-        .collect();
-    let tl = drive.timeline(&behind)?;
-    let dt = model.dt_s;
-    if dt > tl.duration_s {
-        return Err(Error::invalid(
-            "--dt",
-            format!(
-                "{dt} s is longer than the record ({:.6} s); give a --dt below the --duration",
-                tl.duration_s
-            ),
-        ));
-    }
-    // Samples at k·dt up to the end of the record (never past it).
-    let n_samples = (tl.duration_s / dt * (1.0 + 1e-12)).floor() + 1.0;
-    if n_samples.is_nan() || n_samples > MAX_SAMPLES as f64 {
-        return Err(Error::invalid(
-            "--duration",
-            format!(
-                "a record of {:.3e} s at dt = {dt} s is {n_samples:.3e} samples, over the limit of {MAX_SAMPLES}; \
-                 shorten --duration, raise --dt, or raise --speed (the default duration is the rear axle's crossing + 5 s)",
-                tl.duration_s
-            ),
-        ));
-    }
-    let n_steps = n_samples as usize - 1;
-    let nt = behind.len();
-    obs.start(n_steps + 1, dt);
-
-    let mut xi = vec![0.0; nt];
-    let mut rate = vec![0.0; nt];
-    // Steady state just before t = 0.
-    let mask0 = road_inputs(
-        model,
-        drive,
-        &tl,
-        &tl.initial_segments,
-        0.0,
-        &mut xi,
-        &mut rate,
-    );
-    let mut cfg = model.config(mask0);
-    let mut z = cfg.ss.steady_state(
-        &DVector::from_column_slice(&xi),
-        &DVector::from_column_slice(&rate),
-    )?;
-    let mut xi_prev = DVector::from_column_slice(&xi);
-
-    let max_nz = (0..(1 << nt))
-        .map(|m| model.config(m).ss.nz())
-        .max()
-        .unwrap_or(0);
-    // Two buffers w = [z; ξ; ξ̇], alternated so that a step writes the next
-    // state straight into the other buffer (no copy per step).
-    let mut wa = vec![0.0; max_nz + 2 * nt];
-    let mut wb = vec![0.0; max_nz + 2 * nt];
-    let n_out_all = 1 + nt + model.filters.len();
-    let mut out = vec![0.0; n_out_all];
-    let use_modal = !obs.wants_state();
-    let max_np = (0..(1 << nt))
-        .filter_map(|m| model.config(m).modal.as_ref().map(|d| d.basis.np))
-        .max()
-        .unwrap_or(0);
-    let (mut zeta, mut s_a, mut ds) = (Vec::with_capacity(max_np), Vec::new(), Vec::new());
-    let mut sj = vec![0.0; max_np];
-    // 8 doubles of slack for the kernel's full-width stores.
-    let mut ybuf = vec![0.0; 256 * n_out_all + 8];
-    let mut dxi = vec![0.0; nt];
-    let mut k = 0usize;
-    let n_iv = tl.starts_s.len();
-    let tol = 1e-9 * dt;
-    let mut nz;
-    for iv in 0..n_iv {
-        let t0 = tl.starts_s[iv];
-        let t1 = if iv + 1 < n_iv {
-            tl.starts_s[iv + 1]
-        } else {
-            tl.duration_s
-        };
-        let mask = road_inputs(model, drive, &tl, &tl.segments[iv], t0, &mut xi, &mut rate);
-        let new_cfg = model.config(mask);
-        let xi_new = DVector::from_column_slice(&xi);
-        // Transition at t0 (docs/model.md §2): include → states (integrated forces)
-        // held while ξ jumps; neglect → velocities held.
-        let xi_enc = match drive.step_impulse {
-            StepImpulse::Include => &xi_prev,
-            StepImpulse::Neglect => &xi_new,
-        };
-        z = transfer_state(cfg, new_cfg, &z, &xi_prev, xi_enc);
-        cfg = new_cfg;
-        nz = cfg.ss.nz();
-        let nw = nz + 2 * nt;
-        let (mut cur, mut nxt) = (&mut wa[..nw], &mut wb[..nw]);
-        cur[..nz].copy_from_slice(z.as_slice());
-        cur[nz + nt..].copy_from_slice(&rate);
-        nxt[nz + nt..].copy_from_slice(&rate);
-        let set_xi = |w: &mut [f64], t: f64| {
-            for i in 0..nt {
-                w[nz + i] = xi[i] + rate[i] * (t - t0);
-            }
-        };
-        set_xi(cur, t0);
-        if iv > 0 {
-            // The right-hand limit at a breakpoint instant (after a jump).
-            cfg.outputs.apply(cur, &mut out);
-            obs.event(t0, &out);
-        }
-        let last = iv + 1 == n_iv;
-        let inside = |k: usize| {
-            let tk = k as f64 * dt;
-            k <= n_steps && if last { tk <= t1 + tol } else { tk < t1 - tol }
-        };
-        let mut t = t0;
-        let mut first = true;
-        while inside(k) {
-            let tk = k as f64 * dt;
-            let h = tk - t;
-            if h > tol {
-                if first && (h - dt).abs() > tol {
-                    cfg.partial_step(model, h, cur, &mut nxt[..nz]);
-                } else {
-                    cfg.step.apply(cur, &mut nxt[..nz]);
-                }
-                std::mem::swap(&mut cur, &mut nxt);
-                set_xi(cur, tk);
-            }
-            first = false;
-            t = tk;
-            cfg.outputs.apply(cur, &mut out);
-            obs.sample(&Sample {
-                k,
-                t_s: tk,
-                w: Some(cur),
-                xi: &cur[nz..nz + nt],
-                out: &out,
-                config: cfg,
-            });
-            k += 1;
-            // Hand over to the modal block when this configuration has one;
-            // otherwise the dense exact step serves every sample of the interval.
-            if use_modal && cfg.modal.is_some() && inside(k) {
-                break;
-            }
-        }
-        // Full dt steps in modal form: O(n) a step.
-        if let (true, Some(md)) = (use_modal && inside(k) && k > 0, cfg.modal.as_ref()) {
-            let np = md.basis.np;
-            let zeta_v = &md.basis.vinv * nalgebra::DVector::from_column_slice(&cur[..nz]);
-            zeta.clear();
-            zeta.extend(zeta_v.iter());
-            let xi_a: Vec<f64> = cur[nz..nz + nt].to_vec();
-            // Input term of step j (from sample a + j − 1): s_a + (j − 1)·ds.
-            s_a.clear();
-            s_a.resize(np, 0.0);
-            ds.clear();
-            ds.resize(np, 0.0);
-            for i in 0..nt {
-                for p in 0..np {
-                    s_a[p] += md.step.g0[(p, i)] * xi_a[i] + md.step.g1[(p, i)] * rate[i];
-                    ds[p] += md.step.g0[(p, i)] * rate[i] * dt;
-                }
-            }
-            let n_out = n_out_all;
-            let mut o_a = vec![0.0; n_out];
-            let mut d_o = vec![0.0; n_out];
-            for r in 0..n_out {
-                for i in 0..nt {
-                    let (cu, cv) = (
-                        cfg.out_matrix[(r, nz + i)],
-                        cfg.out_matrix[(r, nz + nt + i)],
-                    );
-                    o_a[r] += cu * xi_a[i] + cv * rate[i];
-                    d_o[r] += cu * rate[i] * dt;
-                }
-            }
-            let mut xi_k = xi_a.clone();
-            sj[..np].copy_from_slice(&s_a);
-            let mut n_steps = 0;
-            while inside(k + n_steps) {
-                n_steps += 1;
-            }
-            // Blocks of steps computed in registers, then handed to the observer.
-            const BLOCK: usize = 256;
-            let mut done = 0;
-            while done < n_steps {
-                let m = (n_steps - done).min(BLOCK);
-                modal::run(
-                    &md.step,
-                    &md.out_z,
-                    &mut zeta,
-                    &mut sj[..np],
-                    &ds,
-                    n_out,
-                    m,
-                    &mut ybuf,
-                );
-                for (j, y) in ybuf.chunks_exact_mut(n_out).take(m).enumerate() {
-                    let jj = (done + j + 1) as f64;
-                    for r in 0..n_out {
-                        y[r] += o_a[r] + jj * d_o[r];
-                    }
-                }
-                let jj = (done + 1) as f64;
-                for i in 0..nt {
-                    xi_k[i] = xi_a[i] + jj * dt * rate[i];
-                    dxi[i] = dt * rate[i];
-                }
-                obs.block(&Block {
-                    k0: k + done,
-                    dt_s: dt,
-                    n_out,
-                    outs: &ybuf[..m * n_out],
-                    xi0: &xi_k,
-                    dxi: &dxi,
-                    config: cfg,
-                });
-                done += m;
-            }
-            k += n_steps;
-            t = (k - 1) as f64 * dt;
-            let z_back = &md.basis.v * nalgebra::DVector::from_column_slice(&zeta);
-            cur[..nz].copy_from_slice(z_back.as_slice());
-            set_xi(cur, t);
-        }
-        let h = t1 - t;
-        if !last && h > tol {
-            cfg.partial_step(model, h, cur, &mut nxt[..nz]);
-            std::mem::swap(&mut cur, &mut nxt);
-            set_xi(cur, t1);
-        }
-        if !last {
-            // The left-hand limit at the next breakpoint instant.
-            cfg.outputs.apply(cur, &mut out);
-            obs.event(t1, &out);
-        }
-        let w = cur;
-        z = DVector::from_column_slice(&w[..nz]);
-        xi_prev = DVector::from_column_slice(&w[nz..nz + nt]);
-    }
-    if k != n_steps + 1 {
-        return Err(Error::Model(format!(
-            "internal: {k} samples delivered where {} were due; please report this case",
-            n_steps + 1
-        )));
-    }
-    Ok(n_steps + 1)
 }
 
 /// A named, unit-carrying signal of a [`TimeResponse`].

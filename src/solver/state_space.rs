@@ -32,8 +32,16 @@ pub struct StateSpace {
     pub vel: DMatrix<f64>,
     /// Acceleration of every DOF (n × nw), m/s² or rad/s².
     pub acc: DMatrix<f64>,
-    /// Dynamic tire force of each tire (nu × nw), N, compression positive.
+    /// Dynamic tire force of each tire (nu × nw), N, compression positive
+    /// (`−P_i` for an airborne tire: its total force is zero).
     pub tire_force: DMatrix<f64>,
+    /// `F_lin,i − P_i` of each tire (nu × nw), N: the tire force in contact;
+    /// for an airborne tire the part `−k·y_i − c·ẏ_i` of the force the
+    /// element would carry, to which the solver adds `P_i + k·ξ + c·ξ̇` of
+    /// the road it would land on (docs/model.md §2.2).
+    pub landing_force: DMatrix<f64>,
+    /// Displacement of each tire's axle point (nu × nw), m.
+    pub axle_pos: DMatrix<f64>,
     /// Rider (or seat point) vertical acceleration (nw), m/s².
     pub rider_acc: DVector<f64>,
     /// Indices of massive DOFs.
@@ -172,16 +180,28 @@ impl StateSpace {
         let acc = deriv(&vel);
 
         let mut tire_force = DMatrix::zeros(nu, nw);
+        let mut landing_force = DMatrix::zeros(nu, nw);
+        let mut axle_pos = DMatrix::zeros(nu, nw);
         for (i, el) in so.tire_elements.iter().enumerate() {
             let axle_p: RowDVector<f64> = el.upper.transpose() * &pos;
+            axle_pos.row_mut(i).copy_from(&axle_p);
             let axle_v: RowDVector<f64> = el.upper.transpose() * &vel;
             let (cp, cv): (RowDVector<f64>, RowDVector<f64>) = match (&el.lower, el.road) {
                 (None, Some(r)) => (u.row(r).into_owned(), ud.row(r).into_owned()),
                 (Some(w), _) => (w.transpose() * &pos, w.transpose() * &vel),
-                (None, None) => unreachable!("a tire element ends on the road or a node"),
+                (None, None) => {
+                    // Airborne: zero total force, and the element it would land on.
+                    let mut g = RowDVector::zeros(nw);
+                    g[nz + i] = -el.gravity_n;
+                    tire_force.row_mut(i).copy_from(&g);
+                    let f = -(axle_p * el.k + axle_v * el.c);
+                    landing_force.row_mut(i).copy_from(&f);
+                    continue;
+                }
             };
             let f = (cp - axle_p) * el.k + (cv - axle_v) * el.c;
             tire_force.row_mut(i).copy_from(&f);
+            landing_force.row_mut(i).copy_from(&f);
         }
         let rider_acc = (so.rider_row.transpose() * &acc).transpose();
 
@@ -218,6 +238,8 @@ impl StateSpace {
             vel,
             acc,
             tire_force,
+            landing_force,
+            axle_pos,
             rider_acc,
             massive,
             massless,
@@ -288,6 +310,8 @@ impl StateSpace {
             vel: widen(&self.vel),
             acc: widen(&self.acc),
             tire_force: widen(&self.tire_force),
+            landing_force: widen(&self.landing_force),
+            axle_pos: widen(&self.axle_pos),
             rider_acc: self.rider_acc.clone().insert_rows(nz, nf, 0.0),
             massive: self.massive.clone(),
             massless: self.massless.clone(),

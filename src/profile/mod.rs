@@ -5,6 +5,10 @@
 //! `x = 0` is the joint at the end of the bridge deck; the approach lies at
 //! `x > 0`. Driving `down` (off the bridge) the vehicle travels towards +x.
 
+pub mod envelope;
+
+pub use envelope::Envelope;
+
 use crate::error::{Error, Result, finite};
 use std::path::Path;
 

@@ -1,0 +1,385 @@
+//! Tire enveloping (docs/model.md §2.3): the road a tire's contact point
+//! follows is not the profile itself. A `footprint` averages the profile
+//! over the contact length; a `rolling-circle` is the path of the lowest
+//! point of a rigid wheel rolling on it. Both turn a profile into another
+//! piecewise-linear profile that the exact solver drives over.
+//!
+//! Where the enveloped road is curved (a parabola of the footprint at a
+//! slope change, a circular arc of the rolling wheel at an edge) it is
+//! tabulated so finely that the chords deviate from the curve by at most
+//! [`CHORD_TOLERANCE_M`].
+
+use super::{Break, Profile};
+use crate::error::{Error, Result};
+
+/// The largest distance between a tabulated chord and the curved enveloped
+/// road it replaces, m (1 µm: a thousandth of the smallest step of interest).
+pub const CHORD_TOLERANCE_M: f64 = 1e-6;
+
+/// How the tire meets the road (docs/model.md §2.3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Envelope {
+    /// A point contact: the profile itself (the paper's model).
+    Point,
+    /// The profile averaged over a contact length.
+    Footprint {
+        /// Contact (footprint) length, m.
+        length_m: f64,
+    },
+    /// The path of a rigid wheel of this radius rolling over the profile.
+    RollingCircle {
+        /// Wheel radius, m.
+        radius_m: f64,
+    },
+}
+
+impl Envelope {
+    /// Parses `point`, `footprint` or `rolling-circle` with the lengths to use.
+    pub fn parse(what: &str, s: &str, footprint_length_m: f64, tire_radius_m: f64) -> Result<Self> {
+        match s {
+            "point" => Ok(Envelope::Point),
+            "footprint" => Ok(Envelope::Footprint {
+                length_m: crate::error::positive("--footprint-length", footprint_length_m)?,
+            }),
+            "rolling-circle" => Ok(Envelope::RollingCircle {
+                radius_m: crate::error::positive("--tire-radius", tire_radius_m)?,
+            }),
+            _ => Err(Error::invalid(
+                what,
+                format!("expected 'point', 'footprint' or 'rolling-circle', got '{s}'"),
+            )),
+        }
+    }
+
+    /// `point`, `footprint` or `rolling-circle`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Envelope::Point => "point",
+            Envelope::Footprint { .. } => "footprint",
+            Envelope::RollingCircle { .. } => "rolling-circle",
+        }
+    }
+
+    /// The enveloped profile, tabulated to `tol_m` (see the module).
+    pub fn apply_with(self, p: &Profile, tol_m: f64) -> Profile {
+        match self {
+            Envelope::Point => p.clone(),
+            Envelope::Footprint { length_m } => footprint(p, length_m, tol_m),
+            Envelope::RollingCircle { radius_m } => rolling_circle(p, radius_m, tol_m),
+        }
+    }
+
+    /// The enveloped profile to [`CHORD_TOLERANCE_M`].
+    pub fn apply(self, p: &Profile) -> Profile {
+        self.apply_with(p, CHORD_TOLERANCE_M)
+    }
+}
+
+/// `∫ z dx` from the first breakpoint to `x` (the profile's exact integral:
+/// piecewise quadratic), with the prefix integrals `pre` at the breakpoints.
+fn integral(p: &Profile, pre: &[f64], x: f64) -> f64 {
+    let b = &p.breaks;
+    let i = b.partition_point(|br| br.x_m <= x);
+    if i == 0 {
+        let d = x - b[0].x_m;
+        return b[0].z_before_m * d + 0.5 * p.slope_before * d * d;
+    }
+    let left = b[i - 1];
+    let d = x - left.x_m;
+    let slope = if i == b.len() {
+        p.slope_after
+    } else {
+        (b[i].z_before_m - left.z_after_m) / (b[i].x_m - left.x_m)
+    };
+    pre[i - 1] + left.z_after_m * d + 0.5 * slope * d * d
+}
+
+fn prefix(p: &Profile) -> Vec<f64> {
+    let mut pre = vec![0.0; p.breaks.len()];
+    for j in 1..p.breaks.len() {
+        let (a, b) = (p.breaks[j - 1], p.breaks[j]);
+        pre[j] = pre[j - 1] + 0.5 * (a.z_after_m + b.z_before_m) * (b.x_m - a.x_m);
+    }
+    pre
+}
+
+/// A profile through the points `(x, e(x))` of a continuous enveloped road,
+/// keeping the original slopes beyond the ends and the pavement start.
+fn tabulated(p: &Profile, xs: &[f64], e: impl Fn(f64) -> f64) -> Profile {
+    let mut breaks: Vec<Break> = Vec::with_capacity(xs.len());
+    for &x in xs {
+        if breaks.last().is_some_and(|b: &Break| x <= b.x_m) {
+            continue;
+        }
+        let z = e(x);
+        breaks.push(Break {
+            x_m: x,
+            z_before_m: z,
+            z_after_m: z,
+        });
+    }
+    let mut out = Profile {
+        breaks,
+        slope_before: p.slope_before,
+        slope_after: p.slope_after,
+        pavement_from_x_m: None,
+    };
+    if let Some(xp) = p.pavement_from_x_m {
+        out.set_pavement_from(xp);
+    }
+    out
+}
+
+/// Points `a < … < b` splitting `[a, b]` into `n` equal parts (a included, b not).
+fn split(a: f64, b: f64, n: usize, out: &mut Vec<f64>) {
+    for j in 0..n {
+        out.push(a + (b - a) * j as f64 / n as f64);
+    }
+}
+
+/// The footprint envelope: `e(x) = (1/L)·∫ z` over `[x − L/2, x + L/2]`.
+/// A jump becomes a ramp of length L (exact); a slope change becomes a
+/// parabola over L, tabulated so that each chord is within `tol_m`.
+pub fn footprint(p: &Profile, length_m: f64, tol_m: f64) -> Profile {
+    let pre = prefix(p);
+    let half = 0.5 * length_m;
+    let e = |x: f64| (integral(p, &pre, x + half) - integral(p, &pre, x - half)) / length_m;
+    // Between consecutive knots x_b ± L/2 the envelope is a parabola.
+    let mut knots: Vec<f64> = p
+        .breaks
+        .iter()
+        .flat_map(|b| [b.x_m - half, b.x_m + half])
+        .collect();
+    knots.sort_by(f64::total_cmp);
+    knots.dedup();
+    let slope_at = |x: f64| {
+        // dz/dx at x (x is never a breakpoint here: the midpoint of a knot interval).
+        let b = &p.breaks;
+        let i = b.partition_point(|br| br.x_m <= x);
+        if i == 0 {
+            p.slope_before
+        } else if i == b.len() {
+            p.slope_after
+        } else {
+            (b[i].z_before_m - b[i - 1].z_after_m) / (b[i].x_m - b[i - 1].x_m)
+        }
+    };
+    let mut xs = Vec::with_capacity(knots.len() * 4);
+    for w in knots.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let m = 0.5 * (a + b);
+        let curv = (slope_at(m + half) - slope_at(m - half)) / length_m;
+        // A parabola of curvature κ over h deviates from its chord by κh²/8.
+        let n = ((curv.abs() * (b - a) * (b - a) / (8.0 * tol_m))
+            .sqrt()
+            .ceil() as usize)
+            .max(1);
+        split(a, b, n, &mut xs);
+    }
+    xs.push(*knots.last().expect("a profile has a breakpoint"));
+    tabulated(p, &xs, e)
+}
+
+/// The rolling-circle envelope: the height of the lowest point of a wheel
+/// of radius R resting on the profile, `e(x) = max_{|u|≤R} z(x+u) +
+/// √(R² − u²) − R`, evaluated exactly (each straight piece's tangent point
+/// and every breakpoint's one-sided heights), tabulated within R of every
+/// breakpoint at a spacing whose chord of an arc of radius R is within
+/// `tol_m` (√(8·R·tol)), each chord halved where its midpoint or quarter
+/// points are farther than `tol_m` from the path (the kinks where the
+/// contact passes from an edge to a face). On a straight piece of slope m
+/// it is the line raised by `R·(√(1+m²) − 1)`.
+pub fn rolling_circle(p: &Profile, radius_m: f64, tol_m: f64) -> Profile {
+    let r = radius_m;
+    let b = &p.breaks;
+    let seg = |j: usize| -> (f64, f64, f64, f64) {
+        // Segment j (0: before the first break, n: after the last): x range, z at start, slope.
+        let n = b.len();
+        if j == 0 {
+            (f64::NEG_INFINITY, b[0].x_m, b[0].z_before_m, p.slope_before)
+        } else if j == n {
+            (
+                b[n - 1].x_m,
+                f64::INFINITY,
+                b[n - 1].z_after_m,
+                p.slope_after,
+            )
+        } else {
+            let (l, rr) = (b[j - 1], b[j]);
+            (
+                l.x_m,
+                rr.x_m,
+                l.z_after_m,
+                (rr.z_before_m - l.z_after_m) / (rr.x_m - l.x_m),
+            )
+        }
+    };
+    let e = |x: f64| -> f64 {
+        let (lo, hi) = (x - r, x + r);
+        let j0 = b.partition_point(|br| br.x_m <= lo);
+        let j1 = b.partition_point(|br| br.x_m < hi);
+        let circle = |s: f64| {
+            let u = s - x;
+            (r * r - u * u).max(0.0).sqrt() - r
+        };
+        let mut best = f64::NEG_INFINITY;
+        for j in j0..=j1 {
+            let (xa, xb, za, m) = seg(j);
+            let xref = if xa.is_finite() { xa } else { xb };
+            let zref = za;
+            let line = |s: f64| zref + m * (s - xref);
+            // Tangent point of the circle on this line.
+            let s = x + m * r / (1.0 + m * m).sqrt();
+            if s >= xa.max(lo) && s <= xb.min(hi) {
+                best = best.max(line(s) + circle(s));
+            }
+            for s in [xa.max(lo), xb.min(hi)] {
+                if s.is_finite() {
+                    best = best.max(line(s) + circle(s));
+                }
+            }
+        }
+        best
+    };
+    let step = (8.0 * r * tol_m).sqrt();
+    let mut grid = Vec::new();
+    let mut last_end = f64::NEG_INFINITY;
+    for br in b {
+        let (a, c) = ((br.x_m - r).max(last_end), br.x_m + r);
+        if c <= a {
+            continue;
+        }
+        let n = ((c - a) / step).ceil() as usize;
+        split(a, c, n.max(1), &mut grid);
+        last_end = c;
+    }
+    grid.push(last_end);
+    // Where the wheel's contact passes from one piece to another the path
+    // has a kink: chords are halved until their midpoints and quarter
+    // points are within the tolerance.
+    let mut xs = Vec::with_capacity(grid.len() * 2);
+    /// Appends `a` and the points that split `[a, b]` (values `ea`, `eb`).
+    fn refine(
+        e: &dyn Fn(f64) -> f64,
+        (a, ea): (f64, f64),
+        (b, eb): (f64, f64),
+        tol: f64,
+        depth: u32,
+        xs: &mut Vec<f64>,
+    ) {
+        let m = 0.5 * (a + b);
+        let em = e(m);
+        let q1 = e(0.75 * a + 0.25 * b);
+        let q3 = e(0.25 * a + 0.75 * b);
+        let off = (em - 0.5 * (ea + eb))
+            .abs()
+            .max((q1 - 0.75 * ea - 0.25 * eb).abs())
+            .max((q3 - 0.25 * ea - 0.75 * eb).abs());
+        if off > tol && depth < 40 {
+            refine(e, (a, ea), (m, em), tol, depth + 1, xs);
+            refine(e, (m, em), (b, eb), tol, depth + 1, xs);
+        } else {
+            xs.push(a);
+        }
+    }
+    for w in grid.windows(2) {
+        refine(&e, (w[0], e(w[0])), (w[1], e(w[1])), tol_m, 0, &mut xs);
+    }
+    xs.push(last_end);
+    // The slopes beyond the ends keep their offset R·(√(1+m²) − 1).
+    tabulated(p, &xs, e)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The footprint of a step is a ramp of the contact length (closed form).
+    #[test]
+    fn footprint_of_a_step_is_a_ramp() {
+        let p = Profile::step(0.05, 0.0);
+        let e = footprint(&p, 0.3, 1e-6);
+        for (x, want) in [
+            (-0.2, 0.05),
+            (-0.15, 0.05),
+            (-0.05, 0.05 * (0.1 / 0.3)),
+            (0.0, 0.025),
+            (0.1, 0.0),
+            (0.5, 0.0),
+        ] {
+            let want = if x > -0.15 && x < 0.15 {
+                0.05 * (0.15 - x) / 0.3
+            } else {
+                want
+            };
+            assert!(
+                (e.height_m(x) - want).abs() < 1e-15,
+                "{x}: {} vs {want}",
+                e.height_m(x)
+            );
+        }
+        // A ramp: its two ends, and the pavement start at the joint.
+        assert_eq!(e.breaks.len(), 3);
+    }
+
+    /// The footprint of a slope kink is the parabola θ(x + L/2)²/(2L) over
+    /// the footprint, to within the chord tolerance.
+    #[test]
+    fn footprint_of_a_kink_is_a_parabola() {
+        let theta = 0.008;
+        let l = 0.3;
+        let p = Profile::slab(theta, 10.0, 0.0);
+        for tol in [1e-5, 1e-6, 1e-7] {
+            let e = footprint(&p, l, tol);
+            let mut worst: f64 = 0.0;
+            for k in 0..=300 {
+                let x = -0.15 + 0.3 * k as f64 / 300.0;
+                let exact = -theta * (x + 0.5 * l).powi(2) / (2.0 * l);
+                worst = worst.max((e.height_m(x) - exact).abs());
+            }
+            assert!(worst <= tol * (1.0 + 1e-9), "tol {tol}: {worst}");
+        }
+    }
+
+    /// A rigid wheel rolling off a step of height h: its lowest point
+    /// follows the arc √(R² − x²) − R + h from the edge to where the arc
+    /// meets the lower road, x = √(R² − (R − h)²); the table converges at
+    /// the chord tolerance.
+    #[test]
+    fn rolling_circle_off_a_step_is_an_arc() {
+        let (r, h) = (0.5, 0.05);
+        let p = Profile::step(h, 0.0);
+        let x_end = (r * r - (r - h) * (r - h)).sqrt();
+        for tol in [1e-5, 1e-6] {
+            let e = rolling_circle(&p, r, tol);
+            let mut worst: f64 = 0.0;
+            for k in 0..=400 {
+                let x = -0.1 + 0.5 * k as f64 / 400.0;
+                let exact = if x <= 0.0 {
+                    h
+                } else if x < x_end {
+                    (r * r - x * x).sqrt() - r + h
+                } else {
+                    0.0
+                };
+                worst = worst.max((e.height_m(x) - exact).abs());
+            }
+            assert!(worst <= tol * 1.01, "tol {tol}: {worst}");
+        }
+    }
+
+    /// On a straight slope the wheel's lowest point is the line raised by
+    /// R(√(1+m²) − 1).
+    #[test]
+    fn rolling_circle_on_a_slope_is_offset() {
+        let p = Profile::from_points(&[(-5.0, 0.05), (5.0, -0.05)], "t").unwrap();
+        let m: f64 = -0.01;
+        let e = rolling_circle(&p, 0.5, 1e-6);
+        let want = 0.5 * ((1.0 + m * m).sqrt() - 1.0);
+        assert!(
+            (e.height_m(0.0) - want).abs() < 1e-12,
+            "{}",
+            e.height_m(0.0)
+        );
+    }
+}

@@ -1,0 +1,608 @@
+//! Unilateral tire contact against an independent integration of the
+//! unilateral equations: an adaptive Dormand–Prince (5th order) integrator
+//! with event location, written here from the second-order equations
+//! `M q̈ + C_s q̇ + K_s q = Σ a_i (F_i − P_i)`, `F_i = max(0, F_lin,i)` — not
+//! the solver's state space, modal form or exponentials.
+
+use bridgebump::comfort::{Averaging, MetricsAccumulator, Weighting};
+use bridgebump::profile::{Direction, Profile};
+use bridgebump::solver::{
+    Drive, Model, Observer, Roadway, Sample, StepImpulse, TireContact, forced_response, simulate,
+};
+use bridgebump::vehicle::{Contact, Multibody, VehicleKind, VehicleParams};
+use nalgebra::{DMatrix, DVector};
+
+/// The crossing as the solver reports it: per sample the total tire forces,
+/// the rider acceleration and the Wk-weighted one; the contact events.
+#[derive(Default)]
+struct Trace {
+    forces: Vec<Vec<f64>>,
+    rider: Vec<f64>,
+    weighted: Vec<f64>,
+    events: Vec<(f64, usize, bool)>,
+    margin: Vec<f64>,
+    p_n: Vec<f64>,
+}
+
+impl Observer for Trace {
+    fn sample(&mut self, s: &Sample<'_>) {
+        let nt = self.p_n.len();
+        self.rider.push(s.out[0]);
+        self.forces
+            .push((0..nt).map(|i| self.p_n[i] + s.out[1 + i]).collect());
+        if let Some(w) = s.out.get(1 + nt) {
+            self.weighted.push(*w);
+        }
+    }
+    fn contact(&mut self, t_s: f64, tire: usize, airborne: bool) {
+        self.events.push((t_s, tire, airborne));
+    }
+    fn contact_margin(&mut self, f: &[f64]) {
+        self.margin = f.to_vec();
+    }
+}
+
+fn truck(kind: VehicleKind) -> Multibody {
+    Multibody::preset(kind, &VehicleParams::paper_truck())
+}
+
+fn drive(profile: &Profile, lead_m: f64, duration_s: f64, contact: TireContact) -> Drive {
+    Drive {
+        travel: profile.travel(Direction::Down),
+        speed_m_s: 33.33,
+        lead_in_m: lead_m,
+        duration_s: Some(duration_s),
+        step_impulse: StepImpulse::Include,
+        tire_contact: contact,
+    }
+}
+
+fn solver_trace(mb: &Multibody, d: &Drive, dt: f64) -> Trace {
+    let model = Model::with_rider_filters(
+        mb.clone(),
+        Roadway::default(),
+        dt,
+        vec![Weighting::Wk.rider_filter()],
+    )
+    .unwrap();
+    let mut tr = Trace {
+        p_n: model.static_loads_n(),
+        ..Default::default()
+    };
+    simulate(&model, d, &mut tr).unwrap();
+    tr
+}
+
+/// The unilateral equations of a rigid-road crossing of a profile of level
+/// pieces with jumps, integrated with Dormand–Prince 5(4) and the Wk filter
+/// `ẋf = Af xf + bf a_rider` carried along.
+struct Reference {
+    m: DVector<f64>,
+    cs: DMatrix<f64>,
+    ks: DMatrix<f64>,
+    axle: Vec<usize>,
+    kt: Vec<f64>,
+    ct: Vec<f64>,
+    p: Vec<f64>,
+    rider: usize,
+    af: DMatrix<f64>,
+    bf: DVector<f64>,
+    cf: DVector<f64>,
+    df: f64,
+}
+
+impl Reference {
+    fn new(mb: &Multibody) -> Reference {
+        let nt = mb.tires.len();
+        let so = mb.assemble(&vec![Contact::Rigid; nt]);
+        let names = mb.dof_names();
+        let axle: Vec<usize> = mb
+            .tires
+            .iter()
+            .map(|t| {
+                names
+                    .iter()
+                    .position(|n| *n == mb.bodies[t.axle.body].bounce)
+                    .unwrap()
+            })
+            .collect();
+        let (mut cs, mut ks) = (so.c.clone(), so.k.clone());
+        for (i, t) in mb.tires.iter().enumerate() {
+            ks[(axle[i], axle[i])] -= t.k_n_m;
+            cs[(axle[i], axle[i])] -= t.c_n_s_m;
+        }
+        let rider = names
+            .iter()
+            .position(|n| *n == mb.bodies[mb.rider.body].bounce)
+            .unwrap();
+        let f = Weighting::Wk.rider_filter();
+        Reference {
+            m: so.mass.clone(),
+            cs,
+            ks,
+            axle,
+            kt: mb.tires.iter().map(|t| t.k_n_m).collect(),
+            ct: mb.tires.iter().map(|t| t.c_n_s_m).collect(),
+            p: mb.tires.iter().map(|t| t.static_load_n).collect(),
+            rider,
+            af: f.af.clone(),
+            bf: f.bf.column(0).into_owned(),
+            cf: f.cf.row(0).transpose(),
+            df: f.df,
+        }
+    }
+
+    fn n(&self) -> usize {
+        self.m.len()
+    }
+
+    fn f_lin(&self, y: &DVector<f64>, xi: &[f64], i: usize) -> f64 {
+        let n = self.n();
+        let a = self.axle[i];
+        self.p[i] + self.kt[i] * (xi[i] - y[a]) - self.ct[i] * y[n + a]
+    }
+
+    /// q̈ and the rider acceleration.
+    fn accel(&self, y: &DVector<f64>, xi: &[f64], contact: &[bool]) -> DVector<f64> {
+        let n = self.n();
+        let q = y.rows(0, n);
+        let v = y.rows(n, n);
+        let mut f = -(&self.ks * q) - &self.cs * v;
+        for i in 0..self.p.len() {
+            let fi = if contact[i] {
+                self.f_lin(y, xi, i)
+            } else {
+                0.0
+            };
+            f[self.axle[i]] += fi - self.p[i];
+        }
+        f.component_div(&self.m)
+    }
+
+    fn rhs(&self, y: &DVector<f64>, xi: &[f64], contact: &[bool]) -> DVector<f64> {
+        let n = self.n();
+        let acc = self.accel(y, xi, contact);
+        let nf = self.af.nrows();
+        let xf = y.rows(2 * n, nf);
+        let dxf = &self.af * xf + &self.bf * acc[self.rider];
+        let mut d = DVector::zeros(y.len());
+        d.rows_mut(0, n).copy_from(&y.rows(n, n));
+        d.rows_mut(n, n).copy_from(&acc);
+        d.rows_mut(2 * n, nf).copy_from(&dxf);
+        d
+    }
+
+    /// One Dormand–Prince step: the 5th-order solution and the error estimate.
+    fn dp_step(
+        &self,
+        y: &DVector<f64>,
+        h: f64,
+        xi: &[f64],
+        contact: &[bool],
+    ) -> (DVector<f64>, f64) {
+        const A: [[f64; 6]; 6] = [
+            [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+            [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+            [
+                19372.0 / 6561.0,
+                -25360.0 / 2187.0,
+                64448.0 / 6561.0,
+                -212.0 / 729.0,
+                0.0,
+                0.0,
+            ],
+            [
+                9017.0 / 3168.0,
+                -355.0 / 33.0,
+                46732.0 / 5247.0,
+                49.0 / 176.0,
+                -5103.0 / 18656.0,
+                0.0,
+            ],
+            [
+                35.0 / 384.0,
+                0.0,
+                500.0 / 1113.0,
+                125.0 / 192.0,
+                -2187.0 / 6784.0,
+                11.0 / 84.0,
+            ],
+        ];
+        const E: [f64; 7] = [
+            71.0 / 57600.0,
+            0.0,
+            -71.0 / 16695.0,
+            71.0 / 1920.0,
+            -17253.0 / 339200.0,
+            22.0 / 525.0,
+            -1.0 / 40.0,
+        ];
+        let mut k: Vec<DVector<f64>> = vec![self.rhs(y, xi, contact)];
+        for a in A.iter() {
+            let mut yy = y.clone();
+            for (j, kj) in k.iter().enumerate() {
+                if a[j] != 0.0 {
+                    yy += kj * (h * a[j]);
+                }
+            }
+            k.push(self.rhs(&yy, xi, contact));
+        }
+        // The 6th stage combination is the 5th-order solution (FSAL).
+        let mut y5 = y.clone();
+        for (j, kj) in k.iter().take(6).enumerate() {
+            y5 += kj * (h * A[5][j]);
+        }
+        let mut err = DVector::zeros(y.len());
+        for (j, kj) in k.iter().enumerate() {
+            err += kj * (h * E[j]);
+        }
+        let norm = err
+            .iter()
+            .zip(y5.iter())
+            .map(|(e, v)| (e / (1e-14 + 1e-12 * v.abs())).abs())
+            .fold(0.0, f64::max);
+        (y5, norm)
+    }
+
+    /// Integrates a crossing: level road at `heights[j]` between the jumps
+    /// at `jumps_x[j]` (wheel i crosses x at (lead + behind_i + x)/v).
+    /// Returns per sample (forces, rider, weighted) and the contact events.
+    #[allow(clippy::type_complexity)]
+    fn crossing(
+        &self,
+        mb: &Multibody,
+        heights: &[f64],
+        jumps_x: &[f64],
+        lead_m: f64,
+        duration_s: f64,
+        dt: f64,
+    ) -> (Vec<Vec<f64>>, Vec<f64>, Vec<f64>, Vec<(f64, usize, bool)>) {
+        let v = 33.33;
+        let n = self.n();
+        let nt = self.p.len();
+        let nf = self.af.nrows();
+        let road = |i: usize, t: f64| {
+            let s = -lead_m + v * t - mb.tires[i].behind_front_m;
+            heights[jumps_x.partition_point(|&x| x <= s)]
+        };
+        // Jump instants of every wheel, in time order.
+        let mut jumps: Vec<(f64, usize)> = Vec::new();
+        for i in 0..nt {
+            for &x in jumps_x {
+                jumps.push(((lead_m + mb.tires[i].behind_front_m + x) / v, i));
+            }
+        }
+        jumps.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // Static equilibrium on the first level: every bounce DOF at its height.
+        let mut y = DVector::zeros(2 * n + nf);
+        for (b, name) in mb.bodies.iter().zip(0..) {
+            let _ = name;
+            let idx = mb.dof_names().iter().position(|d| *d == b.bounce).unwrap();
+            y[idx] = heights[0];
+        }
+        let mut contact = vec![true; nt];
+        let mut xi: Vec<f64> = (0..nt).map(|i| road(i, 0.0)).collect();
+        let mut events = Vec::new();
+        let (mut forces, mut rider, mut weighted) = (Vec::new(), Vec::new(), Vec::new());
+        let record = |y: &DVector<f64>,
+                      xi: &[f64],
+                      contact: &[bool],
+                      forces: &mut Vec<Vec<f64>>,
+                      rider: &mut Vec<f64>,
+                      weighted: &mut Vec<f64>| {
+            let acc = self.accel(y, xi, contact);
+            let a = acc[self.rider];
+            forces.push(
+                (0..nt)
+                    .map(|i| {
+                        if contact[i] {
+                            self.f_lin(y, xi, i)
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect(),
+            );
+            rider.push(a);
+            weighted.push(self.cf.dot(&y.rows(2 * n, nf)) + self.df * a);
+        };
+        record(&y, &xi, &contact, &mut forces, &mut rider, &mut weighted);
+        let n_samples = (duration_s / dt).round() as usize;
+        let mut t = 0.0;
+        let mut h: f64 = 1e-5;
+        let mut next_jump = 0;
+        for k in 1..=n_samples {
+            let t_sample = k as f64 * dt;
+            while t < t_sample - 1e-15 {
+                let stop = if next_jump < jumps.len() && jumps[next_jump].0 < t_sample {
+                    jumps[next_jump].0
+                } else {
+                    t_sample
+                };
+                let hh = h.min(stop - t).min(1e-4);
+                let (y1, err) = self.dp_step(&y, hh, &xi, &contact);
+                if err > 1.0 {
+                    h = hh * (0.9 * err.powf(-0.2)).max(0.2);
+                    continue;
+                }
+                // An event inside the step: bisect on the step length.
+                let crossed = |y1: &DVector<f64>, contact: &[bool]| {
+                    (0..nt).find(|&i| {
+                        let f = self.f_lin(y1, &xi, i);
+                        if contact[i] { f < 0.0 } else { f > 0.0 }
+                    })
+                };
+                if let Some(i) = crossed(&y1, &contact) {
+                    let (mut lo, mut hi) = (0.0, hh);
+                    for _ in 0..80 {
+                        let mid = 0.5 * (lo + hi);
+                        let (ym, _) = self.dp_step(&y, mid, &xi, &contact);
+                        if crossed(&ym, &contact) == Some(i) {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    let (ye, _) = self.dp_step(&y, hi, &xi, &contact);
+                    y = ye;
+                    t += hi;
+                    contact[i] = !contact[i];
+                    events.push((t, i, !contact[i]));
+                    continue;
+                }
+                y = y1;
+                t += hh;
+                h = hh * (0.9 * err.max(1e-10).powf(-0.2)).min(5.0);
+                if next_jump < jumps.len() && (t - jumps[next_jump].0).abs() < 1e-15 {
+                    t = jumps[next_jump].0;
+                    // Unilateral at a jump: the road falls away (no pull, no
+                    // impulse on a drop); a force negative just after → airborne.
+                    while next_jump < jumps.len() && jumps[next_jump].0 == t {
+                        let i = jumps[next_jump].1;
+                        xi[i] = road(i, t + 1e-12);
+                        if contact[i] && self.f_lin(&y, &xi, i) < 0.0 {
+                            contact[i] = false;
+                            events.push((t, i, true));
+                        }
+                        next_jump += 1;
+                    }
+                }
+            }
+            t = t_sample;
+            record(&y, &xi, &contact, &mut forces, &mut rider, &mut weighted);
+        }
+        (forces, rider, weighted, events)
+    }
+}
+
+fn mtvv(weighted: &[f64], dt: f64) -> f64 {
+    let mut acc = MetricsAccumulator::new(Averaging::Linear, 1.0, dt);
+    for &w in weighted {
+        acc.push(w);
+    }
+    acc.metrics().mtvv_m_s2
+}
+
+fn max_abs(x: impl Iterator<Item = f64>) -> f64 {
+    x.fold(0.0, |m, v| m.max(v.abs()))
+}
+
+/// Compares the solver with the reference on one crossing; returns the
+/// number of contact events.
+fn compare(kind: VehicleKind, heights: &[f64], jumps_x: &[f64], lead_m: f64) -> usize {
+    let dt = 1e-3;
+    let duration = 3.0;
+    let mb = truck(kind);
+    // Jumps only (the first breakpoint is the first jump, as the lead-in counts from it).
+    let mut pts = Vec::new();
+    for (j, &x) in jumps_x.iter().enumerate() {
+        pts.push((x, heights[j]));
+        pts.push((x, heights[j + 1]));
+    }
+    pts.push((jumps_x[jumps_x.len() - 1] + 200.0, heights[jumps_x.len()]));
+    let mut profile = Profile::from_points(&pts, "test").unwrap();
+    profile.pavement_from_x_m = None;
+    let tr = solver_trace(
+        &mb,
+        &drive(&profile, lead_m, duration, TireContact::Unilateral),
+        dt,
+    );
+    let rf = Reference::new(&mb);
+    let (forces, rider, weighted, events) =
+        rf.crossing(&mb, heights, jumps_x, lead_m, duration, dt);
+    assert_eq!(tr.rider.len(), rider.len());
+    let nt = mb.tires.len();
+    for i in 0..nt {
+        let peak = max_abs(forces.iter().map(|f| f[i]));
+        let worst = max_abs(tr.forces.iter().zip(&forces).map(|(a, b)| a[i] - b[i]));
+        eprintln!(
+            "{kind:?} tire {i}: force off by {:.2e} of the peak",
+            worst / peak
+        );
+        assert!(
+            worst <= 1e-4 * peak,
+            "{kind:?} tire {i}: force off by {worst} N of {peak} N"
+        );
+    }
+    let peak = max_abs(rider.iter().copied());
+    let worst = max_abs(tr.rider.iter().zip(&rider).map(|(a, b)| a - b));
+    assert!(worst <= 1e-4 * peak, "{kind:?} rider: {worst} of {peak}");
+    eprintln!("{kind:?} rider: off by {:.2e} of the peak", worst / peak);
+    let (m_ref, m_sol) = (mtvv(&weighted, dt), mtvv(&tr.weighted, dt));
+    eprintln!("{kind:?} MTVV {m_sol} vs {m_ref}; events {:?}", tr.events);
+    let dmax = tr
+        .events
+        .iter()
+        .zip(&events)
+        .map(|(a, b)| (a.0 - b.0).abs())
+        .fold(0.0, f64::max);
+    eprintln!("{kind:?} event times within {dmax:.1e} s");
+    assert!(
+        (m_sol / m_ref - 1.0).abs() <= 1e-4,
+        "{kind:?} MTVV {m_sol} vs {m_ref}"
+    );
+    assert_eq!(
+        tr.events.len(),
+        events.len(),
+        "{kind:?}: events {:?} vs {events:?}",
+        tr.events
+    );
+    for (a, b) in tr.events.iter().zip(&events) {
+        assert_eq!((a.1, a.2), (b.1, b.2), "{:?} vs {:?}", tr.events, events);
+        assert!((a.0 - b.0).abs() < 1e-6, "event at {} vs {}", a.0, b.0);
+    }
+    // The margin is the smallest F_lin: negative once a wheel was airborne.
+    for i in 0..nt {
+        let airborne = events.iter().any(|e| e.1 == i);
+        assert_eq!(
+            tr.margin[i] < 0.0,
+            airborne,
+            "tire {i}: margin {}",
+            tr.margin[i]
+        );
+    }
+    events.len()
+}
+
+/// The case: a 50 mm step down at 33.33 m/s. The five-dof truck's
+/// rear tire (P = 53.7 kN, k = 1.9 MN/m: any drop above 28 mm) leaves the
+/// road at the joint and lands again.
+#[test]
+fn five_dof_step_down_50mm_matches_the_reference() {
+    let n = compare(VehicleKind::FiveDof, &[0.05, 0.0], &[0.0], 0.5);
+    assert!(n >= 2, "the rear wheel hops");
+}
+
+/// The three-dof truck on the same drop (front tire: P = 38.3 kN on
+/// k = 0.48 MN/m, 80 mm of static deflection: it stays on the road)...
+#[test]
+fn three_dof_step_down_50mm_matches_the_reference() {
+    compare(VehicleKind::ThreeDof, &[0.05, 0.0], &[0.0], 0.5);
+}
+
+/// ...and on a 120 mm drop, where the whole quarter vehicle flies.
+#[test]
+fn three_dof_step_down_120mm_matches_the_reference() {
+    let n = compare(VehicleKind::ThreeDof, &[0.12, 0.0], &[0.0], 0.5);
+    assert!(n >= 2);
+}
+
+/// Simultaneous events: drops at x = 0 and x = L, so that the front wheel
+/// meets the second as the rear meets the first — two jumps (and take-offs)
+/// at one instant.
+#[test]
+fn simultaneous_jumps_match_the_reference() {
+    let l = VehicleParams::paper_truck().wheelbase_m();
+    let n = compare(VehicleKind::FiveDof, &[0.18, 0.12, 0.0], &[0.0, l], 0.5);
+    assert!(n >= 3, "{n}");
+}
+
+/// Free flight: while the three-dof vehicle is airborne the only external
+/// force deviation is −P on the axle, so its momentum Σ m·q̇ falls at
+/// exactly P per second (here from the solver's dense record).
+#[test]
+fn airborne_momentum_falls_at_the_weight() {
+    let mb = truck(VehicleKind::ThreeDof);
+    let model = Model::new(mb.clone(), Roadway::default(), 1e-3).unwrap();
+    let d = drive(&Profile::step(0.12, 0.0), 0.5, 1.5, TireContact::Unilateral);
+    let r = forced_response(&model, &d).unwrap();
+    let mut tr = Trace {
+        p_n: model.static_loads_n(),
+        ..Default::default()
+    };
+    simulate(&model, &d, &mut tr).unwrap();
+    let (t_off, t_land) = (tr.events[0].0, tr.events[1].0);
+    assert!(tr.events[0].2 && !tr.events[1].2);
+    let masses: Vec<f64> = mb.bodies.iter().map(|b| b.mass_kg).collect();
+    let p = model.static_loads_n()[0];
+    let momentum = |k: usize| -> f64 {
+        mb.bodies
+            .iter()
+            .zip(&masses)
+            .map(|(b, m)| m * r.get(&format!("{}_vel_m_s", b.bounce)).unwrap()[k])
+            .sum()
+    };
+    let k0 = (t_off / 1e-3).ceil() as usize;
+    let k1 = (t_land / 1e-3).floor() as usize;
+    assert!(
+        k1 > k0 + 10,
+        "a flight of several samples: {t_off} to {t_land}"
+    );
+    let p0 = momentum(k0);
+    for k in k0..=k1 {
+        let want = p0 - p * (k - k0) as f64 * 1e-3;
+        assert!(
+            (momentum(k) - want).abs() <= 1e-9 * p,
+            "sample {k}: {} vs {want}",
+            momentum(k)
+        );
+    }
+    // The tire force is zero while airborne.
+    let f = r.get("tire_force_front_n").unwrap();
+    assert!(f[k0..=k1].iter().all(|&v| v == 0.0));
+}
+
+/// Without a downward jump and without a take-off (a slab settlement),
+/// unilateral contact is the linear model to 1e-12; at a drop that does not
+/// lift a wheel it is the linear model with the impulse neglected there.
+#[test]
+fn unilateral_is_linear_while_the_wheels_stay_down() {
+    let mb = truck(VehicleKind::FiveDof);
+    let dt = 1e-3;
+    let same = |a: &Trace, b: &Trace| {
+        let peak = max_abs(b.rider.iter().copied());
+        let worst = max_abs(a.rider.iter().zip(&b.rider).map(|(x, y)| x - y));
+        assert!(worst <= 1e-12 * peak, "rider {worst} of {peak}");
+        for (fa, fb) in a.forces.iter().zip(&b.forces) {
+            for (x, y) in fa.iter().zip(fb) {
+                assert!((x - y).abs() <= 1e-12 * y.abs().max(1e4), "{x} vs {y}");
+            }
+        }
+    };
+    let slab = Profile::slab(0.005, 10.0, 0.0);
+    let lin = solver_trace(&mb, &drive(&slab, 0.0, 4.0, TireContact::Linear), dt);
+    let uni = solver_trace(&mb, &drive(&slab, 0.0, 4.0, TireContact::Unilateral), dt);
+    assert!(uni.events.is_empty());
+    same(&uni, &lin);
+    let step = Profile::step(0.01, 0.0);
+    let mut d = drive(&step, 0.3, 4.0, TireContact::Linear);
+    d.step_impulse = StepImpulse::Neglect;
+    let lin = solver_trace(&mb, &d, dt);
+    let uni = solver_trace(&mb, &drive(&step, 0.3, 4.0, TireContact::Unilateral), dt);
+    assert!(uni.events.is_empty());
+    same(&uni, &lin);
+    // Driving up the same step the impulse is the linear model's.
+    let mut d = drive(&step, 0.3, 4.0, TireContact::Linear);
+    d.travel = step.travel(Direction::Up);
+    let lin = solver_trace(&mb, &d, dt);
+    d.tire_contact = TireContact::Unilateral;
+    let uni = solver_trace(&mb, &d, dt);
+    same(&uni, &lin);
+}
+
+/// A grazing touch: the quarter vehicle at rest drops u = P/k, so that the
+/// force just after the drop is zero and then grows (the axle accelerates
+/// down onto the tire): no take-off. Just above, a take-off at the joint
+/// and a landing at once after it; the response is continuous across.
+#[test]
+fn a_grazing_drop_is_a_touch() {
+    let mb = truck(VehicleKind::QuarterCar);
+    let p = mb.tires[0].static_load_n;
+    let u0 = p / mb.tires[0].k_n_m;
+    let run = |u: f64| {
+        let d = drive(&Profile::step(u, 0.0), 0.5, 2.0, TireContact::Unilateral);
+        solver_trace(&mb, &d, 1e-3)
+    };
+    let below = run(u0 * (1.0 - 1e-9));
+    assert!(below.events.is_empty(), "{:?}", below.events);
+    let at = run(u0);
+    assert!(at.events.len() <= 2, "{:?}", at.events);
+    let above = run(u0 * (1.0 + 1e-6));
+    assert_eq!(above.events.len(), 2, "{:?}", above.events);
+    let flight = above.events[1].0 - above.events[0].0;
+    assert!(flight > 0.0 && flight < 1e-3, "{flight}");
+    let peak = max_abs(below.rider.iter().copied());
+    let worst = max_abs(below.rider.iter().zip(&above.rider).map(|(a, b)| a - b));
+    assert!(worst < 1e-4 * peak, "{worst} of {peak}");
+}
