@@ -20,8 +20,27 @@ pub struct RunMetrics {
     pub tire_static_force_n: Vec<f64>,
     /// Largest |unweighted rider acceleration|, m/s².
     pub peak_rider_acceleration_m_s2: f64,
-    /// Whether any tire force fell below zero (the linear model no longer holds).
+    /// Whether a wheel left the road (unilateral contact) or — with the
+    /// linear tire — a tire force went negative (the model no longer holds).
     pub lift_off: bool,
+    /// The tire contact model: `unilateral` or `linear` (docs/model.md §2.2).
+    pub tire_contact: String,
+    /// Time each wheel spent off the road, front to rear, s (0 with the linear tire).
+    pub airborne_time_s: Vec<f64>,
+    /// Number of take-offs of each wheel.
+    pub take_offs: Vec<usize>,
+    /// When each wheel first left the road, s (`None`: never).
+    pub first_take_off_s: Vec<Option<f64>>,
+    /// When each wheel last landed, s (`None`: never).
+    pub last_landing_s: Vec<Option<f64>>,
+    /// The largest impact of each wheel: the first peak of its force after
+    /// a landing, N, largest over its landings (`None`: never landed).
+    pub max_landing_force_n: Vec<Option<f64>>,
+    /// The smallest `F_lin,i / P_i` over tires and the crossing, with
+    /// `F_lin` the force the tire would carry if it could pull (docs/model.md
+    /// §2.2): negative once a wheel leaves the road. The no-lift-off
+    /// criterion's margin; it varies continuously with the settlement.
+    pub contact_margin: f64,
     /// MTVV of the weighted rider acceleration, m/s².
     pub mtvv_m_s2: f64,
     /// When the MTVV occurs, s.
@@ -46,6 +65,52 @@ pub struct RunMetrics {
     pub dt_s: f64,
 }
 
+impl RunMetrics {
+    /// One sentence on the run's validity as to tire contact: which model,
+    /// and whether (and how long) a wheel left the road — or, with the linear
+    /// tire, pulled on it (docs/model.md §2.2).
+    pub fn contact_sentence(&self) -> String {
+        let names = ["front", "rear"];
+        let name = |i: usize| names.get(i).copied().unwrap_or("a");
+        if self.tire_contact == "unilateral" {
+            let hops: Vec<String> = (0..self.take_offs.len())
+                .filter(|&i| self.take_offs[i] > 0)
+                .map(|i| {
+                    format!(
+                        "the {} wheel leaves the road for {:.1} ms",
+                        name(i),
+                        self.airborne_time_s[i] * 1e3
+                    )
+                })
+                .collect();
+            if hops.is_empty() {
+                "Every wheel stays on the road (unilateral tire contact).".into()
+            } else {
+                format!(
+                    "Here {} (unilateral tire contact: the result includes the wheel hop).",
+                    hops.join(" and ")
+                )
+            }
+        } else if self.lift_off {
+            let (i, f) = self
+                .tire_min_force_n
+                .iter()
+                .copied()
+                .enumerate()
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap_or((0, f64::NAN));
+            format!(
+                "Warning: with the linear tire the {} tire force goes to {:.1} kN — the road pulls the wheel down, \
+                 which no tire does; the result is outside the model (use --tire-contact unilateral, or --no-lift-off).",
+                name(i),
+                f / 1e3
+            )
+        } else {
+            "Every tire force stays positive (linear tire).".into()
+        }
+    }
+}
+
 /// Collects the rider acceleration (unweighted and exactly weighted), the
 /// tire forces and the outputs at breakpoint instants of a run.
 struct Collector {
@@ -64,6 +129,19 @@ struct Collector {
     events_s: Vec<f64>,
     /// Largest |rider acceleration| at breakpoint instants (one-sided limits).
     event_peak: f64,
+    /// Contact events: time, tire, airborne after it.
+    contacts: Vec<(f64, usize, bool)>,
+    /// The solver's smallest `F_lin` of each tire (unilateral runs), N.
+    f_lin_min: Option<Vec<f64>>,
+}
+
+/// What the contact events of a run say, per tire (see [`RunMetrics`]).
+struct ContactSummary {
+    airborne_time_s: Vec<f64>,
+    take_offs: Vec<usize>,
+    first_take_off_s: Vec<Option<f64>>,
+    last_landing_s: Vec<Option<f64>>,
+    max_landing_force_n: Vec<Option<f64>>,
 }
 
 impl Collector {
@@ -116,7 +194,58 @@ impl Collector {
     }
 }
 
+impl Collector {
+    /// Airborne times, take-offs and landing peaks from the contact events
+    /// of a record of `duration_s`.
+    fn contact_summary(&self, duration_s: f64) -> ContactSummary {
+        let nt = self.forces.len();
+        let mut c = ContactSummary {
+            airborne_time_s: vec![0.0; nt],
+            take_offs: vec![0; nt],
+            first_take_off_s: vec![None; nt],
+            last_landing_s: vec![None; nt],
+            max_landing_force_n: vec![None; nt],
+        };
+        let mut off_since: Vec<Option<f64>> = vec![None; nt];
+        for &(t, i, airborne) in &self.contacts {
+            if airborne {
+                c.take_offs[i] += 1;
+                c.first_take_off_s[i].get_or_insert(t);
+                off_since[i] = Some(t);
+            } else {
+                if let Some(t0) = off_since[i].take() {
+                    c.airborne_time_s[i] += t - t0;
+                }
+                c.last_landing_s[i] = Some(t);
+                // The impact: the force's first peak after the landing.
+                let f = &self.forces[i];
+                let mut k = ((t / self.dt_s).ceil() as usize).min(f.len().saturating_sub(1));
+                while k + 1 < f.len() && f[k + 1] >= f[k] {
+                    k += 1;
+                }
+                let peak = self.static_n[i] + f.get(k).copied().unwrap_or(-self.static_n[i]);
+                let best = c.max_landing_force_n[i].get_or_insert(peak);
+                *best = best.max(peak);
+            }
+        }
+        for (i, t0) in off_since.iter().enumerate() {
+            if let Some(t0) = t0 {
+                c.airborne_time_s[i] += duration_s - t0;
+            }
+        }
+        c
+    }
+}
+
 impl Observer for Collector {
+    fn contact(&mut self, t_s: f64, tire: usize, airborne: bool) {
+        self.contacts.push((t_s, tire, airborne));
+    }
+
+    fn contact_margin(&mut self, f_lin_min_n: &[f64]) {
+        self.f_lin_min = Some(f_lin_min_n.to_vec());
+    }
+
     fn block(&mut self, b: &Block<'_>) {
         // Column by column: exact-size extends.
         let n = b.n_out;
@@ -142,6 +271,8 @@ impl Observer for Collector {
         self.tmin.iter_mut().for_each(|v| *v = f64::INFINITY);
         self.events_s.clear();
         self.event_peak = 0.0;
+        self.contacts.clear();
+        self.f_lin_min = None;
     }
     #[inline]
     fn sample(&mut self, s: &Sample<'_>) {
@@ -238,6 +369,8 @@ impl Evaluator {
                 tmax: vec![0.0; nt],
                 tmin: vec![0.0; nt],
                 event_peak: 0.0,
+                contacts: Vec::new(),
+                f_lin_min: None,
             },
             model,
             comfort,
@@ -306,7 +439,25 @@ impl Evaluator {
                 "the response is not finite (it overflowed): {culprit}"
             )));
         }
-        let lift_off = tmin.iter().any(|&v| v < 0.0);
+        let duration_s = (n - 1) as f64 * dt;
+        let cs = c.contact_summary(duration_s);
+        let (tire_contact, f_lin_min) = match &c.f_lin_min {
+            Some(f) => ("unilateral", f.clone()),
+            None => ("linear", tmin.clone()),
+        };
+        let contact_margin = f_lin_min
+            .iter()
+            .zip(&c.static_n)
+            .map(|(f, p)| f / p)
+            .fold(f64::INFINITY, f64::min);
+        let lift_off = contact_margin < 0.0 || cs.take_offs.iter().any(|&n| n > 0);
+        // A tire that cannot pull carries no negative force (the parabola
+        // through a sampled minimum may dip a rounding below zero).
+        let tmin: Vec<f64> = if c.f_lin_min.is_some() {
+            tmin.iter().map(|v| v.max(0.0)).collect()
+        } else {
+            tmin
+        };
         Ok(RunMetrics {
             max_tire_force_n: max_tire,
             tire_max_force_n: tmax,
@@ -314,6 +465,13 @@ impl Evaluator {
             tire_static_force_n: c.static_n.clone(),
             peak_rider_acceleration_m_s2: c.rider.iter().fold(c.event_peak, |m, v| m.max(v.abs())),
             lift_off,
+            tire_contact: tire_contact.into(),
+            airborne_time_s: cs.airborne_time_s,
+            take_offs: cs.take_offs,
+            first_take_off_s: cs.first_take_off_s,
+            last_landing_s: cs.last_landing_s,
+            max_landing_force_n: cs.max_landing_force_n,
+            contact_margin,
             mtvv_m_s2: wm.mtvv_m_s2,
             mtvv_time_s: wm.mtvv_time_s,
             frequency_hz,
@@ -323,7 +481,7 @@ impl Evaluator {
             msdv_m_s1_5: msdv,
             comfort: comfort_band(wm.mtvv_m_s2),
             weighting: self.analyser.weighting_name().to_string(),
-            duration_s: (n - 1) as f64 * dt,
+            duration_s,
             dt_s: dt,
         })
     }

@@ -606,3 +606,86 @@ fn a_grazing_drop_is_a_touch() {
     let worst = max_abs(below.rider.iter().zip(&above.rider).map(|(a, b)| a - b));
     assert!(worst < 1e-4 * peak, "{worst} of {peak}");
 }
+
+/// Records the tire forces handed over at breakpoint and contact instants.
+#[derive(Default)]
+struct EventForces {
+    p_n: Vec<f64>,
+    last: Vec<f64>,
+    at_contact: Vec<(usize, f64)>,
+    samples: Vec<Vec<f64>>,
+}
+
+impl Observer for EventForces {
+    fn sample(&mut self, s: &Sample<'_>) {
+        let nt = self.p_n.len();
+        self.samples
+            .push((0..nt).map(|i| self.p_n[i] + s.out[1 + i]).collect());
+    }
+    fn event(&mut self, _t: f64, out: &[f64]) {
+        self.last = out.to_vec();
+    }
+    fn contact(&mut self, _t: f64, tire: usize, _airborne: bool) {
+        // The outputs at the instant were handed to `event` just before.
+        let f = self.p_n[tire] + self.last[1 + tire];
+        self.at_contact.push((tire, f));
+    }
+}
+
+fn event_forces(roadway: Roadway) -> EventForces {
+    let mb = truck(VehicleKind::FiveDof);
+    let model = Model::new(mb, roadway, 1e-3).unwrap();
+    let mut o = EventForces {
+        p_n: model.static_loads_n(),
+        ..Default::default()
+    };
+    let d = drive(&Profile::step(0.05, 0.0), 0.5, 3.0, TireContact::Unilateral);
+    simulate(&model, &d, &mut o).unwrap();
+    o
+}
+
+/// A compliant roadway releases its node with the wheel (docs/model.md
+/// §2.2): the wheel lands on the unloaded surface, so the force is zero at
+/// every take-off and landing — also with a roadway node (c ≠ k·c_t/k_t) —
+/// and a very stiff roadway, node or series, is the rigid road.
+#[test]
+fn a_released_roadway_node_lands_unloaded() {
+    let rigid = event_forces(Roadway::default());
+    for roadway in [
+        Roadway {
+            stiffness_n_m: Some(6e6),
+            damping_n_s_m: Some(2e4),
+            compliance: bridgebump::solver::Compliance::Switched,
+        },
+        Roadway {
+            stiffness_n_m: Some(6e6),
+            damping_n_s_m: None,
+            compliance: bridgebump::solver::Compliance::Series,
+        },
+    ] {
+        let o = event_forces(roadway);
+        assert!(o.at_contact.len() >= 2, "{roadway:?}: {:?}", o.at_contact);
+        for &(i, f) in &o.at_contact {
+            assert!(f.abs() <= 1e-6 * o.p_n[i], "{roadway:?}: tire {i} at {f} N");
+        }
+    }
+    for (k, c) in [(1e12, Some(1e8)), (1e12, None)] {
+        let o = event_forces(Roadway {
+            stiffness_n_m: Some(k),
+            damping_n_s_m: c,
+            compliance: bridgebump::solver::Compliance::Switched,
+        });
+        let peak = max_abs(rigid.samples.iter().flatten().copied());
+        let worst = max_abs(
+            o.samples
+                .iter()
+                .flatten()
+                .zip(rigid.samples.iter().flatten())
+                .map(|(a, b)| a - b),
+        );
+        assert!(
+            worst <= 1e-3 * peak,
+            "k = {k}, c = {c:?}: {worst} of {peak}"
+        );
+    }
+}

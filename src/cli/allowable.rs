@@ -92,14 +92,16 @@ pub(crate) fn cmd_allowable(c: AllowableCmd) -> Result<()> {
     let cr = criteria(&c.criteria, &sc.criteria)?;
     let mut ev = case.evaluator(true)?;
     let a = bridgebump::design::allowable(&case, &cr, &mut ev, SearchOptions::default())?;
-    if a.metrics.lift_off && !cr.no_lift_off {
+    if a.metrics.lift_off && a.metrics.tire_contact == "linear" {
         eprintln!(
-            "warning: at the allowable value a wheel lifts off; the linear model no longer holds (add --no-lift-off)"
+            "warning: at the allowable value a linear tire force is negative (the road pulls the wheel); \
+             the answer is outside the model — use --tire-contact unilateral, or --no-lift-off"
         );
     }
     if c.json {
         let mut v = serde_json::to_value(&a)?;
         if let Some(o) = v.as_object_mut() {
+            o.insert("validity".into(), a.metrics.contact_sentence().into());
             o.insert("inputs".into(), case.inputs_json());
             o.insert("criteria".into(), serde_json::json!(criteria_summary(&cr)));
             o.insert("warnings".into(), serde_json::json!(warnings));
@@ -107,6 +109,7 @@ pub(crate) fn cmd_allowable(c: AllowableCmd) -> Result<()> {
         outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         outln!("{}", allowable_sentence(&case, &cr, &a, c.units.system()?));
+        outln!("{}", a.metrics.contact_sentence());
     }
     Ok(())
 }

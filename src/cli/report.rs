@@ -32,6 +32,10 @@ pub(crate) struct ReportCmd {
     /// Date in the header, YYYY-MM-DD [default: today, or SOURCE_DATE_EPOCH's date]
     #[arg(long, value_name = "YYYY-MM-DD")]
     pub(crate) date: Option<String>,
+    /// Also write each figure as a PNG into this folder (station.png, road.png,
+    /// rider_acceleration.png, tire_forces.png, wheel_hop_*.png when a wheel hops)
+    #[arg(long, value_name = "DIR")]
+    pub(crate) figures: Option<PathBuf>,
 }
 
 pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
@@ -114,5 +118,20 @@ pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
     )?;
     bridgebump::io::write_atomic(&c.out, |w| w.write_all(html.as_bytes()))?;
     outln!("report written to {}", c.out.display());
+    if let Some(dir) = &c.figures {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow::anyhow!("--figures: cannot create {}: {e}", dir.display()))?;
+        let shown = at_allowable.as_ref().unwrap_or(&rec);
+        let at = if at_allowable.is_some() {
+            " — at the allowable value"
+        } else {
+            ""
+        };
+        for f in bridgebump::report::html::report_figures(shown, at) {
+            let path = dir.join(format!("{}.png", f.name));
+            bridgebump::report::plot::write_chart(&path, &f.chart)?;
+            outln!("figure written to {}", path.display());
+        }
+    }
     Ok(())
 }

@@ -92,7 +92,43 @@ pub(crate) fn print_summary(case: &Case, m: &RunMetrics, u: units::System) {
             u.force(m.tire_max_force_n[i])
         );
     }
+    print_contact(case, m, u);
     outln!("  record: {:.3} s at dt = {} s", m.duration_s, m.dt_s);
+}
+
+/// The contact lines of a summary: the model, and each wheel's hops.
+pub(crate) fn print_contact(case: &Case, m: &RunMetrics, u: units::System) {
+    let envelope = match case.tire_envelope {
+        bridgebump::profile::Envelope::Point => "point contact".to_string(),
+        bridgebump::profile::Envelope::Footprint { length_m } => {
+            format!("footprint of {}", u.length(length_m, 3))
+        }
+        bridgebump::profile::Envelope::RollingCircle { radius_m } => {
+            format!("rolling circle of radius {}", u.length(radius_m, 3))
+        }
+    };
+    outln!(
+        "  tire contact:                 {}, {envelope}",
+        m.tire_contact
+    );
+    let names = ["front", "rear"];
+    for i in 0..m.take_offs.len() {
+        let name = names.get(i).copied().unwrap_or("tire");
+        if m.take_offs[i] == 0 {
+            continue;
+        }
+        outln!(
+            "  {name:<5} wheel airborne {:.1} ms: {} take-off(s), first at {:.4} s, last landing {}, landing peak {}",
+            m.airborne_time_s[i] * 1e3,
+            m.take_offs[i],
+            m.first_take_off_s[i].unwrap_or(f64::NAN),
+            m.last_landing_s[i].map_or("none (still airborne)".into(), |t| format!("{t:.4} s")),
+            m.max_landing_force_n[i].map_or("—".into(), |f| u.force(f)),
+        );
+    }
+    if m.tire_contact == "unilateral" && !m.lift_off {
+        outln!("  every wheel stays on the road");
+    }
 }
 
 pub(crate) fn cmd_run(c: RunCmd) -> Result<()> {
@@ -111,9 +147,10 @@ pub(crate) fn cmd_run(c: RunCmd) -> Result<()> {
         Some(r) => r.metrics.clone(),
         None => case.evaluator(true)?.evaluate(&case.drive())?,
     };
-    if m.lift_off {
+    if m.lift_off && m.tire_contact == "linear" {
         eprintln!(
-            "warning: a tire force fell below zero (wheel lift-off); the linear model no longer holds past that instant"
+            "warning: a tire force fell below zero (the linear tire pulls the wheel down); \
+             the results past that instant are outside the model — use --tire-contact unilateral"
         );
     }
     if let (Some(path), Some(rec)) = (&c.csv, &rec) {

@@ -141,7 +141,7 @@ pub struct Criteria {
     pub max_tire_force_n: Option<f64>,
     /// `max_i F_max,i / P_static,i` ≤ this.
     pub max_dynamic_load_factor: Option<f64>,
-    /// No wheel lift-off: every tire force ≥ 0.
+    /// No wheel lift-off: no wheel leaves the road (every `F_lin,i ≥ 0`).
     pub no_lift_off: bool,
 }
 
@@ -205,14 +205,9 @@ impl Criteria {
             );
         }
         if self.no_lift_off {
-            // (P_static − P_min)/P_static − 1 = −P_min/P_static: ≥ 0 once a tire unloads fully.
-            let v = m
-                .tire_min_force_n
-                .iter()
-                .zip(&m.tire_static_force_n)
-                .map(|(mn, st)| -mn / st)
-                .fold(f64::NEG_INFINITY, f64::max);
-            consider(v, Governing::LiftOff);
+            // −min F_lin/P_static: ≥ 0 once a wheel leaves the road (or, with
+            // the linear tire, a force goes negative); continuous in the settlement.
+            consider(-m.contact_margin, Governing::LiftOff);
         }
         worst
     }

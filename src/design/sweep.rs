@@ -259,6 +259,9 @@ pub fn header(allowable: bool) -> Vec<&'static str> {
             "frequency_hz",
             "max_tire_force_n",
             "dynamic_load_factor",
+            "lift_off",
+            "airborne_time_s",
+            "tire_contact",
             "simulations",
             "note",
         ]);
@@ -273,10 +276,16 @@ pub fn header(allowable: bool) -> Vec<&'static str> {
             "vdv_m_s1_75",
             "crest_factor",
             "lift_off",
+            "airborne_time_s",
             "comfort",
         ]);
     }
     h
+}
+
+/// The largest airborne time over tires, s.
+fn longest_flight_s(m: &crate::ride::RunMetrics) -> f64 {
+    m.airborne_time_s.iter().copied().fold(0.0, f64::max)
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -312,6 +321,7 @@ pub fn row(p: &GridPoint, o: &Outcome) -> Vec<String> {
                 format!("{}", m.vdv_m_s1_75),
                 format!("{}", m.crest_factor),
                 format!("{}", m.lift_off),
+                format!("{}", longest_flight_s(m)),
                 m.comfort.clone(),
             ]);
         }
@@ -327,13 +337,16 @@ pub fn row(p: &GridPoint, o: &Outcome) -> Vec<String> {
                 format!("{}", a.metrics.frequency_hz),
                 format!("{}", a.metrics.max_tire_force_n),
                 format!("{}", dynamic_load_factor(&a.metrics)),
+                format!("{}", a.metrics.lift_off),
+                format!("{}", longest_flight_s(&a.metrics)),
+                a.metrics.tire_contact.clone(),
                 format!("{}", a.simulations),
                 String::new(),
             ]);
         }
         Outcome::NoSolution(msg) => {
             r.extend([String::new(), String::new(), opt(len), String::new()]);
-            r.extend(std::iter::repeat_n(String::new(), 9));
+            r.extend(std::iter::repeat_n(String::new(), 12));
             r.push(msg.clone());
         }
     }

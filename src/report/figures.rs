@@ -156,6 +156,85 @@ pub fn road_chart(r: &RunRecord, title: &str) -> Chart {
     }
 }
 
+/// The wheel that was airborne longest, and the time window around its
+/// hops (from 50 ms before the first take-off to 150 ms after the last
+/// landing), or `None` when every wheel stayed on the road.
+fn hop_window(r: &RunRecord) -> Option<(usize, f64, f64)> {
+    let m = &r.metrics;
+    let (i, _) = m
+        .airborne_time_s
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| m.take_offs[*i] > 0)
+        .max_by(|a, b| a.1.total_cmp(b.1))?;
+    let t0 = m.first_take_off_s[i]?;
+    let t1 = m.last_landing_s[i].unwrap_or(m.duration_s);
+    Some((i, (t0 - 0.05).max(0.0), (t1 + 0.15).min(m.duration_s)))
+}
+
+/// A wheel hop, like a bouncing ball: the axle height and the road under
+/// the wheel (mm), and the tire force (kN), around the hop of the wheel
+/// that was airborne longest, take-off and landing marked. `None` when
+/// every wheel stayed on the road.
+pub fn wheel_hop_charts(r: &RunRecord, title: &str) -> Option<(Chart, Chart)> {
+    let (i, ta, tb) = hop_window(r)?;
+    let m = &r.metrics;
+    let mb = crate::vehicle::Multibody::preset(r.case.vehicle, &r.case.params);
+    let tire = &mb.tires[i];
+    let axle = &mb.bodies[tire.axle.body].bounce;
+    let name = tire.name.clone();
+    let t = &r.response.time_s;
+    let (ka, kb) = (
+        t.partition_point(|&x| x < ta),
+        t.partition_point(|&x| x <= tb),
+    );
+    let tt = &t[ka..kb];
+    let mm = |s: &[f64]| -> Vec<f64> { s[ka..kb].iter().map(|v| v * 1e3).collect() };
+    let y = r.response.get(&format!("{axle}_m"))?;
+    let road = r.response.get(&format!("road_{name}_m"))?;
+    let f = r.response.get(&format!("tire_force_{name}_n"))?;
+    // The tire's bottom (axle less its static deflection) against the road:
+    // it is off the road where it lies above it.
+    let defl = tire.static_load_n / tire.k_n_m;
+    let bottom: Vec<f64> = y[ka..kb].iter().map(|v| (v - defl) * 1e3).collect();
+    let kn: Vec<f64> = f[ka..kb].iter().map(|v| v / 1e3).collect();
+    let mut v_lines = vec![(
+        format!("take-off {:.4} s", m.first_take_off_s[i].unwrap_or(ta)),
+        m.first_take_off_s[i].unwrap_or(ta),
+    )];
+    if let Some(tl) = m.last_landing_s[i] {
+        v_lines.push((format!("landing {tl:.4} s"), tl));
+    }
+    let heights = Chart {
+        title: format!("{title}: {name} axle and road"),
+        x_label: "time (s)".into(),
+        y_label: "height (mm)".into(),
+        series: vec![
+            line(&format!("road under the {name} wheel"), tt, &mm(road)),
+            line(
+                &format!("tire bottom (axle − {:.1} mm)", defl * 1e3),
+                tt,
+                &bottom,
+            ),
+            line(&format!("{name} axle ({axle})"), tt, &mm(y)),
+        ],
+        h_lines: Vec::new(),
+        v_lines: v_lines.clone(),
+    };
+    let force = Chart {
+        title: format!("{title}: {name} tire force"),
+        x_label: "time (s)".into(),
+        y_label: "tire force (kN)".into(),
+        series: vec![line(&format!("{name} tire"), tt, &kn)],
+        h_lines: vec![(
+            format!("static {:.2} kN", tire.static_load_n / 1e3),
+            tire.static_load_n / 1e3,
+        )],
+        v_lines,
+    };
+    Some((heights, force))
+}
+
 /// The road height against station (distance from the joint, m), the
 /// joint marked: what the engineer surveys, independent of speed.
 pub fn road_profile_chart(case: &Case, title: &str) -> Chart {

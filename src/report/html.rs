@@ -246,12 +246,8 @@ fn verdict(r: &RunRecord, allowable: Option<(&Criteria, &Allowable)>) -> String 
                 ));
             }
             rows.push((
-                "wheel lift-off at the allowable value".into(),
-                if a.metrics.lift_off {
-                    "yes — a tire force goes negative there: the linear tire no longer holds".into()
-                } else {
-                    "no".into()
-                },
+                "tire contact at the allowable value".into(),
+                a.metrics.contact_sentence(),
             ));
             s += &table(&rows);
         }
@@ -267,20 +263,24 @@ fn verdict(r: &RunRecord, allowable: Option<(&Criteria, &Allowable)>) -> String 
         }
     }
     let dlf = dynamic_load_factor(m);
+    let contact_model = if m.tire_contact == "unilateral" {
+        "unilateral: the tire pushes and never pulls; a wheel leaves the road and lands again"
+    } else {
+        "linear (the paper's): the tire may pull on the road; a negative force means the wheel would leave it"
+    };
+    let envelope = match r.case.tire_envelope {
+        crate::profile::Envelope::Point => "point contact (the paper's)".to_string(),
+        crate::profile::Envelope::Footprint { length_m } => {
+            format!("footprint: the road averaged over {length_m} m")
+        }
+        crate::profile::Envelope::RollingCircle { radius_m } => {
+            format!("rolling circle: the path of a wheel of radius {radius_m} m")
+        }
+    };
     let mut validity = vec![
-        (
-            "tire contact model".to_string(),
-            "linear (the tire may pull on the road; a negative force means the wheel would leave it)"
-                .to_string(),
-        ),
-        (
-            "wheel lift-off in this scenario".into(),
-            if m.lift_off {
-                "yes — results past that instant are outside the model".into()
-            } else {
-                "no".into()
-            },
-        ),
+        ("tire contact model".to_string(), contact_model.to_string()),
+        ("tire envelope".to_string(), envelope),
+        ("tire contact in this scenario".into(), m.contact_sentence()),
         (
             "dynamic load factor F_max/P_static".into(),
             format!(
@@ -295,6 +295,59 @@ fn verdict(r: &RunRecord, allowable: Option<(&Criteria, &Allowable)>) -> String 
     s += "<h3>Validity</h3>\n";
     s += &table(&validity);
     s + "</section>\n"
+}
+
+/// One figure of a report: a file name (without extension), the chart and
+/// its caption.
+pub struct Figure {
+    /// File name stem, e.g. `tire_forces`.
+    pub name: &'static str,
+    /// The chart.
+    pub chart: super::plot::Chart,
+    /// The caption.
+    pub caption: &'static str,
+}
+
+/// The figures of a report of `r` (titles end with `at`): the approach
+/// against station, the road under each wheel, the rider acceleration, the
+/// tire forces and — when a wheel left the road — its hop.
+pub fn report_figures(r: &RunRecord, at: &str) -> Vec<Figure> {
+    let mut v = vec![
+        Figure {
+            name: "station",
+            chart: road_profile_chart(&r.case, &format!("The approach against station{at}")),
+            caption: "The road surface against station, the bridge joint marked.",
+        },
+        Figure {
+            name: "road",
+            chart: road_chart(r, &format!("Road height under each wheel{at}")),
+            caption: "The road under each wheel as the vehicle crosses the approach.",
+        },
+        Figure {
+            name: "rider_acceleration",
+            chart: acceleration_chart(r, &format!("Rider acceleration{at}")),
+            caption: "Rider acceleration: unweighted, weighted, running RMS; the MTVV marked.",
+        },
+        Figure {
+            name: "tire_forces",
+            chart: tire_force_chart(r, &format!("Tire forces{at}")),
+            caption: "Tire forces (compression positive, static loads marked).",
+        },
+    ];
+    if let Some((h, f)) = super::figures::wheel_hop_charts(r, &format!("Wheel hop{at}")) {
+        v.push(Figure {
+            name: "wheel_hop_heights",
+            chart: h,
+            caption: "The wheel hop: the axle, the bottom of its tire (the axle less the static \
+                      deflection) and the road; the wheel is off the road where the tire's bottom is above the road.",
+        });
+        v.push(Figure {
+            name: "wheel_hop_force",
+            chart: f,
+            caption: "The tire force through the hop: zero in the air, the landing impact after.",
+        });
+    }
+    v
 }
 
 /// Renders the report page of `r` (the figures are of `figures`, the
@@ -343,14 +396,7 @@ pub fn render(
             "dynamic load factor F_max/P_static".into(),
             format!("{:.4}", dynamic_load_factor(m)),
         ),
-        (
-            "wheel lift-off".into(),
-            if m.lift_off {
-                "yes — the linear model no longer holds".into()
-            } else {
-                "no".into()
-            },
-        ),
+        ("tire contact".into(), m.contact_sentence()),
         (
             "record".into(),
             format!("{:.3} s at dt = {} s", m.duration_s, m.dt_s),
@@ -373,6 +419,19 @@ pub fn render(
                 m.tire_max_force_n[i] / 1e3
             ),
         ));
+        if m.take_offs[i] > 0 {
+            metrics.push((
+                format!("{name} wheel: airborne (ms) / take-offs / first take-off, last landing (s) / landing peak (kN)"),
+                format!(
+                    "{:.2} / {} / {:.4}, {} / {}",
+                    m.airborne_time_s[i] * 1e3,
+                    m.take_offs[i],
+                    m.first_take_off_s[i].unwrap_or(f64::NAN),
+                    m.last_landing_s[i].map_or("—".into(), |t| format!("{t:.4}")),
+                    m.max_landing_force_n[i].map_or("—".into(), |f| format!("{:.3}", f / 1e3)),
+                ),
+            ));
+        }
     }
     let mut modal = String::from(
         "<table>\n<tr><th>damped frequency (Hz)</th><th>undamped frequency (Hz)</th><th>damping ratio</th><th>dominant coordinate</th><th>note</th></tr>\n",
@@ -445,30 +504,18 @@ pub fn render(
     } else {
         " — at the allowable value".to_string()
     };
-    let station = svg_string(
-        &road_profile_chart(&figures.case, &format!("The approach against station{at}")),
-        size,
-    )?;
-    let road = svg_string(
-        &road_chart(figures, &format!("Road height under each wheel{at}")),
-        size,
-    )?;
-    let acc = svg_string(
-        &acceleration_chart(figures, &format!("Rider acceleration{at}")),
-        size,
-    )?;
-    let force = svg_string(
-        &tire_force_chart(figures, &format!("Tire forces{at}")),
-        size,
-    )?;
+    let mut figs = String::new();
+    for f in report_figures(figures, &at) {
+        figs += &format!(
+            "<figure>{}<figcaption>{}</figcaption></figure>\n",
+            svg_string(&f.chart, size)?,
+            escape(f.caption)
+        );
+    }
     Ok(format!(
         r#"{head}{verdict}
 <h2>Figures</h2>
-<figure>{station}<figcaption>The road surface against station, the bridge joint marked.</figcaption></figure>
-<figure>{road}<figcaption>The road under each wheel as the vehicle crosses the approach.</figcaption></figure>
-<figure>{acc}<figcaption>Rider acceleration: unweighted, weighted, running RMS; the MTVV marked.</figcaption></figure>
-<figure>{force}<figcaption>Tire forces (compression positive, static loads marked).</figcaption></figure>
-<section id="inputs">
+{figs}<section id="inputs">
 <h2>Inputs</h2>
 {inputs}
 </section>

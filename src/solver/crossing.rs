@@ -524,11 +524,11 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
         let new_cfg = model.config_for(pav | air << nt)?;
         z = transfer_state(cfg, new_cfg, &z, &xi_prev, &xi_enc, &node_start);
         cfg = new_cfg;
-        for i in 0..nt {
-            if landed & (1 << i) != 0 {
-                obs.contact(t0, i, false);
-            }
-        }
+        // Contact changes at a breakpoint are reported after its right-hand limit.
+        let mut deferred: Vec<(usize, bool)> = (0..nt)
+            .filter(|i| landed & (1 << i) != 0)
+            .map(|i| (i, false))
+            .collect();
         let mut t_a = t0;
         let mut n_events = 0usize;
         // Contact changes at t_a: wheels whose force is negative just after
@@ -560,7 +560,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                     z = transfer_state(cfg, new_cfg, &z, &here, &here, &start);
                     for i in 0..nt {
                         if change & (1 << i) != 0 {
-                            obs.contact(t_a, i, air & (1 << i) != 0);
+                            deferred.push((i, air & (1 << i) != 0));
                         }
                     }
                     cfg = new_cfg;
@@ -586,6 +586,9 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                     contact_outputs(cfg, &p_n, &road, &rate, &mut out, &mut g);
                 }
                 obs.event(t_a, &out);
+            }
+            for (i, airborne) in deferred.drain(..) {
+                obs.contact(t_a, i, airborne);
             }
             let piece = unilateral.then(|| Piece::new(cfg, t_a, cur, t0, &xi, &rate, &p_n));
             if let Some(p) = &piece {
