@@ -70,3 +70,30 @@ fn prepare_model(bencher: divan::Bencher) {
     let case = paper::case_one_step().resolve().unwrap();
     bencher.bench_local(|| divan::black_box(case.model().unwrap()));
 }
+
+/// A whole `run` under unilateral contact (the default) without a take-off:
+/// Case II as in `run_case_two_metrics`, the tires watched for events.
+#[divan::bench]
+fn run_case_two_unilateral(bencher: divan::Bencher) {
+    let mut sc = paper::case_two_slab();
+    sc.tire_contact = Some("unilateral".into());
+    let case = sc.resolve().unwrap();
+    let drive = case.drive();
+    let mut ev = case.evaluator(false).unwrap();
+    bencher.bench_local(|| divan::black_box(ev.evaluate(&drive).unwrap().mtvv_m_s2));
+}
+
+/// A 50 mm step down on a rigid road, 8 s: `contact` = `linear` (the paper's
+/// tire, no events) or `unilateral` (the rear wheel hops for 27 ms: one
+/// take-off at the joint, one landing located inside a sample interval).
+#[divan::bench(args = ["linear", "unilateral"])]
+fn run_step_50mm(bencher: divan::Bencher, contact: &str) {
+    let mut sc = paper::case_one_step_rigid();
+    sc.step_m = Some(0.05);
+    sc.duration_s = Some(8.0);
+    sc.tire_contact = Some(contact.into());
+    let case = sc.resolve().unwrap();
+    let drive = case.drive();
+    let mut ev = case.evaluator(false).unwrap();
+    bencher.bench_local(|| divan::black_box(ev.evaluate(&drive).unwrap().mtvv_m_s2));
+}

@@ -156,6 +156,79 @@ impl Watch {
         self.n = (self.n + 1).min(2);
     }
 
+    /// Whether a block of `m` samples (outputs `y`, `n_out` a sample, the
+    /// force of tire i at `1 + i`, the contact function `P_i + y`) can
+    /// reveal no window: for every tire its smallest distance to an event
+    /// is at least twice the largest change between consecutive points
+    /// (the last two points before the block included) plus the touch
+    /// tolerance — the bound every window test of [`Watch::push`] needs.
+    /// `g_min` takes each tire's smallest contact function over the block.
+    pub fn quiet(&self, y: &[f64], n_out: usize, m: usize, p_n: &[f64], g_min: &mut [f64]) -> bool {
+        let mut quiet = self.n >= 2;
+        for (i, (h, s)) in self.h.iter().zip(&self.sign).enumerate() {
+            // Four independent accumulators: the reductions do not wait on
+            // each other (min/max chains are latency bound).
+            let (mut lo, mut hi, mut step) =
+                ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4], [0.0f64; 4]);
+            let col = |j: usize| y[j * n_out + 1 + i];
+            let mut prev = (h[1] / s) - p_n[i];
+            let mut j = 0;
+            while j + 4 <= m {
+                for l in 0..4 {
+                    let v = col(j + l);
+                    let pv = if l == 0 { prev } else { col(j + l - 1) };
+                    lo[l] = lo[l].min(v);
+                    hi[l] = hi[l].max(v);
+                    step[l] = step[l].max((v - pv).abs());
+                }
+                prev = col(j + 3);
+                j += 4;
+            }
+            while j < m {
+                let v = col(j);
+                lo[0] = lo[0].min(v);
+                hi[0] = hi[0].max(v);
+                step[0] = step[0].max((v - prev).abs());
+                prev = v;
+                j += 1;
+            }
+            let lo = lo.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = hi.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let step = step.iter().copied().fold((h[1] - h[0]).abs(), f64::max);
+            g_min[i] = g_min[i].min(p_n[i] + lo);
+            // The distance is s·(P + y): its minimum is at y's min or max.
+            let dist = (s * (p_n[i] + lo))
+                .min(s * (p_n[i] + hi))
+                .min(h[0])
+                .min(h[1]);
+            quiet &= dist >= 2.0 * step + self.eps_n[i];
+        }
+        quiet
+    }
+
+    /// Takes the last two of `m ≥ 1` quiet samples (see [`Watch::quiet`]) as
+    /// the latest points, at `t_last_s − dt_s` and `t_last_s`.
+    pub fn skip(
+        &mut self,
+        y: &[f64],
+        n_out: usize,
+        m: usize,
+        p_n: &[f64],
+        t_last_s: f64,
+        dt_s: f64,
+    ) {
+        for (i, (h, s)) in self.h.iter_mut().zip(&self.sign).enumerate() {
+            let last = s * (p_n[i] + y[(m - 1) * n_out + 1 + i]);
+            let before = if m >= 2 {
+                s * (p_n[i] + y[(m - 2) * n_out + 1 + i])
+            } else {
+                h[1]
+            };
+            *h = [before, last];
+        }
+        self.t = [t_last_s - dt_s, t_last_s];
+    }
+
     /// The window of a minimum at the last point, at the end of the record.
     pub fn finish(&self, out: &mut Vec<Window>) {
         for (i, h) in self.h.iter().enumerate() {

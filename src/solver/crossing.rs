@@ -735,7 +735,22 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                     // Unilateral: scan the block for contact events, deliver
                     // all but its last sample, which waits for the next point.
                     let mut deliver = m;
-                    if let Some(p) = &piece {
+                    let quiet =
+                        piece.is_some() && watch.quiet(&ybuf, n_out, m, &p_n, &mut f_lin_min);
+                    if quiet {
+                        // No event can lie in this block: the per-sample watch is skipped.
+                        watch.skip(&ybuf, n_out, m, &p_n, (k + done + m - 1) as f64 * dt, dt);
+                        if cfg.airborne != 0 {
+                            for y in ybuf.chunks_exact_mut(n_out).take(m) {
+                                for i in 0..nt {
+                                    if cfg.airborne & (1 << i) != 0 {
+                                        y[1 + i] = -p_n[i];
+                                    }
+                                }
+                            }
+                        }
+                        pending.flush(obs, cfg, dt);
+                    } else if let Some(p) = &piece {
                         for (j, y) in ybuf.chunks_exact_mut(n_out).take(m).enumerate() {
                             let tj = (k + done + j) as f64 * dt;
                             for i in 0..nt {

@@ -50,6 +50,55 @@ impl Step {
     }
 }
 
+/// While alive, the thread's SSE/AVX unit flushes subnormal numbers to zero
+/// (MXCSR FTZ and DAZ); the previous mode is restored on drop. A response
+/// that decays to zero (the road level again after a step) drives the fast
+/// modes' coordinates through the subnormal range, where every operation
+/// costs about a hundred cycles; values below 2.2e-308 change no output.
+pub struct FlushSubnormals {
+    #[cfg(target_arch = "x86_64")]
+    saved: u32,
+}
+
+impl FlushSubnormals {
+    /// Sets FTZ and DAZ (x86-64; elsewhere a no-op).
+    #[inline]
+    pub fn new() -> FlushSubnormals {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let mut saved: u32 = 0;
+            // SAFETY: stmxcsr/ldmxcsr read and write the thread's MXCSR
+            // through a valid u32; only the FTZ (bit 15) and DAZ (bit 6)
+            // flags change, and they are restored on drop.
+            unsafe {
+                std::arch::asm!("stmxcsr [{}]", in(reg) &mut saved, options(nostack, preserves_flags));
+                let set = saved | 0x8040;
+                std::arch::asm!("ldmxcsr [{}]", in(reg) &set, options(nostack, preserves_flags));
+            }
+            FlushSubnormals { saved }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        FlushSubnormals {}
+    }
+}
+
+impl Default for FlushSubnormals {
+    fn default() -> Self {
+        FlushSubnormals::new()
+    }
+}
+
+impl Drop for FlushSubnormals {
+    #[inline]
+    fn drop(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: restores the MXCSR value read in `new`.
+        unsafe {
+            std::arch::asm!("ldmxcsr [{}]", in(reg) &self.saved, options(nostack, preserves_flags));
+        }
+    }
+}
+
 /// `exp(m)` computed on the balanced matrix `D⁻¹·m·D` (D diagonal, powers
 /// of two, so the scaling is exact): for a stiff vehicle whose states differ
 /// by many orders of magnitude (positions, integrated forces, tiny masses on

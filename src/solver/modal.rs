@@ -49,7 +49,11 @@ pub struct Modal {
     pub lambda: DMatrix<f64>,
     /// Complex pairs (σ, ω), at indices (2i, 2i + 1).
     pub pairs: Vec<(f64, f64)>,
-    /// Real eigenvalues, after the pairs.
+    /// Number of Jordan blocks `[[0, 1], [0, 0]]` of a double zero
+    /// eigenvalue (a free rigid-body motion: a vehicle on one axle pitches
+    /// freely, a vehicle in the air translates), after the pairs.
+    pub jordan: usize,
+    /// Real eigenvalues, after the Jordan blocks.
     pub reals: Vec<f64>,
 }
 
@@ -71,8 +75,16 @@ impl Modal {
         let eig = nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, 10_000)?
             .complex_eigenvalues();
         let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1e-300);
+        // A zero eigenvalue of even multiplicity 2k: k free rigid-body
+        // motions, each a Jordan chain A·n = 0, A·x = n (position, velocity).
+        let is_zero = |l: &Complex<f64>| l.norm() < 1e-7 * scale;
+        let n_zero = eig.iter().filter(|l| is_zero(l)).count();
+        if n_zero % 2 == 1 {
+            return None;
+        }
+        let eig: Vec<Complex<f64>> = eig.iter().copied().filter(|l| !is_zero(l)).collect();
         // Distinct eigenvalues only (a repeated one may be defective).
-        for i in 0..n {
+        for i in 0..eig.len() {
             for j in 0..i {
                 if (eig[i] - eig[j]).norm() < 1e-7 * scale {
                     return None;
@@ -87,6 +99,29 @@ impl Modal {
             cols.push(v.map(|c| c.re));
             cols.push(v.map(|c| c.im));
             blocks.push((l.re, l.im));
+        }
+        let jordan = n_zero / 2;
+        if jordan > 0 {
+            let svd = a.clone().svd(true, true);
+            let vt = svd.v_t.as_ref()?;
+            let mut order: Vec<usize> = (0..n).collect();
+            order.sort_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]));
+            let smax = svd.singular_values.max();
+            // The null space must have dimension k (chains of length 2).
+            if svd.singular_values[order[jordan - 1]] > 1e-9 * smax
+                || svd.singular_values[order[jordan]] < 1e-6 * smax
+            {
+                return None;
+            }
+            for &i in order.iter().take(jordan) {
+                let nv = vt.row(i).transpose().into_owned();
+                let x = svd.solve(&nv, 1e-9 * smax).ok()?;
+                if (a * &x - &nv).norm() > 1e-8 * nv.norm() {
+                    return None;
+                }
+                cols.push(nv);
+                cols.push(x);
+            }
         }
         let reals: Vec<f64> = eig.iter().filter(|l| is_real(l)).map(|l| l.re).collect();
         for &r in &reals {
@@ -120,6 +155,11 @@ impl Modal {
             lambda[(i + 1, i + 1)] = s;
             i += 2;
         }
+        for _ in 0..jordan {
+            // A·n = 0, A·x = n: ζ̇_n = ζ_x, ζ̇_x = 0.
+            lambda[(i, i + 1)] = 1.0;
+            i += 2;
+        }
         for &r in &reals {
             lambda[(i, i)] = r;
             i += 1;
@@ -149,6 +189,7 @@ impl Modal {
             vinv,
             lambda,
             pairs: blocks,
+            jordan,
             reals,
         })
     }
@@ -223,8 +264,24 @@ impl ModalStep {
                 g1[(q, u)] = c1.im;
             }
         }
+        for j in 0..m.jordan {
+            // e^{Λh} = [[1, h], [0, 1]]; Γ0 = [[h, h²/2], [0, h]]·b and
+            // Γ1 = [[h²/2, h³/6], [0, h²/2]]·b (the integrals of e^{Λτ} and (h − τ)·e^{Λτ}).
+            let (p, q) = (2 * (m.pairs.len() + j), 2 * (m.pairs.len() + j) + 1);
+            alpha[p] = 1.0;
+            beta[p] = h_s;
+            alpha[q] = 1.0;
+            beta[q] = 0.0;
+            for u in 0..nu {
+                let (bp, bq) = (bm[(p, u)], bm[(q, u)]);
+                g0[(p, u)] = h_s * bp + 0.5 * h_s * h_s * bq;
+                g0[(q, u)] = h_s * bq;
+                g1[(p, u)] = 0.5 * h_s * h_s * bp + h_s * h_s * h_s / 6.0 * bq;
+                g1[(q, u)] = 0.5 * h_s * h_s * bq;
+            }
+        }
         for (k, &r) in m.reals.iter().enumerate() {
-            let i = 2 * m.pairs.len() + k;
+            let i = 2 * (m.pairs.len() + m.jordan) + k;
             let (ez, p1, p2) = phis(Complex::new(r * h_s, 0.0));
             alpha[i] = ez.re;
             for u in 0..nu {
@@ -271,6 +328,7 @@ pub fn run(
     y: &mut [f64],
 ) {
     assert!(y.len() >= n_steps * n_out);
+    let _ftz = super::discrete::FlushSubnormals::new();
     let np = zeta.len();
     #[cfg(target_arch = "x86_64")]
     if super::discrete::has_avx2_fma()
@@ -634,6 +692,62 @@ mod tests {
                         "h {h} g1"
                     );
                 }
+            }
+        }
+    }
+
+    /// A free rigid-body motion: two masses on a spring-damper with nothing
+    /// holding them (a double zero eigenvalue, a Jordan block), pushed by
+    /// a force u on mass 1: the modal step equals the dense exponential.
+    #[test]
+    fn a_free_body_step_equals_dense_step() {
+        // z = [x1, x2, v1, v2]; k = 4, c = 0.6, m1 = 1, m2 = 2.
+        let (k, c) = (4.0, 0.6);
+        let a = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                0.0,
+                0.0,
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                1.0,
+                -k,
+                k,
+                -c,
+                c,
+                k / 2.0,
+                -k / 2.0,
+                c / 2.0,
+                -c / 2.0,
+            ],
+        );
+        let b = DMatrix::from_row_slice(4, 1, &[0.0, 0.0, 1.0, 0.0]);
+        let m = Modal::new(&a).expect("a Jordan block for the free motion");
+        assert_eq!(m.jordan, 1);
+        for h in [1e-4, 0.01, 0.7] {
+            let ms = ModalStep::new(&m, &b, h);
+            let dense = Step::from_matrices(&a, &b, h);
+            let z0 = nalgebra::DVector::from_vec(vec![0.3, -0.2, 0.1, 0.4]);
+            let (u0, r) = (0.7, -1.3);
+            let mut out = [0.0; 4];
+            dense.apply(&[z0[0], z0[1], z0[2], z0[3], u0, r], &mut out);
+            let mut zeta: Vec<f64> = (&m.vinv * &z0).iter().copied().collect();
+            let s: Vec<f64> = (0..m.np)
+                .map(|i| ms.g0[(i, 0)] * u0 + ms.g1[(i, 0)] * r)
+                .collect();
+            ms.advance(&mut zeta, &s);
+            let z1 = &m.v * nalgebra::DVector::from_vec(zeta);
+            for i in 0..4 {
+                assert!(
+                    (z1[i] - out[i]).abs() < 1e-12,
+                    "h {h}: {} vs {}",
+                    z1[i],
+                    out[i]
+                );
             }
         }
     }
