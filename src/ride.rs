@@ -23,7 +23,7 @@ pub struct RunMetrics {
     /// Whether a wheel left the road (unilateral contact) or — with the
     /// linear tire — a tire force went negative (the model no longer holds).
     pub lift_off: bool,
-    /// The tire contact model: `unilateral` or `linear` (docs/model.md §2.2).
+    /// The tire contact model: `unilateral` or `linear` (docs/model.md §2.3).
     pub tire_contact: String,
     /// Time each wheel spent off the road, front to rear, s (0 with the linear tire).
     pub airborne_time_s: Vec<f64>,
@@ -38,7 +38,7 @@ pub struct RunMetrics {
     pub max_landing_force_n: Vec<Option<f64>>,
     /// The smallest `F_lin,i / P_i` over tires and the crossing, with
     /// `F_lin` the force the tire would carry if it could pull (docs/model.md
-    /// §2.2): negative once a wheel leaves the road. The no-lift-off
+    /// §2.3): negative once a wheel leaves the road. The no-lift-off
     /// criterion's margin; it varies continuously with the settlement.
     pub contact_margin: f64,
     /// MTVV of the weighted rider acceleration, m/s².
@@ -68,7 +68,7 @@ pub struct RunMetrics {
 impl RunMetrics {
     /// One sentence on the run's validity as to tire contact: which model,
     /// and whether (and how long) a wheel left the road — or, with the linear
-    /// tire, pulled on it (docs/model.md §2.2).
+    /// tire, pulled on it (docs/model.md §2.3).
     pub fn contact_sentence(&self) -> String {
         let names = ["front", "rear"];
         let name = |i: usize| names.get(i).copied().unwrap_or("a");

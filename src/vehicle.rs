@@ -342,7 +342,7 @@ pub struct Tire {
     pub behind_front_m: f64,
     /// Static wheel load, N (docs/model.md §1).
     pub static_load_n: f64,
-    /// Wheel radius, m, for the rolling-circle envelope (docs/model.md §2.3).
+    /// Wheel radius, m, for the rolling-circle envelope (docs/model.md §2.4).
     pub radius_m: f64,
     /// Contact (footprint) length, m, for the footprint envelope.
     pub footprint_length_m: f64,
@@ -390,7 +390,7 @@ pub enum Contact {
         /// Roadway damping c, N·s/m.
         c_n_s_m: f64,
     },
-    /// The wheel has left the road (unilateral contact, docs/model.md §2.2):
+    /// The wheel has left the road (unilateral contact, docs/model.md §2.3):
     /// the tire's spring and damper are out of the system and its road
     /// input channel carries the constant unit `γ = 1` through which the
     /// axle feels `−P_i` (in the equilibrium coordinates the tire's force

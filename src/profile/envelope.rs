@@ -1,4 +1,4 @@
-//! Tire enveloping (docs/model.md §2.3): the road a tire's contact point
+//! Tire enveloping (docs/model.md §2.4): the road a tire's contact point
 //! follows is not the profile itself. A `footprint` averages the profile
 //! over the contact length; a `rolling-circle` is the path of the lowest
 //! point of a rigid wheel rolling on it. Both turn a profile into another
@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 /// road it replaces, m (1 µm: a thousandth of the smallest step of interest).
 pub const CHORD_TOLERANCE_M: f64 = 1e-6;
 
-/// How the tire meets the road (docs/model.md §2.3).
+/// How the tire meets the road (docs/model.md §2.4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Envelope {
     /// A point contact: the profile itself (the paper's model).

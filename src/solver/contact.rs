@@ -1,4 +1,4 @@
-//! Unilateral tire contact (docs/model.md §2.2): the tire pushes and never
+//! Unilateral tire contact (docs/model.md §2.3): the tire pushes and never
 //! pulls. With `F_lin,i = P_i + k_t,i (ξ_i − y_i) + c_t,i (ξ̇_i − ẏ_i)` the
 //! tire force is `max(0, F_lin,i)`; while `F_lin,i < 0` the wheel is
 //! airborne and its tire is out of the system.
@@ -15,7 +15,7 @@
 
 use crate::error::{Error, Result};
 
-/// Whether a tire may leave the road (docs/model.md §2.2).
+/// Whether a tire may leave the road (docs/model.md §2.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TireContact {
     /// The tire pushes, never pulls: a wheel leaves the road and lands again.

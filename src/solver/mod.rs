@@ -203,7 +203,7 @@ pub struct RiderFilter {
 ///
 /// A configuration is indexed by `pavement | airborne << tires`: bit i of
 /// `pavement` says tire i is on the (compliant) pavement, bit i of
-/// `airborne` that its wheel has left the road (docs/model.md §2.2). The
+/// `airborne` that its wheel has left the road (docs/model.md §2.3). The
 /// configurations with every wheel on the road are built at once; airborne
 /// ones when a crossing first needs them.
 #[derive(Debug)]
@@ -342,7 +342,7 @@ impl Model {
             } else {
                 // The element the wheel lands on: the tire, or the tire and
                 // roadway in series; a roadway node is released and the
-                // wheel lands on the unloaded surface (docs/model.md §2.2).
+                // wheel lands on the unloaded surface (docs/model.md §2.3).
                 let (k, c) = match contact {
                     Contact::Series { k_n_m } => {
                         let f = k_n_m / t.k_n_m / (k_n_m / t.k_n_m + 1.0);
@@ -491,7 +491,7 @@ pub struct Drive {
     pub duration_s: Option<f64>,
     /// What a road jump does to the axle velocities.
     pub step_impulse: StepImpulse,
-    /// Whether a tire may leave the road (docs/model.md §2.2).
+    /// Whether a tire may leave the road (docs/model.md §2.3).
     pub tire_contact: TireContact,
 }
 
@@ -627,7 +627,7 @@ pub trait Observer {
     /// the default ignores them.
     fn event(&mut self, _t_s: f64, _out: &[f64]) {}
     /// Called when tire `tire` leaves the road (`airborne` true) or lands
-    /// at `t_s` (unilateral contact, docs/model.md §2.2); the outputs at that
+    /// at `t_s` (unilateral contact, docs/model.md §2.3); the outputs at that
     /// instant were handed to [`Observer::event`] just before.
     fn contact(&mut self, _t_s: f64, _tire: usize, _airborne: bool) {}
     /// Called once at the end of a unilateral crossing with the smallest

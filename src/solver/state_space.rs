@@ -38,7 +38,7 @@ pub struct StateSpace {
     /// `F_lin,i − P_i` of each tire (nu × nw), N: the tire force in contact;
     /// for an airborne tire the part `−k·y_i − c·ẏ_i` of the force the
     /// element would carry, to which the solver adds `P_i + k·ξ + c·ξ̇` of
-    /// the road it would land on (docs/model.md §2.2).
+    /// the road it would land on (docs/model.md §2.3).
     pub landing_force: DMatrix<f64>,
     /// Displacement of each tire's axle point (nu × nw), m.
     pub axle_pos: DMatrix<f64>,
