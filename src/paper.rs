@@ -293,7 +293,13 @@ pub fn reproduce() -> Result<Vec<PaperRow>> {
             ours.mtvv_m_s2,
             pick(
                 &|m| m.mtvv_m_s2,
-                &["Wd", "unweighted", "neglect_impulse", "series"],
+                &[
+                    "unilateral",
+                    "Wd",
+                    "unweighted",
+                    "neglect_impulse",
+                    "series",
+                ],
             ),
         );
         push(
@@ -301,7 +307,10 @@ pub fn reproduce() -> Result<Vec<PaperRow>> {
             "Hz",
             printed[1],
             ours.frequency_hz,
-            pick(&|m| m.frequency_hz, &["neglect_impulse", "series"]),
+            pick(
+                &|m| m.frequency_hz,
+                &["unilateral", "neglect_impulse", "series"],
+            ),
         );
         push(
             "f_max",
@@ -310,7 +319,7 @@ pub fn reproduce() -> Result<Vec<PaperRow>> {
             ours.max_tire_force_n / 1e3,
             pick(
                 &|m| m.max_tire_force_n / 1e3,
-                &["neglect_impulse", "series"],
+                &["unilateral", "neglect_impulse", "series"],
             ),
         );
     }

@@ -369,3 +369,104 @@ fn closed_stdout_ends_quietly() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(out.status.success(), "{err}");
 }
+
+/// The contact contract: flags, TOML keys, the JSON of `run` and
+/// `allowable`, the sweep CSV columns, and bad values named.
+#[test]
+fn tire_contact_contract() {
+    let v = json(&["run", "--step", "50mm", "--json"]);
+    assert_eq!(v["lift_off"], true);
+    assert_eq!(v["tire_contact"], "unilateral");
+    for key in [
+        "airborne_time_s",
+        "take_offs",
+        "first_take_off_s",
+        "last_landing_s",
+        "max_landing_force_n",
+    ] {
+        assert_eq!(v[key].as_array().map(|a| a.len()), Some(2), "{key}: {v}");
+    }
+    // The front wheel stays down (nulls), the rear one hops once.
+    assert!(v["first_take_off_s"][0].is_null() && v["last_landing_s"][0].is_null());
+    assert_eq!(v["take_offs"][1], 1);
+    let (t_off, t_land) = (
+        v["first_take_off_s"][1].as_f64().unwrap(),
+        v["last_landing_s"][1].as_f64().unwrap(),
+    );
+    // The rear wheel reaches the joint at (lead-in 0 + L = 3.5 m)/33.33 m/s.
+    assert!((t_off - 3.5 / 33.33).abs() < 1e-9, "{t_off}");
+    let air = v["airborne_time_s"][1].as_f64().unwrap();
+    assert!((air - (t_land - t_off)).abs() < 1e-12);
+    // The landing impact is above the static load, and at most F_max.
+    let landing = v["max_landing_force_n"][1].as_f64().unwrap();
+    let fmax = v["tire_max_force_n"][1].as_f64().unwrap();
+    let st = v["tire_static_force_n"][1].as_f64().unwrap();
+    assert!(
+        landing > st && landing <= fmax * (1.0 + 1e-9),
+        "{landing} {fmax}"
+    );
+    assert!(v["contact_margin"].as_f64().unwrap() < 0.0);
+    let inputs = &v["inputs"];
+    assert_eq!(inputs["tire_contact"], "unilateral");
+    assert_eq!(inputs["tire_envelope"], "point");
+    assert_eq!(inputs["footprint_length_m"], 0.3);
+    assert_eq!(inputs["tire_radius_m"], 0.5);
+    // The linear tire: negative force, no take-off counted.
+    let lin = json(&[
+        "run",
+        "--step",
+        "50mm",
+        "--tire-contact",
+        "linear",
+        "--json",
+    ]);
+    assert_eq!(lin["lift_off"], true);
+    assert_eq!(lin["take_offs"][1], 0);
+    assert!(lin["tire_min_force_n"][1].as_f64().unwrap() < -30e3);
+    // TOML keys with units, as the flags.
+    let dir = tmpdir("contact");
+    let toml = dir.join("s.toml");
+    std::fs::write(
+        &toml,
+        "step_m = \"50mm\"\ntire_contact = \"unilateral\"\ntire_envelope = \"footprint\"\nfootprint_length_m = \"250mm\"\n",
+    )
+    .unwrap();
+    let f = json(&["run", "--scenario", toml.to_str().unwrap(), "--json"]);
+    assert_eq!(f["inputs"]["tire_envelope"], "footprint");
+    assert!((f["inputs"]["footprint_length_m"].as_f64().unwrap() - 0.25).abs() < 1e-15);
+    // Allowable: validity in the JSON; the sweep CSV columns.
+    let a = json(&["allowable", "--json"]);
+    assert_eq!(a["metrics"]["lift_off"], true);
+    assert!(
+        a["validity"]
+            .as_str()
+            .unwrap()
+            .contains("rear wheel leaves the road")
+    );
+    let csv = run_ok(&["sweep", "--allowable", "--speeds", "33.33"]);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    let col = |n: &str| row[header.iter().position(|h| *h == n).unwrap()];
+    assert_eq!(col("lift_off"), "true");
+    assert!(col("airborne_time_s").parse::<f64>().unwrap() > 0.02);
+    assert_eq!(col("tire_contact"), "unilateral");
+    // Bad values name their flag or key.
+    run_err(&["run", "--tire-contact", "sticky"], "--tire-contact");
+    run_err(&["run", "--tire-envelope", "square"], "--tire-envelope");
+    run_err(
+        &[
+            "run",
+            "--tire-envelope",
+            "footprint",
+            "--footprint-length",
+            "0",
+        ],
+        "--footprint-length",
+    );
+    run_err(&["run", "--tire-radius", "-1"], "--tire-radius");
+    std::fs::write(&toml, "tire_contact = 3\n").unwrap();
+    run_err(
+        &["run", "--scenario", toml.to_str().unwrap()],
+        "tire_contact",
+    );
+}

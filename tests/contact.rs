@@ -689,3 +689,56 @@ fn a_released_roadway_node_lands_unloaded() {
         );
     }
 }
+
+/// The envelopes' tabulation converges in the results: MTVV and F_max of a
+/// slab (footprint: parabolas at the kinks) and of a 20 mm step (rolling
+/// circle: an arc off the edge) at chord tolerances 1e-5, 1e-6, 1e-7 m.
+#[test]
+fn envelope_tabulation_converges() {
+    use bridgebump::profile::Envelope;
+    let mb = truck(VehicleKind::FiveDof);
+    let model = Model::with_rider_filters(
+        mb.clone(),
+        Roadway::default(),
+        1e-3,
+        vec![Weighting::Wk.rider_filter()],
+    )
+    .unwrap();
+    for (profile, env) in [
+        (
+            Profile::slab(0.008, 10.0, 0.0),
+            Envelope::Footprint { length_m: 0.3 },
+        ),
+        (
+            Profile::step(0.02, 0.0),
+            Envelope::RollingCircle { radius_m: 0.5 },
+        ),
+    ] {
+        let results: Vec<(f64, f64)> = [1e-5, 1e-6, 1e-7]
+            .iter()
+            .map(|&tol| {
+                let road = env.apply_with(&profile, tol);
+                let d = drive(&road, 0.5, 4.0, TireContact::Unilateral);
+                let mut tr = Trace {
+                    p_n: model.static_loads_n(),
+                    ..Default::default()
+                };
+                simulate(&model, &d, &mut tr).unwrap();
+                let fmax = tr.forces.iter().flatten().copied().fold(0.0, f64::max);
+                (mtvv(&tr.weighted, 1e-3), fmax)
+            })
+            .collect();
+        let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+        let (m0, m1, m2) = (results[0].0, results[1].0, results[2].0);
+        let (f0, f1, f2) = (results[0].1, results[1].1, results[2].1);
+        eprintln!("{env:?}: MTVV {m0} {m1} {m2}; F_max {f0} {f1} {f2}");
+        assert!(
+            rel(m1, m2) < 1e-4 && rel(f1, f2) < 1e-3,
+            "{env:?}: {results:?}"
+        );
+        assert!(
+            rel(m1, m2) <= rel(m0, m2) + 1e-9,
+            "{env:?}: not converging {results:?}"
+        );
+    }
+}

@@ -27,13 +27,14 @@ pub(crate) fn cmd_paper(c: PaperCmd) -> Result<()> {
     let rows = paper::reproduce()?;
     let discussion = paper::discussion(&rows);
     outln!(
-        "{:<8} {:<34} {:<22} {:>9} {:>10} {:>8}  {:>9} {:>10} {:>9} {:>9}",
+        "{:<8} {:<34} {:<22} {:>9} {:>10} {:>8}  {:>10} {:>9} {:>10} {:>9} {:>9}",
         "table",
         "case",
         "quantity",
         "paper",
         "ours",
         "diff",
+        "unilateral",
         "Wd",
         "unweighted",
         "neglect",
@@ -46,13 +47,14 @@ pub(crate) fn cmd_paper(c: PaperCmd) -> Result<()> {
                 .map_or("—".to_string(), |v| format!("{v:.4}"))
         };
         outln!(
-            "{:<8} {:<34} {:<22} {:>9.4} {:>10.4} {:>7.1}%  {:>9} {:>10} {:>9} {:>9}",
+            "{:<8} {:<34} {:<22} {:>9.4} {:>10.4} {:>7.1}%  {:>10} {:>9} {:>10} {:>9} {:>9}",
             r.table,
             r.case,
             format!("{} ({})", r.quantity, r.unit),
             r.paper,
             r.ours,
             100.0 * r.relative_difference,
+            alt("unilateral"),
             alt("Wd"),
             alt("unweighted"),
             alt("neglect_impulse"),
@@ -61,7 +63,7 @@ pub(crate) fn cmd_paper(c: PaperCmd) -> Result<()> {
     }
     outln!("\n{discussion}");
     let json = serde_json::json!({
-        "definitions": "ours: the definitions of docs/model.md (Wk weighting, linear running RMS with tau = 1 s, step impulse included, switched compliance); alternatives: Wd, unweighted, the paper's step assumption (neglect_impulse), the paper's new tires throughout (series)",
+        "definitions": "ours: the definitions of docs/model.md (Wk weighting, linear running RMS with tau = 1 s, step impulse included, switched compliance, the paper's linear tire); alternatives: unilateral tire contact (wheels that leave the road), Wd, unweighted, the paper's step assumption (neglect_impulse), the paper's new tires throughout (series)",
         "rows": rows,
         "discussion": discussion,
     });

@@ -491,6 +491,10 @@ pub fn render(
                 "F_max at the allowable value (kN)".into(),
                 format!("{:.3}", a.metrics.max_tire_force_n / 1e3),
             ));
+            rows.push((
+                "tire contact at the allowable value".into(),
+                a.metrics.contact_sentence(),
+            ));
             rows.push(("simulations".into(), a.simulations.to_string()));
             format!(
                 "<h2>Allowable differential settlement</h2>\n{}",
@@ -621,11 +625,11 @@ pub fn paper_report(
             .map_or("—".to_string(), |v| format!("{v:.4}"))
     };
     let mut t = String::from(
-        "<table class=\"numbers\">\n<tr><th>table</th><th>case</th><th>quantity</th><th>paper</th><th>ours (Wk)</th><th>difference</th><th>Wd</th><th>unweighted</th><th>paper's step assumption</th><th>series tires</th></tr>\n",
+        "<table class=\"numbers\">\n<tr><th>table</th><th>case</th><th>quantity</th><th>paper</th><th>ours (Wk)</th><th>difference</th><th>unilateral tires</th><th>Wd</th><th>unweighted</th><th>paper's step assumption</th><th>series tires</th></tr>\n",
     );
     for r in rows {
         t += &format!(
-            "<tr><td>{}</td><td>{}</td><td>{} ({})</td><td>{:.4}</td><td>{:.4}</td><td>{:+.1} %</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td>{}</td><td>{}</td><td>{} ({})</td><td>{:.4}</td><td>{:.4}</td><td>{:+.1} %</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(&r.table),
             escape(&r.case),
             escape(&r.quantity),
@@ -633,6 +637,7 @@ pub fn paper_report(
             r.paper,
             r.ours,
             100.0 * r.relative_difference,
+            alt(r, "unilateral"),
             alt(r, "Wd"),
             alt(r, "unweighted"),
             alt(r, "neglect_impulse"),
