@@ -46,8 +46,27 @@ pub struct Scenario {
     /// Bridge deck slope θ1, m/m.
     #[serde(default, deserialize_with = "crate::units::de::slope")]
     pub deck_slope: Option<f64>,
-    /// Surveyed profile CSV (`x_m,z_m`); replaces the approach.
+    /// Surveyed profile CSV (`x_m,z_m`) or a measured profile (.erd, or a
+    /// CSV of stations and tracks); replaces the approach.
     pub profile: Option<PathBuf>,
+    /// Track of a measured profile: a name, `left`, `right` or `mean`.
+    pub track: Option<String>,
+    /// Station of the bridge joint on a measured profile (x = 0), m.
+    #[serde(default, deserialize_with = "crate::units::de::station")]
+    pub joint_m: Option<f64>,
+    /// First station of a measured profile to drive, m.
+    #[serde(default, deserialize_with = "crate::units::de::station")]
+    pub from_m: Option<f64>,
+    /// Last station of a measured profile to drive, m.
+    #[serde(default, deserialize_with = "crate::units::de::station")]
+    pub to_m: Option<f64>,
+    /// Background roughness on the step or slab: an ISO 8608 class A–H.
+    pub roughness: Option<String>,
+    /// Background roughness as Gd(n0), m³ (w = 2), instead of a class.
+    #[serde(default, deserialize_with = "crate::units::de::number")]
+    pub roughness_gd_m3: Option<f64>,
+    /// Seed of the background roughness.
+    pub seed: Option<u64>,
     /// Approach roadway stiffness k, N/m.
     #[serde(default, deserialize_with = "crate::units::de::stiffness")]
     pub roadway_stiffness_n_m: Option<f64>,
@@ -140,7 +159,7 @@ impl CriteriaSettings {
 }
 
 /// The TOML keys a scenario accepts.
-pub const SCENARIO_KEYS: [&str; 26] = [
+pub const SCENARIO_KEYS: [&str; 33] = [
     "criteria",
     "vehicle",
     "set",
@@ -150,6 +169,13 @@ pub const SCENARIO_KEYS: [&str; 26] = [
     "slab_length_m",
     "deck_slope",
     "profile",
+    "track",
+    "joint_m",
+    "from_m",
+    "to_m",
+    "roughness",
+    "roughness_gd_m3",
+    "seed",
     "roadway_stiffness_n_m",
     "roadway_damping_n_s_m",
     "compliance",
@@ -202,7 +228,8 @@ impl Scenario {
     /// `self` with every setting of `over` that is set replacing it.
     pub fn merged(mut self, over: &Scenario) -> Scenario {
         merge_fields!(self, over; vehicle, approach, step_m, slab_slope, slab_length_m,
-            deck_slope, profile, roadway_stiffness_n_m, roadway_damping_n_s_m, compliance,
+            deck_slope, profile, track, joint_m, from_m, to_m, roughness, roughness_gd_m3, seed,
+            roadway_stiffness_n_m, roadway_damping_n_s_m, compliance,
             step_impulse, tire_contact, tire_envelope, footprint_length_m, tire_radius_m,
             speed_m_s, speed_kmh, direction, lead_in_m, duration_s, dt_s,
             weighting, averaging, tau_s);
@@ -231,8 +258,30 @@ impl Scenario {
         }
         params.validate(vehicle)?;
         let deck_slope = crate::error::finite("--deck-slope", self.deck_slope.unwrap_or(0.0))?;
+        let mut measured_track = None;
         let approach = if let Some(p) = &self.profile {
-            Approach::Profile(p.clone(), Profile::read_csv(p)?)
+            if is_breakpoint_csv(p) {
+                let mut prof = Profile::read_csv(p)?;
+                if let Some(j) = self.joint_m {
+                    prof = prof.shifted(-crate::error::finite("--joint", j)?);
+                }
+                Approach::Profile(p.clone(), prof)
+            } else {
+                let m = crate::measured::MeasuredProfile::read(p)?;
+                let (name, prof) = crate::measured::drive_profile(
+                    &m,
+                    self.track.as_deref(),
+                    self.joint_m.unwrap_or(0.0),
+                    self.from_m,
+                    self.to_m,
+                )
+                .map_err(|e| match e {
+                    Error::Invalid { .. } => e,
+                    other => Error::file(p, other),
+                })?;
+                measured_track = Some(name);
+                Approach::Profile(p.clone(), prof)
+            }
         } else {
             match self.approach.as_deref().unwrap_or("step") {
                 "step" => Approach::Step {
@@ -301,16 +350,54 @@ impl Scenario {
             self.footprint_length_m.unwrap_or(tire.footprint_length_m),
         )?;
         let tire_radius_m = positive("--tire-radius", self.tire_radius_m.unwrap_or(tire.radius_m))?;
+        // On a measured profile a point contact would feel the texture and the
+        // sensor noise, which no tire does: the footprint is the default there.
+        let default_envelope = if measured_track.is_some() {
+            "footprint"
+        } else {
+            "point"
+        };
         let tire_envelope = Envelope::parse(
             "--tire-envelope",
-            self.tire_envelope.as_deref().unwrap_or("point"),
+            self.tire_envelope.as_deref().unwrap_or(default_envelope),
             footprint_length_m,
             tire_radius_m,
         )?;
+        let roughness = match (&self.roughness, self.roughness_gd_m3) {
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    "--roughness-gd",
+                    "give either --roughness CLASS or --roughness-gd, not both",
+                ));
+            }
+            (Some(c), None) => Some(crate::roughness::synth::Roughness::class("--roughness", c)?),
+            (None, Some(g)) => Some(crate::roughness::synth::Roughness {
+                gd_n0_m3: positive("--roughness-gd", g)?,
+                waviness: 2.0,
+                band_cycles_m: crate::roughness::spectrum::BAND_CYCLES_M,
+            }),
+            (None, None) => None,
+        };
+        if roughness.is_some() && matches!(approach, Approach::Profile(..)) {
+            return Err(Error::invalid(
+                "--roughness",
+                "background roughness is for the idealised step or slab; a measured profile has its own",
+            ));
+        }
+        if self.seed.is_some() && roughness.is_none() {
+            return Err(Error::invalid(
+                "--seed",
+                "needs --roughness or --roughness-gd",
+            ));
+        }
+        let background = roughness.map(|r| (r, self.seed.unwrap_or(1)));
         Ok(Case {
             vehicle,
             params,
             approach,
+            measured_track,
+            joint_m: self.joint_m,
+            background,
             tire_contact: match &self.tire_contact {
                 Some(s) => TireContact::parse("--tire-contact", s)?,
                 None => TireContact::Unilateral,
@@ -375,6 +462,32 @@ pub enum Approach {
     Profile(PathBuf, Profile),
 }
 
+/// Whether a CSV is today's breakpoint form (header `x_m,z_m`, uneven, a
+/// repeated x a jump) rather than a measured profile of stations and tracks.
+fn is_breakpoint_csv(path: &Path) -> bool {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    if ext == "erd" {
+        return false;
+    }
+    let Ok(text) = std::fs::read_to_string(path) else {
+        // Let the reader report the file.
+        return true;
+    };
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    text.lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'))
+        .is_none_or(|l| {
+            let cells: Vec<&str> = l.split([',', ';']).map(str::trim).collect();
+            cells.len() == 2 && cells[0] == "x_m" && cells[1] == "z_m"
+                || cells[0].parse::<f64>().is_ok()
+        })
+}
+
 /// A fully resolved run: every input with its value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
@@ -384,6 +497,12 @@ pub struct Case {
     pub params: VehicleParams,
     /// Approach road.
     pub approach: Approach,
+    /// The track driven, for a measured profile.
+    pub measured_track: Option<String>,
+    /// The station of the joint on a measured profile, m.
+    pub joint_m: Option<f64>,
+    /// Background roughness on the idealised approach, and its seed.
+    pub background: Option<(crate::roughness::synth::Roughness, u64)>,
     /// Bridge deck slope θ1.
     pub deck_slope: f64,
     /// Approach roadway.
@@ -560,12 +679,47 @@ impl Case {
         out
     }
 
-    /// The road profile in road coordinates.
+    /// The road profile in road coordinates (with the background roughness).
     pub fn profile(&self) -> Profile {
-        match &self.approach {
+        let p = match &self.approach {
             Approach::Step { step_m } => Profile::step(*step_m, self.deck_slope),
             Approach::Slab { slope, length_m } => Profile::slab(*slope, *length_m, self.deck_slope),
             Approach::Profile(_, p) => p.clone(),
+        };
+        match &self.background {
+            Some((r, seed)) => self.with_background(p, r, *seed),
+            None => p,
+        }
+    }
+
+    /// Background roughness spacing, m (7 samples on the shortest wavelength
+    /// of the ISO 8608 band, 1/2.83 m).
+    pub const BACKGROUND_DX_M: f64 = 0.05;
+
+    /// `p` plus a random profile of `r` from `seed`, sampled every
+    /// [`Case::BACKGROUND_DX_M`] over the stretch the wheels travel.
+    fn with_background(
+        &self,
+        p: Profile,
+        r: &crate::roughness::synth::Roughness,
+        seed: u64,
+    ) -> Profile {
+        let first = p.breaks.first().map_or(0.0, |b| b.x_m);
+        let last = p.breaks.last().map_or(0.0, |b| b.x_m);
+        let l = self.params.wheelbase_m();
+        let dur = self
+            .duration_s
+            .unwrap_or((last - first + self.lead_in_m + l) / self.speed_m_s + 5.0);
+        let reach = self.lead_in_m + l + self.speed_m_s * dur + 1.0;
+        let (x0, x1) = match self.direction {
+            Direction::Down => (first - self.lead_in_m - 1.0, first + reach),
+            Direction::Up => (last - reach, last + self.lead_in_m + 1.0),
+        };
+        let dx = Case::BACKGROUND_DX_M;
+        let n = ((x1 - x0) / dx).ceil() as usize + 1;
+        match crate::roughness::synth::synthesize(r, n, dx, seed) {
+            Ok(z) => p.plus_samples(x0, dx, &z),
+            Err(_) => p,
         }
     }
 
@@ -642,6 +796,11 @@ impl Case {
             "compliance": self.roadway.compliance.name(),
             "step_impulse": self.step_impulse.name(),
             "tire_contact": self.tire_contact.name(),
+            "track": self.measured_track,
+            "joint_m": self.joint_m,
+            "roughness_gd_m3": self.background.map(|(r, _)| r.gd_n0_m3),
+            "roughness_class": self.background.map(|(r, _)| crate::roughness::spectrum::class_of(r.gd_n0_m3)),
+            "seed": self.background.map(|(_, s)| s),
             "tire_envelope": self.tire_envelope.name(),
             "footprint_length_m": self.footprint_length_m,
             "tire_radius_m": self.tire_radius_m,

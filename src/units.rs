@@ -132,6 +132,46 @@ impl Kind {
 /// Gravity used for `g` suffixes (standard gravity), m/s².
 pub const STANDARD_GRAVITY_M_S2: f64 = G;
 
+/// Parses a station for `name`: metres, a length with a unit (`1234ft`,
+/// `0.5mi`), or US station notation `12+34.50` = 12·100 + 34.50 ft
+/// (an optional `ft` suffix allowed); returns metres.
+pub fn parse_station(name: &str, text: &str) -> Result<f64> {
+    let t = text.trim();
+    let body = t.strip_suffix("ft").unwrap_or(t);
+    if let Some((a, b)) = body.split_once('+') {
+        let digits = |s: &str| !s.is_empty() && s.chars().all(|c| c.is_ascii_digit() || c == '.');
+        if digits(a)
+            && digits(b)
+            && !a.contains('.')
+            && let (Ok(h), Ok(f)) = (a.parse::<f64>(), b.parse::<f64>())
+        {
+            if f >= 100.0 {
+                return Err(Error::invalid(
+                    name,
+                    format!("'{text}': in station notation the feet after '+' are below 100"),
+                ));
+            }
+            return Ok((h * 100.0 + f) * FT);
+        }
+    }
+    parse(name, text, Kind::Length).map_err(|_| {
+        Error::invalid(
+            name,
+            format!(
+                "'{text}' is not a station: metres, a length with a unit (1234ft, 0.5mi) or station notation 12+34.50 (feet)"
+            ),
+        )
+    })
+}
+
+/// A clap value parser for a station (see [`parse_station`]).
+pub fn station_parser(s: &str) -> std::result::Result<f64, String> {
+    parse_station("value", s).map_err(|e| match e {
+        Error::Invalid { message, .. } => message,
+        other => other.to_string(),
+    })
+}
+
 /// Parses `text` as a quantity of `kind` for `name` (the flag or key); returns SI.
 pub fn parse(name: &str, text: &str, kind: Kind) -> Result<f64> {
     let t: String = text
@@ -259,6 +299,18 @@ pub mod de {
             }
         )*};
     }
+    /// Deserializes an optional station (metres, a length with a unit, or `12+34.50`).
+    pub fn station<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        match Option::<NumOrText>::deserialize(d)? {
+            None => Ok(None),
+            Some(NumOrText::Num(v)) => Ok(Some(v)),
+            Some(NumOrText::Int(v)) => Ok(Some(v as f64)),
+            Some(NumOrText::Text(s)) => super::parse_station("value", &s).map(Some).map_err(|e| {
+                serde::de::Error::custom(e.to_string().trim_start_matches("value: ").to_string())
+            }),
+        }
+    }
+
     kinds!(length => Length, speed => Speed, slope => Slope, force => Force,
         stiffness => Stiffness, damping => Damping, time => Time,
         acceleration => Acceleration, number => Number);
@@ -267,6 +319,19 @@ pub mod de {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn stations() {
+        let ft = 0.3048;
+        assert!((parse_station("--joint", "12+34.50").unwrap() - 1234.5 * ft).abs() < 1e-12);
+        assert!((parse_station("--joint", "0+50ft").unwrap() - 50.0 * ft).abs() < 1e-12);
+        assert_eq!(parse_station("--joint", "120.5").unwrap(), 120.5);
+        assert!((parse_station("--joint", "1234ft").unwrap() - 1234.0 * ft).abs() < 1e-12);
+        assert_eq!(parse_station("--joint", "1e+2").unwrap(), 100.0);
+        assert!(parse_station("--joint", "12+345").is_err());
+        let e = parse_station("--joint", "abc").unwrap_err().to_string();
+        assert!(e.contains("--joint") && e.contains("12+34.50"), "{e}");
+    }
 
     fn close(a: f64, b: f64) -> bool {
         (a - b).abs() <= 1e-12 * b.abs().max(1e-300)

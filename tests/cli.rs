@@ -470,3 +470,141 @@ fn tire_contact_contract() {
         "tire_contact",
     );
 }
+
+/// `profile synth | psd | convert` and driving a measured profile: the
+/// contract's JSON keys, the joint in station notation, the footprint
+/// default on measured profiles, background roughness, bad values named.
+#[test]
+fn profile_commands_and_measured_runs() {
+    let dir = tmpdir("profile");
+    let erd = dir.join("road.erd");
+    let csv = dir.join("road.csv");
+    run_ok(&[
+        "profile",
+        "synth",
+        "--class",
+        "C",
+        "--length",
+        "400m",
+        "--dx",
+        "0.1m",
+        "--seed",
+        "3",
+        "--tracks",
+        "2",
+        "--output",
+        erd.to_str().unwrap(),
+    ]);
+    let v = json(&[
+        "profile",
+        "psd",
+        "--input",
+        erd.to_str().unwrap(),
+        "--track",
+        "right",
+        "--json",
+    ]);
+    assert_eq!(v["class"], "C");
+    for k in ["gd_n0_m3", "gd_n0_fitted_m3", "waviness"] {
+        assert!(v[k].as_f64().unwrap() > 0.0, "{k}: {v}");
+    }
+    assert_eq!(v["band_cycles_m"].as_array().unwrap().len(), 2);
+    run_ok(&[
+        "profile",
+        "convert",
+        "--input",
+        erd.to_str().unwrap(),
+        "--output",
+        csv.to_str().unwrap(),
+    ]);
+    // The same IRI from both files.
+    let a = json(&["iri", "--input", erd.to_str().unwrap(), "--json"]);
+    let b = json(&["iri", "--input", csv.to_str().unwrap(), "--json"]);
+    let ia = a["overall"]["iri_m_km"]["left"].as_f64().unwrap();
+    let ib = b["overall"]["iri_m_km"]["left"].as_f64().unwrap();
+    assert!((ia / ib - 1.0).abs() < 1e-9, "{ia} vs {ib}");
+    // Driving it: the joint at 6+56.17 ft = 200.0 m; the footprint by default.
+    let r = json(&[
+        "run",
+        "--profile",
+        erd.to_str().unwrap(),
+        "--track",
+        "left",
+        "--joint",
+        "6+56.17",
+        "--speed-kmh",
+        "100",
+        "--json",
+    ]);
+    assert_eq!(r["inputs"]["tire_envelope"], "footprint");
+    assert_eq!(r["inputs"]["track"], "left");
+    assert!((r["inputs"]["joint_m"].as_f64().unwrap() - 656.17 * 0.3048).abs() < 1e-9);
+    assert!(r["mtvv_m_s2"].as_f64().unwrap() > 0.0);
+    let mean = json(&[
+        "run",
+        "--profile",
+        erd.to_str().unwrap(),
+        "--joint",
+        "200",
+        "--json",
+    ]);
+    assert_eq!(mean["inputs"]["track"], "mean of left and right");
+    // Background roughness on the step: reproducible by seed, rougher than none.
+    let smooth = json(&["run", "--json"])["mtvv_m_s2"].as_f64().unwrap();
+    let r1 = json(&["run", "--roughness", "C", "--seed", "5", "--json"]);
+    let r2 = json(&["run", "--roughness", "C", "--seed", "5", "--json"]);
+    assert_eq!(r1["mtvv_m_s2"], r2["mtvv_m_s2"]);
+    assert!(r1["mtvv_m_s2"].as_f64().unwrap() > smooth);
+    assert_eq!(r1["inputs"]["roughness_class"], "C");
+    run_err(&["run", "--roughness", "Z"], "--roughness");
+    run_err(&["run", "--seed", "3"], "--seed");
+    run_err(
+        &["run", "--roughness", "C", "--roughness-gd", "1e-4"],
+        "--roughness-gd",
+    );
+    run_err(
+        &[
+            "run",
+            "--profile",
+            erd.to_str().unwrap(),
+            "--joint",
+            "12+345",
+        ],
+        "--joint",
+    );
+    run_err(
+        &[
+            "run",
+            "--profile",
+            erd.to_str().unwrap(),
+            "--track",
+            "middle",
+        ],
+        "--track",
+    );
+    run_err(
+        &[
+            "run",
+            "--profile",
+            erd.to_str().unwrap(),
+            "--from",
+            "300",
+            "--to",
+            "100",
+        ],
+        "--to",
+    );
+    run_err(
+        &[
+            "profile",
+            "synth",
+            "--class",
+            "Q",
+            "--length",
+            "10m",
+            "--output",
+            csv.to_str().unwrap(),
+        ],
+        "--class",
+    );
+}

@@ -237,3 +237,126 @@ fn iri_command_json_follows_the_contract() {
     assert!(v["continuous"]["peak_m_km"]["left"].as_f64().unwrap() >= left * 0.99);
     assert!(v["localized_roughness"].as_array().is_some());
 }
+
+/// ISO 8608 synthesis and classification come back: over 20 seeds, a
+/// class-C profile (1 km at 0.05 m) is classified C, its w = 2 fit is within
+/// 25 % of the class centre (the class spans a factor 4) and 10 % on the
+/// mean, and the free fit's waviness within 0.15 of 2.
+#[test]
+fn synthesised_class_comes_back() {
+    use bridgebump::roughness::spectrum::{
+        BAND_CYCLES_M, class_of, default_segment_samples, fit, welch,
+    };
+    use bridgebump::roughness::synth::{Roughness, synthesize};
+    let r = Roughness::class("--class", "C").unwrap();
+    let (n, dx) = (20_001, 0.05);
+    let mut ratios = Vec::new();
+    for seed in 0..20u64 {
+        let z = synthesize(&r, n, dx, seed).unwrap();
+        let s = welch(&z, dx, default_segment_samples(n)).unwrap();
+        let f2 = fit(&s, BAND_CYCLES_M, Some(2.0)).unwrap();
+        let ff = fit(&s, BAND_CYCLES_M, None).unwrap();
+        assert_eq!(class_of(f2.gd_n0_m3), "C", "seed {seed}: {f2:?}");
+        let ratio = f2.gd_n0_m3 / r.gd_n0_m3;
+        assert!((ratio - 1.0).abs() < 0.25, "seed {seed}: {ratio}");
+        assert!((ff.waviness - 2.0).abs() < 0.15, "seed {seed}: {ff:?}");
+        ratios.push(ratio);
+    }
+    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    assert!((mean - 1.0).abs() < 0.10, "{mean}");
+}
+
+/// An independent IRI: the Golden Car's equations in displacements
+/// (k1 = 653, k2 = 63.3, c = 6, µ = 0.15 per unit sprung mass), integrated
+/// with classical RK4 in 40 substeps a sample over the linearly interpolated
+/// profile at 80 km/h, started moving steadily along the slope of the first
+/// 11 m; the rectified slope |ż_s − ż_u|/v at every sample, averaged per
+/// segment. Against `iri` on a 0.25 m profile (no moving average at 0.25 m):
+/// 20 m and 100 m segments, from CSV, text ERD and binary ERD, within 0.5 %.
+#[test]
+fn iri_matches_an_independent_integration() {
+    use bridgebump::roughness::synth::{Roughness, synthesize};
+    let dx = 0.25;
+    let n = 2001; // 500 m
+    let r = Roughness::class("--class", "C").unwrap();
+    let z = synthesize(&r, n, dx, 11).unwrap();
+    let v = 80.0 / 3.6;
+    let (k1, k2, c, mu) = (653.0, 63.3, 6.0, 0.15);
+    let road = |x: f64| {
+        let u = (x / dx).clamp(0.0, (n - 1) as f64);
+        let k = (u.floor() as usize).min(n - 2);
+        z[k] + (u - k as f64) * (z[k + 1] - z[k])
+    };
+    // y = [zs, vs, zu, vu]; the road y(x) with x = v·t.
+    let f = |x: f64, y: [f64; 4]| -> [f64; 4] {
+        let susp = k2 * (y[2] - y[0]) + c * (y[3] - y[1]);
+        let tire = k1 * (road(x) - y[2]);
+        [y[1], susp, y[3], (tire - susp) / mu]
+    };
+    let k11 = (11.0 / dx).round() as usize;
+    let slope0 = (z[k11] - z[0]) / (k11 as f64 * dx);
+    let mut y = [z[0], v * slope0, z[0], v * slope0];
+    let mut rs = vec![0.0; n];
+    let sub = 40;
+    let h = dx / v / sub as f64;
+    for (k, r) in rs.iter_mut().enumerate().skip(1) {
+        for j in 0..sub {
+            let x = ((k - 1) as f64 + j as f64 / sub as f64) * dx;
+            let a = f(x, y);
+            let add = |y: [f64; 4], d: [f64; 4], s: f64| {
+                [
+                    y[0] + s * d[0],
+                    y[1] + s * d[1],
+                    y[2] + s * d[2],
+                    y[3] + s * d[3],
+                ]
+            };
+            let b = f(x + 0.5 * h * v, add(y, a, 0.5 * h));
+            let cc = f(x + 0.5 * h * v, add(y, b, 0.5 * h));
+            let d = f(x + h * v, add(y, cc, h));
+            for q in 0..4 {
+                y[q] += h / 6.0 * (a[q] + 2.0 * b[q] + 2.0 * cc[q] + d[q]);
+            }
+        }
+        *r = (y[1] - y[3]).abs() / v;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let p = MeasuredProfile {
+        start_m: 0.0,
+        dx_m: dx,
+        tracks: vec![Track {
+            name: "left".into(),
+            z_m: z.clone(),
+        }],
+        title: "class C, seed 11".into(),
+        metadata: Vec::new(),
+    };
+    let files = [
+        (dir.path().join("p.csv"), false),
+        (dir.path().join("p.erd"), false),
+        (dir.path().join("q.erd"), true),
+    ];
+    let mut worst: f64 = 0.0;
+    for (path, binary) in &files {
+        p.write(path, *binary).unwrap();
+        let read = MeasuredProfile::read(path).unwrap();
+        for seg in [20.0, 100.0] {
+            let ix = bridgebump::roughness::indices::indices(&read, Some(seg), None, None).unwrap();
+            let per = (seg / dx).round() as usize;
+            for (j, s) in ix.segments.iter().enumerate() {
+                // Sample k's value is that of the step from k to k + 1 (the
+                // E1926 sum runs over the n − 1 steps): steps a..b of the segment.
+                let (a, b) = (j * per, ((j + 1) * per).min(n - 1));
+                let want = 1e3 * rs[a + 1..=b].iter().sum::<f64>() / (b - a) as f64;
+                let got = s.iri_m_km["left"].unwrap();
+                worst = worst.max((got / want - 1.0).abs());
+                assert!(
+                    (got / want - 1.0).abs() < 5e-3,
+                    "{}: segment {j} of {seg} m: {got} vs {want}",
+                    path.display()
+                );
+            }
+        }
+    }
+    eprintln!("IRI against the RK4 integration: worst {worst:.2e}");
+}

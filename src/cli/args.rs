@@ -88,9 +88,30 @@ pub(crate) struct RoadArgs {
     /// Bridge deck slope θ1, m/m (positive: the deck falls towards the joint) [default: 0]
     #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Slope), allow_hyphen_values = true)]
     pub(crate) deck_slope: Option<f64>,
-    /// Surveyed profile CSV with header x_m,z_m (x = 0 at the joint; repeated x = jump)
-    #[arg(long, value_name = "FILE.csv")]
+    /// Road profile: a CSV x_m,z_m (x = 0 at the joint; repeated x = jump), or a measured profile (.erd, or a CSV of stations and tracks: use --track and --joint)
+    #[arg(long, value_name = "FILE")]
     pub(crate) profile: Option<PathBuf>,
+    /// Track of a measured profile: a name, left, right or mean [default: mean of left and right, else the first]
+    #[arg(long, value_name = "NAME")]
+    pub(crate) track: Option<String>,
+    /// Station of the bridge joint on the profile (x = 0): metres, 1234ft or 12+34.50 [default: 0]
+    #[arg(long, value_name = "STATION", value_parser = units::station_parser, allow_hyphen_values = true)]
+    pub(crate) joint: Option<f64>,
+    /// First station of a measured profile to drive [default: its start]
+    #[arg(long, value_name = "STATION", value_parser = units::station_parser, allow_hyphen_values = true)]
+    pub(crate) from: Option<f64>,
+    /// Last station of a measured profile to drive [default: its end]
+    #[arg(long, value_name = "STATION", value_parser = units::station_parser, allow_hyphen_values = true)]
+    pub(crate) to: Option<f64>,
+    /// Background roughness on the step or slab: an ISO 8608 class A–H (w = 2)
+    #[arg(long, value_name = "CLASS")]
+    pub(crate) roughness: Option<String>,
+    /// Background roughness as Gd(n0) at 0.1 cycles/m, m³ (w = 2), instead of a class
+    #[arg(long, value_name = "M3", value_parser = units::clap_parser(Kind::Number))]
+    pub(crate) roughness_gd: Option<f64>,
+    /// Seed of the background roughness (the same seed, the same road on every machine) [default: 1]
+    #[arg(long, value_name = "N")]
+    pub(crate) seed: Option<u64>,
     /// Approach roadway stiffness k, N/m (default: rigid)
     #[arg(long, value_name = "N/M", value_parser = units::clap_parser(Kind::Stiffness), allow_hyphen_values = true)]
     pub(crate) roadway_stiffness: Option<f64>,
@@ -196,6 +217,13 @@ pub(crate) fn scenario(v: &VehicleArgs, r: &RoadArgs, c: &ComfortArgs) -> Result
         slab_length_m: r.slab_length,
         deck_slope: r.deck_slope,
         profile: r.profile.clone(),
+        track: r.track.clone(),
+        joint_m: r.joint,
+        from_m: r.from,
+        to_m: r.to,
+        roughness: r.roughness.clone(),
+        roughness_gd_m3: r.roughness_gd,
+        seed: r.seed,
         roadway_stiffness_n_m: r.roadway_stiffness,
         roadway_damping_n_s_m: r.roadway_damping,
         compliance: r.compliance.clone(),

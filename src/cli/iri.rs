@@ -27,6 +27,18 @@ pub(crate) struct IriCmd {
     /// Rolling straightedge length (e.g. 10ft): the largest midpoint deviation from the chord
     #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
     pub(crate) straightedge: Option<f64>,
+    /// TxDOT-style check: the mean of the wheel paths minus its moving average over --txdot-base, defects above --txdot-limit
+    #[arg(long)]
+    pub(crate) txdot: bool,
+    /// Moving-average base of --txdot [default: 25ft]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    pub(crate) txdot_base: Option<f64>,
+    /// Deviation limit of --txdot (e.g. 150mils = 3.81 mm) [default: 150 mils]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    pub(crate) txdot_limit: Option<f64>,
+    /// Chart (.svg or .png) of the continuous index against station with the --alr threshold; the profile goes to NAME_profile.svg|png beside it
+    #[arg(long, value_name = "FILE.svg|png")]
+    pub(crate) plot: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) units: UnitsArg,
     /// Print one JSON object (always SI)
@@ -35,6 +47,89 @@ pub(crate) struct IriCmd {
     /// Write the segment table as CSV
     #[arg(long, value_name = "FILE.csv")]
     pub(crate) output: Option<PathBuf>,
+}
+
+/// The continuous index (with the threshold) and the profile against station.
+fn plot(
+    p: &MeasuredProfile,
+    ix: &bridgebump::roughness::indices::Indices,
+    alr: Option<f64>,
+    u: units::System,
+    path: &std::path::Path,
+) -> Result<()> {
+    use bridgebump::report::plot::{Chart, Series, write_chart};
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if !matches!(ext, "svg" | "png") {
+        anyhow::bail!("--plot: {} must end in .svg or .png", path.display());
+    }
+    let us = u == units::System::Us;
+    let (lf, lu) = if us { (1.0 / 0.3048, "ft") } else { (1.0, "m") };
+    let (zf, zu) = if us {
+        (1.0 / 0.0254, "in")
+    } else {
+        (1e3, "mm")
+    };
+    let (rf, ru) = if us { (63.36, "in/mi") } else { (1.0, "m/km") };
+    let stem = path.with_extension("");
+    let profile_path = std::path::PathBuf::from(format!("{}_profile.{ext}", stem.display()));
+    let series: Vec<Series> = p
+        .tracks
+        .iter()
+        .map(|t| Series {
+            label: t.name.clone(),
+            points: bridgebump::report::figures::decimate(
+                &(0..p.len())
+                    .map(|k| (p.start_m + k as f64 * p.dx_m) * lf)
+                    .collect::<Vec<_>>(),
+                &t.z_m.iter().map(|z| z * zf).collect::<Vec<_>>(),
+                3000,
+            ),
+            markers: false,
+        })
+        .collect();
+    write_chart(
+        &profile_path,
+        &Chart {
+            title: "Profile".into(),
+            x_label: format!("station ({lu})"),
+            y_label: format!("elevation ({zu})"),
+            series,
+            h_lines: Vec::new(),
+            v_lines: Vec::new(),
+        },
+    )?;
+    let Some(cont) = &ix.continuous_series else {
+        anyhow::bail!("--plot: needs --continuous BASE (the chart shows the continuous index)");
+    };
+    let series = cont
+        .iter()
+        .map(|(name, xs, ys)| Series {
+            label: format!(
+                "{name}, base {}",
+                u.length(ix.continuous.as_ref().map_or(0.0, |c| c.base_length_m), 2)
+            ),
+            points: bridgebump::report::figures::decimate(
+                &xs.iter().map(|x| x * lf).collect::<Vec<_>>(),
+                &ys.iter().map(|y| y * rf).collect::<Vec<_>>(),
+                3000,
+            ),
+            markers: false,
+        })
+        .collect();
+    write_chart(
+        path,
+        &Chart {
+            title: "Continuous IRI".into(),
+            x_label: format!("station of the window centre ({lu})"),
+            y_label: format!("continuous IRI ({ru})"),
+            series,
+            h_lines: alr
+                .map(|a| vec![(format!("threshold {:.0} {ru}", a * rf), a * rf)])
+                .unwrap_or_default(),
+            v_lines: Vec::new(),
+        },
+    )?;
+    Ok(())
 }
 
 fn stretch_json(s: &Stretch, segment: bool) -> serde_json::Value {
@@ -68,6 +163,20 @@ pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
         Some(l) => Some(bridgebump::roughness::indices::straightedge(&p, l)?),
         None => None,
     };
+    let (tx_base, tx_limit) = (
+        c.txdot_base.unwrap_or(25.0 * 0.3048),
+        c.txdot_limit.unwrap_or(150.0 * 0.0254e-3),
+    );
+    let tx = if c.txdot {
+        Some(bridgebump::roughness::indices::moving_average_defects(
+            &p, tx_base, tx_limit,
+        )?)
+    } else {
+        None
+    };
+    if let Some(path) = &c.plot {
+        plot(&p, &ix, c.alr, u, path)?;
+    }
     if let Some(path) = &c.output {
         let (len_name, lf) = u.column("station_m");
         let us = u == units::System::Us;
@@ -139,6 +248,18 @@ pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
                 serde_json::json!({ "length_m": l, "max_deviation_m": max, "at_m": at }),
             );
         }
+        if let Some((defects, worst, at)) = &tx {
+            o.insert(
+                "txdot".into(),
+                serde_json::json!({
+                    "base_length_m": tx_base,
+                    "limit_m": tx_limit,
+                    "max_deviation_m": worst,
+                    "at_m": at,
+                    "defects": defects,
+                }),
+            );
+        }
         outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
@@ -203,6 +324,25 @@ pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
                 u.length(l, 2),
                 u.small_length(*d),
                 u.length(*at, 1)
+            );
+        }
+    }
+    if let Some((defects, worst, at)) = &tx {
+        outln!(
+            "  moving-average check ({} base, limit {}): largest deviation {} at station {}; {} defect(s)",
+            u.length(tx_base, 2),
+            u.small_length(tx_limit),
+            u.small_length(*worst),
+            u.length(*at, 1),
+            defects.len()
+        );
+        for d in defects {
+            outln!(
+                "    {} – {}: {} at {}",
+                u.length(d.start_m, 1),
+                u.length(d.end_m, 1),
+                u.small_length(d.deviation_m),
+                u.length(d.at_m, 1)
             );
         }
     }

@@ -23,6 +23,7 @@ mod comfort;
 mod iri;
 mod modes;
 mod paper;
+mod profile;
 mod report;
 mod run;
 mod sweep;
@@ -36,6 +37,7 @@ use comfort::*;
 use iri::*;
 use modes::*;
 use paper::*;
+use profile::*;
 use report::*;
 use run::*;
 use std::io::Write;
@@ -117,6 +119,13 @@ pub(crate) enum Command {
                             bridgebump iri --input road.csv --segment 0.1mi --continuous 25ft --alr 125in/mi --units us"
     )]
     Iri(IriCmd),
+    /// Measured profiles: convert ERD ⇄ CSV, synthesise an ISO 8608 class, spectrum and class.
+    #[command(
+        after_help = "Examples:\n  bridgebump profile synth --class C --length 1000m --dx 0.05m --seed 1 --output c.csv\n  \
+                            bridgebump profile psd --input c.csv --json\n  \
+                            bridgebump profile convert --input run1.erd --output run1.csv"
+    )]
+    Profile(ProfileCmd),
     /// Weighting factors |W(f)| of an ISO 2631-1 / BS 6841 weighting.
     #[command(
         after_help = "Examples:\n  bridgebump weighting --name Wk --frequencies 1,4,8,16\n  \
@@ -186,6 +195,7 @@ pub fn main() {
         Command::Comfort(c) => cmd_comfort(c),
         Command::Weighting(c) => cmd_weighting(c),
         Command::Iri(c) => cmd_iri(c),
+        Command::Profile(c) => cmd_profile(c),
     };
     let result = result.and_then(|()| {
         std::io::stdout()

@@ -9,6 +9,74 @@ pub mod erd;
 
 use crate::error::{Error, Result};
 
+/// The road a vehicle drives on a measured profile: `track` (a name,
+/// `left`, `right` or `mean` of the two; default the mean of left and
+/// right when both exist, else the first track) between stations `from_m`
+/// and `to_m`, with x = station − `joint_m`; the pavement (a compliant
+/// roadway) at x ≥ 0. Returns the track's name and the profile. Missing
+/// samples in the stretch are refused with their station.
+pub fn drive_profile(
+    m: &MeasuredProfile,
+    track: Option<&str>,
+    joint_m: f64,
+    from_m: Option<f64>,
+    to_m: Option<f64>,
+) -> Result<(String, crate::profile::Profile)> {
+    m.validate("--profile")?;
+    let lr = m.track("left").ok().zip(m.track("right").ok());
+    let want = track.map(str::to_ascii_lowercase);
+    let (name, z): (String, Vec<f64>) = match (want.as_deref(), lr) {
+        (Some("mean"), Some((l, r))) | (None, Some((l, r))) => (
+            format!("mean of {} and {}", l.name, r.name),
+            l.z_m
+                .iter()
+                .zip(&r.z_m)
+                .map(|(a, b)| 0.5 * (a + b))
+                .collect(),
+        ),
+        (Some("mean"), None) => {
+            return Err(Error::invalid(
+                "--track",
+                "'mean' needs a left and a right track; name one of the tracks",
+            ));
+        }
+        (Some(n), _) => {
+            let t = m.track(n)?;
+            (t.name.clone(), t.z_m.clone())
+        }
+        (None, None) => (m.tracks[0].name.clone(), m.tracks[0].z_m.clone()),
+    };
+    let last = m.start_m + m.length_m();
+    let from = from_m.unwrap_or(m.start_m);
+    let to = to_m.unwrap_or(last);
+    if from < m.start_m - 1e-9 || to > last + 1e-9 || to <= from {
+        return Err(Error::invalid(
+            if to <= from { "--to" } else { "--from" },
+            format!(
+                "the stretch {from} m to {to} m is not inside the profile's {} m to {last} m",
+                m.start_m
+            ),
+        ));
+    }
+    let a = ((from - m.start_m) / m.dx_m - 1e-9).ceil().max(0.0) as usize;
+    let b = (((to - m.start_m) / m.dx_m + 1e-9).floor() as usize).min(m.len() - 1);
+    let mut pts = Vec::with_capacity(b + 1 - a);
+    for (k, &zk) in z.iter().enumerate().take(b + 1).skip(a) {
+        let station = m.start_m + k as f64 * m.dx_m;
+        if !zk.is_finite() {
+            return Err(Error::invalid(
+                "--profile",
+                format!(
+                    "track {name} has a missing sample at station {station} m; drive a stretch without gaps (--from, --to)"
+                ),
+            ));
+        }
+        pts.push((station - joint_m, zk));
+    }
+    let p = crate::profile::Profile::from_points(&pts, "--profile")?;
+    Ok((name, p))
+}
+
 /// A length unit as profile files name it, with its size in metres.
 pub fn length_unit(name: &str) -> Option<f64> {
     match name.trim().to_ascii_lowercase().as_str() {

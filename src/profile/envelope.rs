@@ -151,7 +151,10 @@ pub fn footprint(p: &Profile, length_m: f64, tol_m: f64) -> Profile {
         .flat_map(|b| [b.x_m - half, b.x_m + half])
         .collect();
     knots.sort_by(f64::total_cmp);
-    knots.dedup();
+    // Knots of a regularly sampled profile fall on its own samples (x ± L/2
+    // a whole number of intervals away): merge those that rounding separates.
+    let merge = 1e-9 * length_m;
+    knots.dedup_by(|a, b| (*a - *b).abs() <= merge);
     let slope_at = |x: f64| {
         // dz/dx at x (x is never a breakpoint here: the midpoint of a knot interval).
         let b = &p.breaks;

@@ -243,6 +243,66 @@ impl Profile {
         self.pavement_from_x_m = Some(x_m);
     }
 
+    /// The profile moved by `dx_m` along x (breakpoints and pavement start).
+    pub fn shifted(mut self, dx_m: f64) -> Profile {
+        for b in &mut self.breaks {
+            b.x_m += dx_m;
+        }
+        if let Some(x) = &mut self.pavement_from_x_m {
+            *x += dx_m;
+        }
+        self
+    }
+
+    /// The profile plus samples `r[k]` at `x0_m + k·dx_m` (linear between
+    /// them; zero outside): every breakpoint kept with its jump, a
+    /// breakpoint added at each sample.
+    pub fn plus_samples(&self, x0_m: f64, dx_m: f64, r: &[f64]) -> Profile {
+        let n = r.len();
+        let extra = |x: f64| -> f64 {
+            let u = (x - x0_m) / dx_m;
+            if u <= 0.0 || n == 0 {
+                return if u == 0.0 && n > 0 { r[0] } else { 0.0 };
+            }
+            let k = u.floor() as usize;
+            if k + 1 >= n {
+                return if k + 1 == n { r[n - 1] } else { 0.0 };
+            }
+            let f = u - k as f64;
+            r[k] + f * (r[k + 1] - r[k])
+        };
+        let mut xs: Vec<f64> = (0..n).map(|k| x0_m + k as f64 * dx_m).collect();
+        xs.extend(self.breaks.iter().map(|b| b.x_m));
+        xs.sort_by(f64::total_cmp);
+        xs.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * dx_m);
+        let breaks = xs
+            .iter()
+            .map(
+                |&x| match self.breaks.iter().find(|b| (b.x_m - x).abs() < 1e-9 * dx_m) {
+                    Some(b) => Break {
+                        x_m: b.x_m,
+                        z_before_m: b.z_before_m + extra(b.x_m),
+                        z_after_m: b.z_after_m + extra(b.x_m),
+                    },
+                    None => {
+                        let z = self.height_m(x) + extra(x);
+                        Break {
+                            x_m: x,
+                            z_before_m: z,
+                            z_after_m: z,
+                        }
+                    }
+                },
+            )
+            .collect();
+        Profile {
+            breaks,
+            slope_before: self.slope_before,
+            slope_after: self.slope_after,
+            pavement_from_x_m: self.pavement_from_x_m,
+        }
+    }
+
     /// Height at `x_m` (right-continuous at jumps), m.
     pub fn height_m(&self, x_m: f64) -> f64 {
         let b = &self.breaks;

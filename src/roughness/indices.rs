@@ -97,6 +97,10 @@ pub struct Continuous {
     pub peak_at_m: std::collections::BTreeMap<String, f64>,
 }
 
+/// One track's continuous index: its name, the window centres (m) and the
+/// index at each (m/km; NaN where the window holds a gap).
+pub type ContinuousSeries = (String, Vec<f64>, Vec<f64>);
+
 /// The indices of a profile (see the `iri` command).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Indices {
@@ -110,6 +114,8 @@ pub struct Indices {
     pub continuous: Option<Continuous>,
     /// Areas of localized roughness, when a threshold is given.
     pub localized: Vec<RoughArea>,
+    /// The continuous index of each track: name, window centres (m), m/km.
+    pub continuous_series: Option<Vec<ContinuousSeries>>,
 }
 
 /// Computes the indices of `p`: segments of `segment_m` (none if `None`),
@@ -176,6 +182,7 @@ pub fn indices(
         }
     }
     let mut continuous = None;
+    let mut continuous_series = None;
     let mut localized = Vec::new();
     if let Some(base) = base_m {
         crate::error::positive("--continuous", base)?;
@@ -192,11 +199,27 @@ pub fn indices(
         let mut peak = std::collections::BTreeMap::new();
         let mut peak_at = std::collections::BTreeMap::new();
         for (name, rs) in &series {
-            // Running mean over w samples (a prefix sum; NaN propagates as a gap).
-            let mut c = Vec::with_capacity(n - w);
-            for a in 0..n - w {
-                c.push(mean_m_km(rs, a, a + w).unwrap_or(f64::NAN));
+            // Running mean over w samples from prefix sums (O(n)): the sum of
+            // the valid slopes, their count and the count of gaps.
+            let mut sum = vec![0.0; n + 1];
+            let mut cnt = vec![0usize; n + 1];
+            let mut gaps = vec![0usize; n + 1];
+            for (j, v) in rs.iter().enumerate().take(n) {
+                let valid = *v >= 0.0;
+                sum[j + 1] = sum[j] + if valid { *v } else { 0.0 };
+                cnt[j + 1] = cnt[j] + usize::from(valid);
+                gaps[j + 1] = gaps[j] + usize::from(v.is_nan());
             }
+            let c: Vec<f64> = (0..n - w)
+                .map(|a| {
+                    let (b, k) = (a + w, cnt[a + w] - cnt[a]);
+                    if gaps[b] > gaps[a] || k == 0 {
+                        f64::NAN
+                    } else {
+                        1e3 * (sum[b] - sum[a]) / k as f64
+                    }
+                })
+                .collect();
             let (k, v) = c.iter().enumerate().filter(|(_, v)| v.is_finite()).fold(
                 (0, f64::NEG_INFINITY),
                 |b, (k, &v)| if v > b.1 { (k, v) } else { b },
@@ -205,6 +228,11 @@ pub fn indices(
                 peak.insert(name.clone(), v);
                 peak_at.insert(name.clone(), centres[k]);
             }
+            continuous_series.get_or_insert_with(Vec::new).push((
+                name.clone(),
+                centres.clone(),
+                c.clone(),
+            ));
             if let Some(th) = threshold_m_km {
                 let mut k = 0;
                 while k < c.len() {
@@ -245,6 +273,7 @@ pub fn indices(
         segments,
         continuous,
         localized,
+        continuous_series,
     })
 }
 
@@ -279,10 +308,142 @@ pub fn straightedge(p: &MeasuredProfile, length_m: f64) -> Result<Vec<(String, f
         .collect())
 }
 
+/// A defect of the TxDOT-style check: where the deviation exceeds the limit.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Defect {
+    /// First and last station over the limit, m.
+    pub start_m: f64,
+    /// Last station over the limit, m.
+    pub end_m: f64,
+    /// The largest |deviation| in it, m (positive: a bump, the sign kept in `deviation_m`).
+    pub max_abs_deviation_m: f64,
+    /// The deviation of largest magnitude, with its sign, m.
+    pub deviation_m: f64,
+    /// Where it is, m.
+    pub at_m: f64,
+}
+
+/// The TxDOT-style surface test (Tex-1001-S's localized-roughness check, in
+/// spirit): the mean of the left and right profiles (or the only track)
+/// minus its centred moving average over `base_m` (25 ft), and the
+/// stretches where its magnitude exceeds `limit_m` (150 mils = 3.81 mm).
+/// Returns the defects and the largest |deviation| with its station.
+pub fn moving_average_defects(
+    p: &MeasuredProfile,
+    base_m: f64,
+    limit_m: f64,
+) -> Result<(Vec<Defect>, f64, f64)> {
+    p.validate("--input")?;
+    crate::error::positive("--txdot-base", base_m)?;
+    crate::error::positive("--txdot-limit", limit_m)?;
+    let z: Vec<f64> = match (p.track("left"), p.track("right")) {
+        (Ok(l), Ok(r)) => l
+            .z_m
+            .iter()
+            .zip(&r.z_m)
+            .map(|(a, b)| 0.5 * (a + b))
+            .collect(),
+        _ => p.tracks[0].z_m.clone(),
+    };
+    let n = z.len();
+    let h = ((base_m / p.dx_m / 2.0).round() as usize).max(1);
+    if 2 * h + 1 > n {
+        return Err(Error::invalid(
+            "--txdot-base",
+            format!("{base_m} m is longer than the profile"),
+        ));
+    }
+    let mut pre = vec![0.0; n + 1];
+    let mut gaps = vec![0usize; n + 1];
+    for j in 0..n {
+        pre[j + 1] = pre[j] + if z[j].is_nan() { 0.0 } else { z[j] };
+        gaps[j + 1] = gaps[j] + usize::from(z[j].is_nan());
+    }
+    let mut dev = vec![f64::NAN; n];
+    for (k, d) in dev.iter_mut().enumerate().take(n - h).skip(h) {
+        let (a, b) = (k - h, k + h + 1);
+        if gaps[b] == gaps[a] {
+            *d = z[k] - (pre[b] - pre[a]) / (b - a) as f64;
+        }
+    }
+    let at = |k: usize| p.start_m + k as f64 * p.dx_m;
+    let (mut worst, mut worst_at) = (0.0f64, f64::NAN);
+    let mut defects = Vec::new();
+    let mut k = 0;
+    while k < n {
+        let d = dev[k];
+        if d.is_finite() && d.abs() > worst {
+            worst = d.abs();
+            worst_at = at(k);
+        }
+        if d.is_finite() && d.abs() > limit_m {
+            let mut j = k;
+            let (mut big, mut big_at) = (d, k);
+            while j + 1 < n && dev[j + 1].is_finite() && dev[j + 1].abs() > limit_m {
+                j += 1;
+                if dev[j].abs() > big.abs() {
+                    big = dev[j];
+                    big_at = j;
+                }
+                if dev[j].abs() > worst {
+                    worst = dev[j].abs();
+                    worst_at = at(j);
+                }
+            }
+            defects.push(Defect {
+                start_m: at(k),
+                end_m: at(j),
+                max_abs_deviation_m: big.abs(),
+                deviation_m: big,
+                at_m: at(big_at),
+            });
+            k = j + 1;
+        } else {
+            k += 1;
+        }
+    }
+    Ok((defects, worst, worst_at))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::measured::Track;
+
+    /// A box bump of height b, 101 samples (1 m at dx = 0.01 m) on a flat
+    /// road, against a 25 ft moving average (2·381 + 1 = 763 samples): at
+    /// its centre the average holds the whole bump, so the deviation is
+    /// b·(1 − 101/763).
+    #[test]
+    fn moving_average_check_of_a_box_bump() {
+        let (dx, b) = (0.01, 0.006);
+        let z: Vec<f64> = (0..5000)
+            .map(|k| if (2000..=2100).contains(&k) { b } else { 0.0 })
+            .collect();
+        let p = profile(z, dx);
+        let (defects, worst, at) = moving_average_defects(&p, 7.62, 150.0 * 0.0254e-3).unwrap();
+        let want = b * (1.0 - 101.0 / 763.0);
+        assert!((worst - want).abs() < 1e-12, "{worst} vs {want}");
+        assert!((at - 20.0).abs() <= 0.5 + 1e-9, "{at}");
+        assert_eq!(defects.len(), 1);
+        let d = &defects[0];
+        assert!(
+            (d.start_m - 20.0).abs() < 1e-9 && (d.end_m - 21.0).abs() < 1e-9,
+            "{d:?}"
+        );
+        // A bump below the limit is no defect.
+        let small: Vec<f64> = (0..5000)
+            .map(|k| {
+                if (2000..=2100).contains(&k) {
+                    0.003
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let (defects, _, _) = moving_average_defects(&profile(small, dx), 7.62, 3.81e-3).unwrap();
+        assert!(defects.is_empty());
+    }
 
     fn profile(z: Vec<f64>, dx: f64) -> MeasuredProfile {
         MeasuredProfile {

@@ -148,6 +148,25 @@ fn contact_outputs(
     }
 }
 
+/// Tire i's contact function `G_i` (N) and its time derivative (N/s) from
+/// `w` of `cfg`, with the road `xi` (m) and its rate (m/s) under the tire.
+#[inline]
+fn contact_g(cfg: &Config, w: &[f64], xi: f64, rate: f64, p: f64, i: usize) -> (f64, f64) {
+    let row = cfg.out_matrix.row(1 + i);
+    let drow = cfg.rate_rows.row(i);
+    let (mut g, mut dg) = (p, 0.0);
+    for (c, v) in w.iter().enumerate() {
+        g += row[c] * v;
+        dg += drow[c] * v;
+    }
+    if cfg.airborne & (1 << i) != 0 {
+        let (k, c) = cfg.landing_kc[i];
+        g += k * (xi + cfg.landing_shift_m[i]) + c * rate;
+        dg += k * rate;
+    }
+    (g, dg)
+}
+
 /// A piece of a crossing: one configuration from `t_a` on, whose state at
 /// any later instant of the interval is a closed form of its state at `t_a`.
 struct Piece<'a> {
@@ -155,8 +174,9 @@ struct Piece<'a> {
     t_a: f64,
     /// `w = [z; u; u̇]` at `t_a`.
     w_a: Vec<f64>,
-    /// The modal coordinates of z at `t_a` (modal configurations).
-    zeta_a: Vec<f64>,
+    /// The modal coordinates of z at `t_a` (modal configurations), computed
+    /// when an event is first located in the piece.
+    zeta_a: std::cell::OnceCell<Vec<f64>>,
     /// The interval's start and road heights and rates there.
     t0: f64,
     xi: &'a [f64],
@@ -174,19 +194,11 @@ impl<'a> Piece<'a> {
         rate: &'a [f64],
         p_n: &'a [f64],
     ) -> Piece<'a> {
-        let nz = cfg.ss.nz();
-        let zeta_a = match &cfg.modal {
-            Some(md) => (&md.basis.vinv * DVector::from_column_slice(&w_a[..nz]))
-                .iter()
-                .copied()
-                .collect(),
-            None => Vec::new(),
-        };
         Piece {
             cfg,
             t_a,
             w_a: w_a.to_vec(),
-            zeta_a,
+            zeta_a: std::cell::OnceCell::new(),
             t0,
             xi,
             rate,
@@ -206,7 +218,15 @@ impl<'a> Piece<'a> {
         match &cfg.modal {
             Some(md) => {
                 let st = modal::ModalStep::analytic(&md.basis, &md.b_modal, h);
-                let mut zeta = self.zeta_a.clone();
+                let mut zeta = self
+                    .zeta_a
+                    .get_or_init(|| {
+                        (&md.basis.vinv * DVector::from_column_slice(&self.w_a[..nz]))
+                            .iter()
+                            .copied()
+                            .collect()
+                    })
+                    .clone();
                 let s: Vec<f64> = (0..md.basis.np)
                     .map(|p| {
                         (0..nu)
@@ -252,36 +272,16 @@ impl<'a> Piece<'a> {
 
     /// Contact function `G_i(t)` (N) and its time derivative (N/s).
     fn g(&self, t: f64, i: usize) -> (f64, f64) {
+        if t <= self.t_a {
+            return self.g_of(&self.w_a, t, i);
+        }
         let w = self.w(t);
         self.g_of(&w, t, i)
     }
 
     fn g_of(&self, w: &[f64], t: f64, i: usize) -> (f64, f64) {
-        let cfg = self.cfg;
-        let (nz, nt) = (cfg.ss.nz(), self.xi.len());
-        let row = cfg.out_matrix.row(1 + i);
-        let mut g = self.p_n[i];
-        for (c, v) in w.iter().enumerate() {
-            g += row[c] * v;
-        }
-        // ż = A z + B u; u̇ is the rate part of w.
-        let z = nalgebra::DVectorView::from_slice(&w[..nz], nz);
-        let u = nalgebra::DVectorView::from_slice(&w[nz..nz + nt], nt);
-        let zdot = &cfg.ss.a * z + &cfg.ss.b * u;
-        let mut dg = 0.0;
-        for c in 0..nz {
-            dg += row[c] * zdot[c];
-        }
-        for j in 0..nt {
-            dg += row[nz + j] * w[nz + nt + j];
-        }
-        if cfg.airborne & (1 << i) != 0 {
-            let (k, c) = cfg.landing_kc[i];
-            let xi = self.xi[i] + self.rate[i] * (t - self.t0);
-            g += k * (xi + cfg.landing_shift_m[i]) + c * self.rate[i];
-            dg += k * self.rate[i];
-        }
-        (g, dg)
+        let xi = self.xi[i] + self.rate[i] * (t - self.t0);
+        contact_g(self.cfg, w, xi, self.rate[i], self.p_n[i], i)
     }
 
     /// The distance to tire i's next event (`±G_i`) and its derivative.
@@ -522,7 +522,12 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             air &= !landed;
         }
         let new_cfg = model.config_for(pav | air << nt)?;
-        z = transfer_state(cfg, new_cfg, &z, &xi_prev, &xi_enc, &node_start);
+        // The same configuration with the road encoded as before: the state
+        // carries over unchanged (a breakpoint without a jump, or a jump whose
+        // impulse is the held integrated force) — no re-encoding.
+        if !(std::ptr::eq(cfg, new_cfg) && xi_enc == xi_prev) {
+            z = transfer_state(cfg, new_cfg, &z, &xi_prev, &xi_enc, &node_start);
+        }
         cfg = new_cfg;
         // Contact changes at a breakpoint are reported after its right-hand limit.
         let mut deferred: Vec<(usize, bool)> = (0..nt)
@@ -539,13 +544,15 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             let nw = nz + 2 * nt;
             if settle_at_start {
                 settle_at_start = false;
-                let mut w = z.as_slice().to_vec();
-                w.resize(nw, 0.0);
-                set_inputs(cfg, &mut w, &xi, &rate, t0, t_a);
-                let piece = Piece::new(cfg, t_a, &w, t0, &xi, &rate, &p_n);
+                let w = &mut wa[..nw];
+                w[..nz].copy_from_slice(z.as_slice());
+                set_inputs(cfg, w, &xi, &rate, t0, t_a);
                 let mut change = 0usize;
                 for (i, eps) in watch.eps_n.iter().enumerate() {
-                    let (h, dh) = piece.h(t_a, i);
+                    let xi_i = xi[i] + rate[i] * (t_a - t0);
+                    let (g, dg) = contact_g(cfg, w, xi_i, rate[i], p_n[i], i);
+                    let s = Watch::sign(cfg.airborne, i);
+                    let (h, dh) = (s * g, s * dg);
                     if h < -eps || (h <= *eps && dh < 0.0 && t_a > t0) {
                         change |= 1 << i;
                     }
@@ -553,7 +560,9 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 if change != 0 {
                     air ^= change;
                     let new_cfg = model.config_for(pav | air << nt)?;
-                    piece.road(t_a, &mut road);
+                    for i in 0..nt {
+                        road[i] = xi[i] + rate[i] * (t_a - t0);
+                    }
                     let here = DVector::from_column_slice(&road);
                     let start: Vec<f64> =
                         (0..nt).map(|i| road[i] + cfg.landing_shift_m[i]).collect();

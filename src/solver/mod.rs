@@ -136,6 +136,9 @@ pub struct Config {
     pub landing_kc: Vec<(f64, f64)>,
     /// The output rows as a matrix (1 + tires) × nw.
     pub out_matrix: nalgebra::DMatrix<f64>,
+    /// The time derivative of each tire's output row (tires × nw): with
+    /// `r·w = r_z·z + r_u·u + r_u̇·u̇`, `d/dt = r_z·A·z + r_z·B·u + r_u·u̇`.
+    pub rate_rows: nalgebra::DMatrix<f64>,
     /// The modal form of this configuration's `dt` step, when well conditioned.
     pub modal: Option<ModalData>,
 }
@@ -395,6 +398,18 @@ impl Model {
                 .copy_from(&ss.filter_out.row(f));
         }
         let outputs = discrete::Rows::new(&out_rows);
+        let (nz, nu) = (ss.nz(), ss.nu());
+        let mut rate_rows = nalgebra::DMatrix::zeros(nt, nz + 2 * nu);
+        for t in 0..nt {
+            let rz = out_rows.view((1 + t, 0), (1, nz));
+            rate_rows.view_mut((t, 0), (1, nz)).copy_from(&(rz * &ss.a));
+            rate_rows
+                .view_mut((t, nz), (1, nu))
+                .copy_from(&(rz * &ss.b));
+            rate_rows
+                .view_mut((t, nz + nu), (1, nu))
+                .copy_from(&out_rows.view((1 + t, nz), (1, nu)));
+        }
         let modal = modal::Modal::new(&ss.a).map(|basis| {
             let step = modal::ModalStep::new(&basis, &ss.b, self.dt_s);
             let out_z = modal::ModalOutputs::new(&(out_rows.columns(0, ss.nz()) * &basis.v));
@@ -424,6 +439,7 @@ impl Model {
             landing_shift_m,
             landing_kc,
             out_matrix: out_rows,
+            rate_rows,
             modal,
         })
     }

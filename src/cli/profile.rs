@@ -1,0 +1,259 @@
+//! `bridgebump profile`: measured profiles converted (ERD ⇄ CSV), random
+//! profiles of an ISO 8608 class synthesised, and spectra with their class.
+
+use anyhow::{Result, bail};
+use bridgebump::measured::{MeasuredProfile, Track};
+use bridgebump::roughness::spectrum::{self, BAND_CYCLES_M};
+use bridgebump::roughness::synth::{Roughness, synthesize};
+use bridgebump::units::{self, Kind};
+use clap::{Args, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub(crate) struct ProfileCmd {
+    #[command(subcommand)]
+    pub(crate) action: ProfileAction,
+}
+
+#[derive(Subcommand)]
+pub(crate) enum ProfileAction {
+    /// Converts a profile between ERD and CSV (format from each extension).
+    #[command(
+        after_help = "Examples:\n  bridgebump profile convert --input run1.erd --output run1.csv\n  \
+                            bridgebump profile convert --input road.csv --output road.erd --binary"
+    )]
+    Convert(ConvertArgs),
+    /// Synthesises a random profile of an ISO 8608 class (or a given Gd(n0)).
+    #[command(
+        after_help = "Examples:\n  bridgebump profile synth --class C --length 1000m --dx 0.05m --seed 1 --output c.csv\n  \
+                            bridgebump profile synth --gd 5e-6 --waviness 2.5 --length 0.5mi --dx 1in --tracks 2 --output r.erd"
+    )]
+    Synth(SynthArgs),
+    /// The displacement PSD of a profile (Welch), its ISO 8608 fit and class.
+    #[command(after_help = "Examples:\n  bridgebump profile psd --input c.csv\n  \
+                            bridgebump profile psd --input run1.erd --track left --json --output psd.csv")]
+    Psd(PsdArgs),
+}
+
+#[derive(Args)]
+pub(crate) struct ConvertArgs {
+    /// Profile to read: .erd (text or binary) or .csv
+    #[arg(long, value_name = "FILE")]
+    input: PathBuf,
+    /// Profile to write: .erd or .csv (SI columns)
+    #[arg(long, value_name = "FILE")]
+    output: PathBuf,
+    /// Write a binary ERD (the data in NAME.bin beside NAME.erd)
+    #[arg(long)]
+    binary: bool,
+}
+
+#[derive(Args)]
+pub(crate) struct SynthArgs {
+    /// ISO 8608 class A–H (its centre Gd(n0), w = 2)
+    #[arg(long, value_name = "CLASS")]
+    class: Option<String>,
+    /// Gd(n0) at n0 = 0.1 cycles/m, m³ (instead of --class)
+    #[arg(long, value_name = "M3", value_parser = units::clap_parser(Kind::Number))]
+    gd: Option<f64>,
+    /// Waviness w of Gd(n) = Gd(n0)·(n/n0)^−w [default: 2]
+    #[arg(long, value_name = "W", value_parser = units::clap_parser(Kind::Number))]
+    waviness: Option<f64>,
+    /// Profile length (e.g. 1000m, 0.5mi)
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    length: f64,
+    /// Sample interval (e.g. 0.05m, 1in) [default: 0.05 m]
+    #[arg(long, value_name = "DX", value_parser = units::clap_parser(Kind::Length))]
+    dx: Option<f64>,
+    /// Seed of the random phases: the same seed gives the same profile on every machine [default: 1]
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// 1 track (`z`) or 2 (`left`, `right`, independent phases) [default: 1]
+    #[arg(long, value_name = "N")]
+    tracks: Option<usize>,
+    /// Output: .csv or .erd
+    #[arg(long, value_name = "FILE")]
+    output: PathBuf,
+    /// Write a binary ERD
+    #[arg(long)]
+    binary: bool,
+}
+
+#[derive(Args)]
+pub(crate) struct PsdArgs {
+    /// Profile: .erd or .csv
+    #[arg(long, value_name = "FILE")]
+    input: PathBuf,
+    /// Track [default: the first]
+    #[arg(long, value_name = "NAME")]
+    track: Option<String>,
+    /// Fitting band LOW:HIGH, cycles/m [default: 0.011:2.83]
+    #[arg(long, value_name = "LOW:HIGH")]
+    band: Option<String>,
+    /// Welch segment length [default: the largest power of two of samples up to half the record]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    segment: Option<f64>,
+    /// Print one JSON object
+    #[arg(long)]
+    json: bool,
+    /// Write the spectrum as CSV (n_cycles_m, gd_m3)
+    #[arg(long, value_name = "FILE.csv")]
+    output: Option<PathBuf>,
+}
+
+pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
+    match c.action {
+        ProfileAction::Convert(a) => {
+            bridgebump::io::check_output_path("--output", &a.output)?;
+            let p = MeasuredProfile::read(&a.input)?;
+            p.write(&a.output, a.binary)?;
+            outln!(
+                "{} track(s), {} samples every {} m written to {}",
+                p.tracks.len(),
+                p.len(),
+                p.dx_m,
+                a.output.display()
+            );
+        }
+        ProfileAction::Synth(a) => {
+            bridgebump::io::check_output_path("--output", &a.output)?;
+            let mut r = match (&a.class, a.gd) {
+                (Some(_), Some(_)) => bail!("--gd: give either --class or --gd, not both"),
+                (Some(cl), None) => Roughness::class("--class", cl)?,
+                (None, Some(g)) => Roughness {
+                    gd_n0_m3: bridgebump::error::positive("--gd", g)?,
+                    waviness: 2.0,
+                    band_cycles_m: BAND_CYCLES_M,
+                },
+                (None, None) => bail!("--class: give an ISO 8608 class (A–H) or --gd"),
+            };
+            if let Some(w) = a.waviness {
+                r.waviness = bridgebump::error::finite("--waviness", w)?;
+            }
+            let dx = bridgebump::error::positive("--dx", a.dx.unwrap_or(0.05))?;
+            let length = bridgebump::error::positive("--length", a.length)?;
+            let n = (length / dx).round() as usize + 1;
+            let seed = a.seed.unwrap_or(1);
+            let names: &[&str] = match a.tracks.unwrap_or(1) {
+                1 => &["z"],
+                2 => &["left", "right"],
+                k => bail!("--tracks: 1 or 2, got {k}"),
+            };
+            let mut tracks = Vec::new();
+            for (i, name) in names.iter().enumerate() {
+                // Independent phases for each track, reproducibly from the seed
+                // (the first track is the seed's own, the others hashed from it).
+                let s = if i == 0 {
+                    seed
+                } else {
+                    bridgebump::roughness::synth::SplitMix64::new(seed ^ (i as u64)).next_u64()
+                };
+                tracks.push(Track {
+                    name: name.to_string(),
+                    z_m: synthesize(&r, n, dx, s)?,
+                });
+            }
+            let what = match &a.class {
+                Some(cl) => format!("ISO 8608 class {}", cl.to_ascii_uppercase()),
+                None => format!("Gd(n0) = {:e} m³", r.gd_n0_m3),
+            };
+            let p = MeasuredProfile {
+                start_m: 0.0,
+                dx_m: dx,
+                tracks,
+                title: format!(
+                    "bridgebump synthetic profile, {what}, w = {}, seed {seed}",
+                    r.waviness
+                ),
+                metadata: vec![(
+                    "HISTORY".into(),
+                    format!(
+                        "bridgebump profile synth: Gd(n0) {:e} m3, w {}, band {}-{} cycles/m, seed {seed}",
+                        r.gd_n0_m3, r.waviness, r.band_cycles_m.0, r.band_cycles_m.1
+                    ),
+                )],
+            };
+            p.write(&a.output, a.binary)?;
+            outln!(
+                "{what} (w = {}), {} m at {} m, seed {seed}: written to {}",
+                r.waviness,
+                length,
+                dx,
+                a.output.display()
+            );
+        }
+        ProfileAction::Psd(a) => {
+            if let Some(o) = &a.output {
+                bridgebump::io::check_output_path("--output", o)?;
+            }
+            let p = MeasuredProfile::read(&a.input)?;
+            p.validate("--input")?;
+            let t = match &a.track {
+                Some(n) => p.track(n)?,
+                None => &p.tracks[0],
+            };
+            let band = match &a.band {
+                None => BAND_CYCLES_M,
+                Some(b) => {
+                    let parse = |s: &str| -> Result<f64> {
+                        s.trim().parse::<f64>().map_err(|_| {
+                            anyhow::anyhow!("--band: '{s}' is not a number (cycles/m)")
+                        })
+                    };
+                    match b.split_once(':') {
+                        Some((lo, hi)) => (parse(lo)?, parse(hi)?),
+                        None => bail!("--band: expected LOW:HIGH in cycles/m, got '{b}'"),
+                    }
+                }
+            };
+            let seg = match a.segment {
+                Some(l) => (bridgebump::error::positive("--segment", l)? / p.dx_m).round() as usize,
+                None => spectrum::default_segment_samples(p.len()),
+            };
+            let s = spectrum::welch(&t.z_m, p.dx_m, seg)?;
+            let f2 = spectrum::fit(&s, band, Some(2.0))?;
+            let ff = spectrum::fit(&s, band, None)?;
+            let class = spectrum::class_of(f2.gd_n0_m3);
+            if let Some(o) = &a.output {
+                bridgebump::io::write_atomic(o, |w| {
+                    writeln!(w, "n_cycles_m,gd_m3")?;
+                    for (n, g) in s.n_cycles_m.iter().zip(&s.gd_m3) {
+                        writeln!(w, "{n},{g}")?;
+                    }
+                    Ok(())
+                })?;
+            }
+            if a.json {
+                let v = serde_json::json!({
+                    "input": a.input.display().to_string(),
+                    "track": t.name,
+                    "class": class,
+                    "gd_n0_m3": f2.gd_n0_m3,
+                    "gd_n0_fitted_m3": ff.gd_n0_m3,
+                    "waviness": ff.waviness,
+                    "band_cycles_m": [f2.band_cycles_m.0, f2.band_cycles_m.1],
+                    "n0_cycles_m": spectrum::N0_CYCLES_M,
+                    "method": format!(
+                        "Welch: {} segments of {} m (resolution {:.5} cycles/m), 50 % overlap, linear trend removed, Hann window; fit in log-log over one-third-octave band means",
+                        s.segments, s.segment_m, 1.0 / s.segment_m
+                    ),
+                });
+                outln!("{}", serde_json::to_string_pretty(&v)?);
+            } else {
+                outln!(
+                    "{} ({}): ISO 8608 class {class} — Gd(n0) = {:.3e} m³ with w = 2; free fit Gd(n0) = {:.3e} m³, w = {:.2} (band {:.3}–{:.3} cycles/m, Welch {} × {} m)",
+                    a.input.display(),
+                    t.name,
+                    f2.gd_n0_m3,
+                    ff.gd_n0_m3,
+                    ff.waviness,
+                    f2.band_cycles_m.0,
+                    f2.band_cycles_m.1,
+                    s.segments,
+                    s.segment_m
+                );
+            }
+        }
+    }
+    Ok(())
+}
