@@ -723,9 +723,21 @@ impl Case {
         }
     }
 
-    /// The road the tires follow: the profile through the tire envelope.
+    /// A measured profile's road is kept to the breakpoints where it bends by
+    /// more than this, m (10 µm: below a profiler's height resolution, e.g.
+    /// 0.001 in = 25 µm in ERD files).
+    pub const MEASURED_ROAD_TOLERANCE_M: f64 = 1e-5;
+
+    /// The road the tires follow: the profile through the tire envelope; on
+    /// a measured profile, simplified to [`Case::MEASURED_ROAD_TOLERANCE_M`]
+    /// (docs/model.md §7.4).
     pub fn tire_road(&self) -> Profile {
-        self.tire_envelope.apply(&self.profile())
+        let road = self.tire_envelope.apply(&self.profile());
+        if self.measured_track.is_some() {
+            crate::profile::envelope::simplified(&road, Case::MEASURED_ROAD_TOLERANCE_M)
+        } else {
+            road
+        }
     }
 
     /// An evaluator for this case (MSDV included when `msdv`); a result that

@@ -293,6 +293,61 @@ pub fn rolling_circle(p: &Profile, radius_m: f64, tol_m: f64) -> Profile {
     tabulated(p, &xs, e)
 }
 
+/// `p` with the breakpoints removed that lie within `tol_m` (vertically)
+/// of the chord joining the kept ones around them (Ramer–Douglas–Peucker
+/// on the polyline), keeping every jump and the pavement start: the road a
+/// tire follows on a densely measured profile, with the breakpoints where
+/// it bends.
+pub fn simplified(p: &Profile, tol_m: f64) -> Profile {
+    let b = &p.breaks;
+    let n = b.len();
+    if n < 3 {
+        return p.clone();
+    }
+    let mut keep = vec![false; n];
+    keep[0] = true;
+    keep[n - 1] = true;
+    for (i, br) in b.iter().enumerate() {
+        if br.z_before_m != br.z_after_m || Some(br.x_m) == p.pavement_from_x_m {
+            keep[i] = true;
+        }
+    }
+    let anchors: Vec<usize> = (0..n).filter(|&i| keep[i]).collect();
+    let mut stack: Vec<(usize, usize)> = anchors.windows(2).map(|w| (w[0], w[1])).collect();
+    while let Some((a, c)) = stack.pop() {
+        if c <= a + 1 {
+            continue;
+        }
+        let (xa, za) = (b[a].x_m, b[a].z_after_m);
+        let (xc, zc) = (b[c].x_m, b[c].z_before_m);
+        let (mut worst, mut at) = (0.0f64, a);
+        for (i, br) in b.iter().enumerate().take(c).skip(a + 1) {
+            let chord = za + (zc - za) * (br.x_m - xa) / (xc - xa);
+            let d = (br.z_before_m - chord).abs();
+            if d > worst {
+                worst = d;
+                at = i;
+            }
+        }
+        if worst > tol_m {
+            keep[at] = true;
+            stack.push((a, at));
+            stack.push((at, c));
+        }
+    }
+    Profile {
+        breaks: b
+            .iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(br, _)| *br)
+            .collect(),
+        slope_before: p.slope_before,
+        slope_after: p.slope_after,
+        pavement_from_x_m: p.pavement_from_x_m,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

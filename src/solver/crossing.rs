@@ -173,7 +173,7 @@ struct Piece<'a> {
     cfg: &'a Config,
     t_a: f64,
     /// `w = [z; u; u̇]` at `t_a`.
-    w_a: Vec<f64>,
+    w_a: &'a [f64],
     /// The modal coordinates of z at `t_a` (modal configurations), computed
     /// when an event is first located in the piece.
     zeta_a: std::cell::OnceCell<Vec<f64>>,
@@ -188,7 +188,7 @@ impl<'a> Piece<'a> {
     fn new(
         cfg: &'a Config,
         t_a: f64,
-        w_a: &[f64],
+        w_a: &'a [f64],
         t0: f64,
         xi: &'a [f64],
         rate: &'a [f64],
@@ -197,7 +197,7 @@ impl<'a> Piece<'a> {
         Piece {
             cfg,
             t_a,
-            w_a: w_a.to_vec(),
+            w_a,
             zeta_a: std::cell::OnceCell::new(),
             t0,
             xi,
@@ -245,7 +245,7 @@ impl<'a> Piece<'a> {
             }
             None => {
                 let mut z = vec![0.0; nz];
-                Step::new(&cfg.ss, h).apply(&self.w_a, &mut z);
+                Step::new(&cfg.ss, h).apply(self.w_a, &mut z);
                 z
             }
         }
@@ -273,7 +273,7 @@ impl<'a> Piece<'a> {
     /// Contact function `G_i(t)` (N) and its time derivative (N/s).
     fn g(&self, t: f64, i: usize) -> (f64, f64) {
         if t <= self.t_a {
-            return self.g_of(&self.w_a, t, i);
+            return self.g_of(self.w_a, t, i);
         }
         let w = self.w(t);
         self.g_of(&w, t, i)
@@ -444,6 +444,8 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
     let mut dxi = vec![0.0; nt];
     let mut road = vec![0.0; nt];
     let mut xi_k = vec![0.0; nt];
+    let mut road_a = vec![0.0; nt];
+    let mut anchor: Vec<f64> = Vec::with_capacity(max_nz + 2 * nt);
     let (mut g, mut dg) = (vec![0.0; nt], vec![0.0; nt]);
     let mut o_a = vec![0.0; n_out_all];
     let mut d_o = vec![0.0; n_out_all];
@@ -459,6 +461,8 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
         road: Vec::with_capacity(nt),
     };
     let mut air = 0usize;
+    // Contact changes at a breakpoint, reported after its right-hand limit.
+    let mut deferred: Vec<(usize, bool)> = Vec::with_capacity(nt);
     let mut k = 0usize;
     let n_iv = tl.starts_s.len();
     let tol = 1e-9 * dt;
@@ -471,69 +475,83 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
         };
         let last = iv + 1 == n_iv;
         let pav = road_inputs(model, drive, &tl, &tl.segments[iv], t0, &mut xi, &mut rate);
-        let xi_new = DVector::from_column_slice(&xi);
-        // Transition at t0 (docs/model.md §2): include → states (integrated
-        // forces) held while ξ jumps, so the axle takes the damper's impulse;
-        // neglect → velocities held. Unilateral: only the part of an upward
-        // jump that compresses the tire gives an impulse, and a wheel in the
-        // air lands at the jump when the new road reaches it.
-        let mut xi_enc = if include {
-            xi_prev.clone()
+        // A breakpoint without a jump in the same configuration (a measured
+        // profile's every sample): the state carries over as it is.
+        // (Heights within 1e-9 m are the same road: the two segments' formulas
+        // round differently at their common breakpoint.)
+        let same = (pav | air << nt) == cfg.mask
+            && xi
+                .iter()
+                .zip(xi_prev.iter())
+                .all(|(a, b)| (a - b).abs() <= 1e-9);
+        if same {
+            cfg = model.config(cfg.mask);
         } else {
-            xi_new.clone()
-        };
-        let mut node_start: Vec<f64> = xi_prev.iter().copied().collect();
-        let mut landed = 0usize;
-        if unilateral {
-            let nz = cfg.ss.nz();
-            let mut w = z.as_slice().to_vec();
-            w.resize(nz + 2 * nt, 0.0);
-            set_inputs(cfg, &mut w, xi_prev.as_slice(), &rate, t0, t0);
-            let cand = model.config_for(pav | air << nt)?;
-            for i in 0..nt {
-                let jump = xi_new[i] - xi_prev[i];
-                if air & (1 << i) == 0 {
-                    xi_enc[i] = xi_new[i] - if include { jump.max(0.0) } else { 0.0 };
-                    continue;
+            let xi_new = DVector::from_column_slice(&xi);
+            // Transition at t0 (docs/model.md §2): include → states (integrated
+            // forces) held while ξ jumps, so the axle takes the damper's impulse;
+            // neglect → velocities held. Unilateral: only the part of an upward
+            // jump that compresses the tire gives an impulse, and a wheel in the
+            // air lands at the jump when the new road reaches it.
+            let mut xi_enc = if include {
+                xi_prev.clone()
+            } else {
+                xi_new.clone()
+            };
+            let mut node_start: Vec<f64> = xi_prev.iter().copied().collect();
+            let mut landed = 0usize;
+            if unilateral {
+                let nz = cfg.ss.nz();
+                let mut w = z.as_slice().to_vec();
+                w.resize(nz + 2 * nt, 0.0);
+                set_inputs(cfg, &mut w, xi_prev.as_slice(), &rate, t0, t0);
+                let cand = model.config_for(pav | air << nt)?;
+                for i in 0..nt {
+                    let jump = xi_new[i] - xi_prev[i];
+                    if air & (1 << i) == 0 {
+                        xi_enc[i] = xi_new[i] - if include { jump.max(0.0) } else { 0.0 };
+                        continue;
+                    }
+                    let (kk, _) = cfg.landing_kc[i];
+                    let y: f64 = cfg
+                        .ss
+                        .axle_pos
+                        .row(i)
+                        .iter()
+                        .zip(&w)
+                        .map(|(a, b)| a * b)
+                        .sum();
+                    let before = xi_prev[i] + cfg.landing_shift_m[i];
+                    let after = xi_new[i] + cand.landing_shift_m[i];
+                    let gap = (y - before - p_n[i] / kk).max(0.0);
+                    if after - before > gap {
+                        landed |= 1 << i;
+                        let e = if include { after - before - gap } else { 0.0 };
+                        xi_enc[i] = xi_new[i] - e;
+                        node_start[i] = after;
+                    } else {
+                        xi_enc[i] = xi_new[i];
+                    }
                 }
-                let (kk, _) = cfg.landing_kc[i];
-                let y: f64 = cfg
-                    .ss
-                    .axle_pos
-                    .row(i)
-                    .iter()
-                    .zip(&w)
-                    .map(|(a, b)| a * b)
-                    .sum();
-                let before = xi_prev[i] + cfg.landing_shift_m[i];
-                let after = xi_new[i] + cand.landing_shift_m[i];
-                let gap = (y - before - p_n[i] / kk).max(0.0);
-                if after - before > gap {
-                    landed |= 1 << i;
-                    let e = if include { after - before - gap } else { 0.0 };
-                    xi_enc[i] = xi_new[i] - e;
-                    node_start[i] = after;
-                } else {
-                    xi_enc[i] = xi_new[i];
+            }
+            if landed != 0 {
+                air &= !landed;
+            }
+            let new_cfg = model.config_for(pav | air << nt)?;
+            // The same configuration with the road encoded as before: the state
+            // carries over unchanged (a breakpoint without a jump, or a jump whose
+            // impulse is the held integrated force) — no re-encoding.
+            if !(std::ptr::eq(cfg, new_cfg) && xi_enc == xi_prev) {
+                z = transfer_state(cfg, new_cfg, &z, &xi_prev, &xi_enc, &node_start);
+            }
+            cfg = new_cfg;
+            for i in 0..nt {
+                if landed & (1 << i) != 0 {
+                    deferred.push((i, false));
                 }
             }
         }
-        if landed != 0 {
-            air &= !landed;
-        }
-        let new_cfg = model.config_for(pav | air << nt)?;
-        // The same configuration with the road encoded as before: the state
-        // carries over unchanged (a breakpoint without a jump, or a jump whose
-        // impulse is the held integrated force) — no re-encoding.
-        if !(std::ptr::eq(cfg, new_cfg) && xi_enc == xi_prev) {
-            z = transfer_state(cfg, new_cfg, &z, &xi_prev, &xi_enc, &node_start);
-        }
-        cfg = new_cfg;
-        // Contact changes at a breakpoint are reported after its right-hand limit.
-        let mut deferred: Vec<(usize, bool)> = (0..nt)
-            .filter(|i| landed & (1 << i) != 0)
-            .map(|i| (i, false))
-            .collect();
+
         let mut t_a = t0;
         let mut n_events = 0usize;
         // Contact changes at t_a: wheels whose force is negative just after
@@ -599,7 +617,11 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             for (i, airborne) in deferred.drain(..) {
                 obs.contact(t_a, i, airborne);
             }
-            let piece = unilateral.then(|| Piece::new(cfg, t_a, cur, t0, &xi, &rate, &p_n));
+            if unilateral {
+                anchor.clear();
+                anchor.extend_from_slice(cur);
+            }
+            let piece = unilateral.then(|| Piece::new(cfg, t_a, &anchor, t0, &xi, &rate, &p_n));
             if let Some(p) = &piece {
                 for i in 0..nt {
                     (g[i], dg[i]) = p.g(t_a, i);
@@ -671,9 +693,9 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 cfg.modal.as_ref(),
             ) {
                 let np = md.basis.np;
-                let zeta_v = &md.basis.vinv * nalgebra::DVector::from_column_slice(&cur[..nz]);
                 zeta.clear();
-                zeta.extend(zeta_v.iter());
+                zeta.resize(np, 0.0);
+                modal::to_modal(&md.basis, &cur[..nz], &mut zeta);
                 // Inputs at the block start (the last sample, time t).
                 let (u_a, u_rate) = (&cur[nz..nz + nt], &cur[nz + nt..nz + 2 * nt]);
                 // Input term of step j (from sample a + j − 1): s_a + (j − 1)·ds.
@@ -709,7 +731,9 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                         d_o[1 + i] += kk * rate[i] * dt;
                     }
                 }
-                let road_a: Vec<f64> = (0..nt).map(|i| xi[i] + rate[i] * (t - t0)).collect();
+                for i in 0..nt {
+                    road_a[i] = xi[i] + rate[i] * (t - t0);
+                }
                 sj[..np].copy_from_slice(&s_a);
                 let mut n_block = 0;
                 while inside(k + n_block) {
@@ -818,8 +842,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 if event.is_none() {
                     k += n_block;
                     t = (k - 1) as f64 * dt;
-                    let z_back = &md.basis.v * nalgebra::DVector::from_column_slice(&zeta);
-                    cur[..nz].copy_from_slice(z_back.as_slice());
+                    modal::from_modal(&md.basis, &zeta, &mut cur[..nz]);
                     set_inputs(cfg, cur, &xi, &rate, t0, t);
                 }
             }
@@ -916,10 +939,12 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 obs.event(t1, &out);
             }
             let w = &*cur;
-            z = DVector::from_column_slice(&w[..nz]);
-            let mut xr = vec![0.0; nt];
-            road_at(t1.min(tl.duration_s), &mut xr);
-            xi_prev = DVector::from_vec(xr);
+            if z.len() == nz {
+                z.as_mut_slice().copy_from_slice(&w[..nz]);
+            } else {
+                z = DVector::from_column_slice(&w[..nz]);
+            }
+            road_at(t1.min(tl.duration_s), xi_prev.as_mut_slice());
             break 'piece;
         }
     }

@@ -165,19 +165,27 @@ impl Config {
         let nu = self.ss.nu();
         match &self.modal {
             Some(md) => {
-                let st = modal::ModalStep::analytic(&md.basis, &md.b_modal, h_s);
-                let z = nalgebra::DVector::from_column_slice(&w[..nz]);
-                let mut zeta: Vec<f64> = (&md.basis.vinv * z).iter().copied().collect();
-                let s: Vec<f64> = (0..md.basis.np)
-                    .map(|p| {
-                        (0..nu)
-                            .map(|u| st.g0[(p, u)] * w[nz + u] + st.g1[(p, u)] * w[nz + nu + u])
-                            .sum()
-                    })
-                    .collect();
-                st.advance(&mut zeta, &s);
-                let back = &md.basis.v * nalgebra::DVector::from_vec(zeta);
-                z_out.copy_from_slice(back.as_slice());
+                // ζ = V⁻¹z, the closed-form step, z = Vζ: no allocation for
+                // up to 64 modal states.
+                let np = md.basis.np;
+                let mut stack = [0.0f64; 64];
+                let mut heap = Vec::new();
+                let zeta: &mut [f64] = if np <= 64 {
+                    &mut stack[..np]
+                } else {
+                    heap.resize(np, 0.0);
+                    &mut heap
+                };
+                modal::to_modal(&md.basis, &w[..nz], zeta);
+                modal::advance_exact(
+                    &md.basis,
+                    &md.b_modal,
+                    h_s,
+                    zeta,
+                    &w[nz..nz + nu],
+                    &w[nz + nu..nz + 2 * nu],
+                );
+                modal::from_modal(&md.basis, zeta, &mut z_out[..nz]);
             }
             None => model.partial_step(self.mask, h_s).apply(w, z_out),
         }

@@ -195,6 +195,132 @@ impl Modal {
     }
 }
 
+/// `zeta = V⁻¹·z` (column by column: contiguous, vectorisable).
+#[inline]
+pub fn to_modal(m: &Modal, z: &[f64], zeta: &mut [f64]) {
+    zeta.iter_mut().for_each(|v| *v = 0.0);
+    let np = m.np;
+    for (col, &zc) in m.vinv.as_slice().chunks_exact(np).zip(z) {
+        for (a, c) in zeta.iter_mut().zip(col) {
+            *a += c * zc;
+        }
+    }
+}
+
+/// `z = V·zeta` (column by column).
+#[inline]
+pub fn from_modal(m: &Modal, zeta: &[f64], z: &mut [f64]) {
+    z.iter_mut().for_each(|v| *v = 0.0);
+    let n = m.n;
+    for (col, &zp) in m.v.as_slice().chunks_exact(n).zip(zeta) {
+        for (a, c) in z.iter_mut().zip(col) {
+            *a += c * zp;
+        }
+    }
+}
+
+/// `(e^z, φ1(z), φ2(z))` with φ1(z) = (e^z − 1)/z and φ2(z) = (e^z − 1 − z)/z²,
+/// by series near 0.
+#[inline]
+fn phis(z: Complex<f64>) -> (Complex<f64>, Complex<f64>, Complex<f64>) {
+    if z.norm_sqr() < 0.25 {
+        // |z| < 0.5: φ2 = Σ z^k/(k+2)! by Horner to z^14 (remainder below
+        // |z|^15/17! < 1e-19), then φ1 = 1 + z·φ2 and e^z = 1 + z·φ1 — no
+        // transcendental calls (most partial steps of most modes).
+        // INV_FACT[k] = 1/(k + 2)!.
+        const INV_FACT: [f64; 15] = [
+            1.0 / 2.0,
+            1.0 / 6.0,
+            1.0 / 24.0,
+            1.0 / 120.0,
+            1.0 / 720.0,
+            1.0 / 5040.0,
+            1.0 / 40320.0,
+            1.0 / 362_880.0,
+            1.0 / 3_628_800.0,
+            1.0 / 39_916_800.0,
+            1.0 / 479_001_600.0,
+            1.0 / 6_227_020_800.0,
+            1.0 / 87_178_291_200.0,
+            1.0 / 1_307_674_368_000.0,
+            1.0 / 20_922_789_888_000.0,
+        ];
+        let mut p2 = Complex::new(INV_FACT[14], 0.0);
+        for c in INV_FACT[..14].iter().rev() {
+            p2 = p2 * z + c;
+        }
+        let p1 = p2 * z + 1.0;
+        let ez = p1 * z + 1.0;
+        return (ez, p1, p2);
+    }
+    let (sn, cs) = z.im.sin_cos();
+    let er = z.re.exp();
+    let ez = Complex::new(er * cs, er * sn);
+    // e^z − 1 without cancellation: (e^x − 1)·cos y − 2·sin²(y/2) + j·e^x·sin y.
+    let sh = (0.5 * z.im).sin();
+    let em1 = Complex::new(z.re.exp_m1() * cs - 2.0 * sh * sh, er * sn);
+    // Division by z as multiplication by conj(z)/|z|².
+    let inv = z.conj() / z.norm_sqr();
+    let p1 = em1 * inv;
+    (ez, p1, (p1 - 1.0) * inv)
+}
+
+/// Advances modal coordinates `zeta` in place by the exact step of length
+/// `h_s` with inputs `u + urate·t` (`bm`: B in modal coordinates, np × nu):
+/// the closed forms of [`ModalStep::analytic`] applied at once, without
+/// building the step's matrices (a partial step to or from an event).
+pub fn advance_exact(
+    m: &Modal,
+    bm: &DMatrix<f64>,
+    h_s: f64,
+    zeta: &mut [f64],
+    u: &[f64],
+    urate: &[f64],
+) {
+    let np = bm.nrows();
+    let cols = bm.as_slice();
+    let input = |p: usize| -> (f64, f64) {
+        let (mut a, mut b) = (0.0, 0.0);
+        for (j, (uj, rj)) in u.iter().zip(urate).enumerate() {
+            let c = cols[j * np + p];
+            a += c * uj;
+            b += c * rj;
+        }
+        (a, b)
+    };
+    for (i, &(s, w)) in m.pairs.iter().enumerate() {
+        let (p, q) = (2 * i, 2 * i + 1);
+        let (ez, p1, p2) = phis(Complex::new(s, -w) * h_s);
+        let (up, rp) = input(p);
+        let (uq, rq) = input(q);
+        let (bu, br) = (Complex::new(up, uq), Complex::new(rp, rq));
+        let z = ez * Complex::new(zeta[p], zeta[q]) + p1 * bu * h_s + p2 * br * (h_s * h_s);
+        zeta[p] = z.re;
+        zeta[q] = z.im;
+    }
+    for j in 0..m.jordan {
+        let (p, q) = (2 * (m.pairs.len() + j), 2 * (m.pairs.len() + j) + 1);
+        let (up, rp) = input(p);
+        let (uq, rq) = input(q);
+        let h = h_s;
+        let x = zeta[p]
+            + h * zeta[q]
+            + h * up
+            + 0.5 * h * h * uq
+            + 0.5 * h * h * rp
+            + h * h * h / 6.0 * rq;
+        let y = zeta[q] + h * uq + 0.5 * h * h * rq;
+        zeta[p] = x;
+        zeta[q] = y;
+    }
+    for (k, &r) in m.reals.iter().enumerate() {
+        let i = 2 * (m.pairs.len() + m.jordan) + k;
+        let (ez, p1, p2) = phis(Complex::new(r * h_s, 0.0));
+        let (ui, ri) = input(i);
+        zeta[i] = ez.re * zeta[i] + p1.re * h_s * ui + p2.re * h_s * h_s * ri;
+    }
+}
+
 /// The exact modal step of length h for inputs linear in time.
 #[derive(Debug, Clone)]
 pub struct ModalStep {
@@ -228,23 +354,6 @@ impl ModalStep {
         let mut beta = vec![0.0; np];
         let mut g0 = DMatrix::zeros(np, nu);
         let mut g1 = DMatrix::zeros(np, nu);
-        // φ1(z) = (e^z − 1)/z and φ2(z) = (e^z − 1 − z)/z², by series near 0.
-        let phis = |z: Complex<f64>| -> (Complex<f64>, Complex<f64>, Complex<f64>) {
-            let ez = z.exp();
-            if z.norm() < 1e-2 {
-                let (z2, z3, z4) = (z * z, z * z * z, z * z * z * z);
-                let p1 = 1.0 + z / 2.0 + z2 / 6.0 + z3 / 24.0 + z4 / 120.0;
-                let p2 = 0.5 + z / 6.0 + z2 / 24.0 + z3 / 120.0 + z4 / 720.0;
-                (ez, p1, p2)
-            } else {
-                let em1 = Complex::new(
-                    z.re.exp_m1() * z.im.cos() - 2.0 * (0.5 * z.im).sin().powi(2),
-                    z.re.exp() * z.im.sin(),
-                );
-                let p1 = em1 / z;
-                (ez, p1, (p1 - 1.0) / z)
-            }
-        };
         for (i, &(s, w)) in m.pairs.iter().enumerate() {
             let (p, q) = (2 * i, 2 * i + 1);
             let mu = Complex::new(s, -w);
@@ -747,6 +856,39 @@ mod tests {
                     "h {h}: {} vs {}",
                     z1[i],
                     out[i]
+                );
+            }
+        }
+    }
+
+    /// The fused partial step equals the analytic step's matrices applied,
+    /// on both sides of the series threshold |λh| = 0.5.
+    #[test]
+    fn fused_partial_step_equals_the_analytic_step() {
+        let a =
+            DMatrix::from_row_slice(3, 3, &[-0.5, 40.0, 0.0, -40.0, -0.5, 1.0, 0.2, 0.0, -200.0]);
+        let b = DMatrix::from_row_slice(3, 2, &[0.0, 1.0, 1.0, 0.3, 0.5, -2.0]);
+        let m = Modal::new(&a).unwrap();
+        let bm = &m.vinv * &b;
+        for h in [1e-6, 1e-3, 0.004, 0.02, 0.3] {
+            let st = ModalStep::analytic(&m, &bm, h);
+            let (u, r) = ([0.7, -0.2], [1.3, 0.4]);
+            let z0 = [0.3, -0.2, 0.1, 0.0];
+            let mut want = z0;
+            let s: Vec<f64> = (0..m.np)
+                .map(|p| {
+                    (0..2)
+                        .map(|j| st.g0[(p, j)] * u[j] + st.g1[(p, j)] * r[j])
+                        .sum()
+                })
+                .collect();
+            st.advance(&mut want, &s);
+            let mut got = z0;
+            advance_exact(&m, &bm, h, &mut got, &u, &r);
+            for i in 0..3 {
+                assert!(
+                    (got[i] - want[i]).abs() < 1e-14 * (1.0 + want[i].abs()),
+                    "h {h}: {got:?} vs {want:?}"
                 );
             }
         }
