@@ -51,6 +51,10 @@ pub struct Scenario {
     pub profile: Option<PathBuf>,
     /// Track of a measured profile: a name, `left`, `right` or `mean`.
     pub track: Option<String>,
+    /// The track of a measured profile that is the left wheel path.
+    pub left_track: Option<String>,
+    /// The track of a measured profile that is the right wheel path.
+    pub right_track: Option<String>,
     /// Station of the bridge joint on a measured profile (x = 0), m.
     #[serde(default, deserialize_with = "crate::units::de::station")]
     pub joint_m: Option<f64>,
@@ -159,7 +163,7 @@ impl CriteriaSettings {
 }
 
 /// The TOML keys a scenario accepts.
-pub const SCENARIO_KEYS: [&str; 33] = [
+pub const SCENARIO_KEYS: [&str; 35] = [
     "criteria",
     "vehicle",
     "set",
@@ -170,6 +174,8 @@ pub const SCENARIO_KEYS: [&str; 33] = [
     "deck_slope",
     "profile",
     "track",
+    "left_track",
+    "right_track",
     "joint_m",
     "from_m",
     "to_m",
@@ -228,7 +234,7 @@ impl Scenario {
     /// `self` with every setting of `over` that is set replacing it.
     pub fn merged(mut self, over: &Scenario) -> Scenario {
         merge_fields!(self, over; vehicle, approach, step_m, slab_slope, slab_length_m,
-            deck_slope, profile, track, joint_m, from_m, to_m, roughness, roughness_gd_m3, seed,
+            deck_slope, profile, track, left_track, right_track, joint_m, from_m, to_m, roughness, roughness_gd_m3, seed,
             roadway_stiffness_n_m, roadway_damping_n_s_m, compliance,
             step_impulse, tire_contact, tire_envelope, footprint_length_m, tire_radius_m,
             speed_m_s, speed_kmh, direction, lead_in_m, duration_s, dt_s,
@@ -267,7 +273,8 @@ impl Scenario {
                 }
                 Approach::Profile(p.clone(), prof)
             } else {
-                let m = crate::measured::MeasuredProfile::read(p)?;
+                let mut m = crate::measured::MeasuredProfile::read(p)?;
+                m.name_wheel_paths(self.left_track.as_deref(), self.right_track.as_deref())?;
                 let (name, prof) = crate::measured::drive_profile(
                     &m,
                     self.track.as_deref(),
@@ -730,7 +737,7 @@ impl Case {
 
     /// The road the tires follow: the profile through the tire envelope; on
     /// a measured profile, simplified to [`Case::MEASURED_ROAD_TOLERANCE_M`]
-    /// (docs/model.md §7.4).
+    /// (docs/model.md §7.3).
     pub fn tire_road(&self) -> Profile {
         let road = self.tire_envelope.apply(&self.profile());
         if self.measured_track.is_some() {

@@ -360,3 +360,26 @@ fn iri_matches_an_independent_integration() {
     }
     eprintln!("IRI against the RK4 integration: worst {worst:.2e}");
 }
+
+/// `--left NAME --right NAME`: tracks named otherwise become the wheel
+/// paths, so MRI and HRI appear (and a wrong name is refused by its flag).
+#[test]
+fn wheel_paths_named_on_the_command_line() {
+    let mut p = sample(800, 0.25);
+    p.tracks[0].name = "lwheel".into();
+    p.tracks[1].name = "rwheel".into();
+    let ix = bridgebump::roughness::indices::indices(&p, None, None, None).unwrap();
+    assert!(ix.overall.mri_m_km.is_none());
+    p.name_wheel_paths(Some("LWHEEL"), Some("rwheel")).unwrap();
+    let ix = bridgebump::roughness::indices::indices(&p, None, None, None).unwrap();
+    let (l, r) = (
+        ix.overall.iri_m_km["left"].unwrap(),
+        ix.overall.iri_m_km["right"].unwrap(),
+    );
+    assert!((ix.overall.mri_m_km.unwrap() - 0.5 * (l + r)).abs() < 1e-12);
+    let e = p
+        .name_wheel_paths(Some("nope"), None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("--left") && e.contains("nope"), "{e}");
+}

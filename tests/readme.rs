@@ -42,11 +42,13 @@ fn workdir() -> tempfile::TempDir {
     let d = tempfile::tempdir().unwrap();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     std::fs::create_dir_all(d.path().join("examples")).unwrap();
-    std::fs::copy(
-        root.join("examples/scenario.toml"),
-        d.path().join("examples/scenario.toml"),
-    )
-    .unwrap();
+    for f in ["scenario.toml", "sample_profile.erd"] {
+        std::fs::copy(
+            root.join("examples").join(f),
+            d.path().join("examples").join(f),
+        )
+        .unwrap();
+    }
     let mut seat = String::from("time_s,az_m_s2\n");
     let mut raw = String::from("az_m_s2\n");
     for k in 0..4000 {

@@ -94,6 +94,12 @@ pub(crate) struct RoadArgs {
     /// Track of a measured profile: a name, left, right or mean [default: mean of left and right, else the first]
     #[arg(long, value_name = "NAME")]
     pub(crate) track: Option<String>,
+    /// The track of a measured profile that is the left wheel path (when the file names it otherwise)
+    #[arg(long, value_name = "NAME")]
+    pub(crate) left: Option<String>,
+    /// The track that is the right wheel path
+    #[arg(long, value_name = "NAME")]
+    pub(crate) right: Option<String>,
     /// Station of the bridge joint on the profile (x = 0): metres, 1234ft or 12+34.50 [default: 0]
     #[arg(long, value_name = "STATION", value_parser = units::station_parser, allow_hyphen_values = true)]
     pub(crate) joint: Option<f64>,
@@ -218,6 +224,8 @@ pub(crate) fn scenario(v: &VehicleArgs, r: &RoadArgs, c: &ComfortArgs) -> Result
         deck_slope: r.deck_slope,
         profile: r.profile.clone(),
         track: r.track.clone(),
+        left_track: r.left.clone(),
+        right_track: r.right.clone(),
         joint_m: r.joint,
         from_m: r.from,
         to_m: r.to,

@@ -164,6 +164,28 @@ impl MeasuredProfile {
             })
     }
 
+    /// Names the wheel paths when the file does not (`--left NAME --right
+    /// NAME`): those tracks are renamed `left` and `right` (so MRI, HRI and
+    /// the mean track use them).
+    pub fn name_wheel_paths(&mut self, left: Option<&str>, right: Option<&str>) -> Result<()> {
+        for (flag, want, name) in [("--left", left, "left"), ("--right", right, "right")] {
+            let Some(want) = want else { continue };
+            let i = self
+                .tracks
+                .iter()
+                .position(|t| t.name.eq_ignore_ascii_case(want))
+                .ok_or_else(|| {
+                    let names: Vec<&str> = self.tracks.iter().map(|t| t.name.as_str()).collect();
+                    Error::invalid(
+                        flag,
+                        format!("no track '{want}'; the profile has {}", names.join(", ")),
+                    )
+                })?;
+            self.tracks[i].name = name.into();
+        }
+        Ok(())
+    }
+
     /// Checks the invariants: a positive interval, equal track lengths, at
     /// least two samples.
     pub fn validate(&self, what: &str) -> Result<()> {

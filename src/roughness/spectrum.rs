@@ -1,4 +1,4 @@
-//! Roughness spectra per ISO 8608:2016 (docs/model.md §7.3): the one-sided
+//! Roughness spectra per ISO 8608:2016 (docs/model.md §7.2): the one-sided
 //! displacement PSD of a profile by Welch's method, its fit
 //! `Gd(n) = Gd(n0)·(n/n0)^−w` at `n0` = 0.1 cycles/m, and the road class A–H.
 

@@ -1,4 +1,4 @@
-//! Random road profiles of an ISO 8608 spectrum (docs/model.md §7.3): the
+//! Random road profiles of an ISO 8608 spectrum (docs/model.md §7.2): the
 //! sum of cosines `z(x) = Σ √(2·Gd(n_k)·Δn)·cos(2π n_k x + φ_k)` at the
 //! frequencies `n_k = k/L` of the band, with phases from a seeded generator,
 //! computed by one inverse real FFT. The same seed gives the same profile on
