@@ -99,6 +99,9 @@ pub(crate) struct PsdArgs {
     /// Write the spectrum as CSV (n_cycles_m, gd_m3)
     #[arg(long, value_name = "FILE.csv")]
     output: Option<PathBuf>,
+    /// Chart (.svg or .png, log–log): the spectrum, both fits and the class's bounds
+    #[arg(long, value_name = "FILE.svg|png")]
+    plot: Option<PathBuf>,
 }
 
 pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
@@ -186,6 +189,12 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
             if let Some(o) = &a.output {
                 bridgebump::io::check_output_path("--output", o)?;
             }
+            if let Some(o) = &a.plot {
+                let ext = o.extension().and_then(|e| e.to_str()).unwrap_or("");
+                if !matches!(ext, "svg" | "png") {
+                    bail!("--plot: {} must end in .svg or .png", o.display());
+                }
+            }
             let p = MeasuredProfile::read(&a.input)?;
             p.validate("--input")?;
             let t = match &a.track {
@@ -222,6 +231,61 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
                     }
                     Ok(())
                 })?;
+            }
+            if let Some(o) = &a.plot {
+                use bridgebump::report::plot::{Chart, Series, write_chart_log};
+                let n0 = spectrum::N0_CYCLES_M;
+                let (lo, hi) = f2.band_cycles_m;
+                let line = |label: String, g0: f64, w: f64| Series {
+                    label,
+                    points: (0..=40)
+                        .map(|k| {
+                            let n = lo * (hi / lo).powf(k as f64 / 40.0);
+                            (n, g0 * (n / n0).powf(-w))
+                        })
+                        .collect(),
+                    markers: false,
+                };
+                let centre = spectrum::class_centre_m3("--plot", class)?;
+                let chart = Chart {
+                    title: format!(
+                        "Displacement PSD of {} ({}): ISO 8608 class {class}",
+                        a.input.display(),
+                        t.name
+                    ),
+                    x_label: "spatial frequency n (cycles/m)".into(),
+                    y_label: "Gd(n) (m³)".into(),
+                    series: vec![
+                        Series {
+                            label: format!("Welch, {} × {} m", s.segments, s.segment_m),
+                            // Three decades below the class's lower bound at the band's top
+                            // and no further: a band-limited record would flatten the chart.
+                            points: s
+                                .n_cycles_m
+                                .iter()
+                                .copied()
+                                .zip(s.gd_m3.iter().copied())
+                                .filter(|&(_, g)| g >= 1e-3 * centre / 2.0 * (hi / n0).powi(-2))
+                                .collect(),
+                            markers: false,
+                        },
+                        line(
+                            format!("w = 2: Gd(n0) {:.2e} m³", f2.gd_n0_m3),
+                            f2.gd_n0_m3,
+                            2.0,
+                        ),
+                        line(
+                            format!("w = {:.2}: Gd(n0) {:.2e} m³", ff.waviness, ff.gd_n0_m3),
+                            ff.gd_n0_m3,
+                            ff.waviness,
+                        ),
+                        line(format!("class {class}, lower bound"), centre / 2.0, 2.0),
+                        line(format!("class {class}, upper bound"), centre * 2.0, 2.0),
+                    ],
+                    h_lines: Vec::new(),
+                    v_lines: vec![("n0 = 0.1 cycles/m".into(), n0)],
+                };
+                write_chart_log(o, &chart)?;
             }
             if a.json {
                 let v = serde_json::json!({

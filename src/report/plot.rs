@@ -106,9 +106,22 @@ struct Entry {
     dashed: bool,
 }
 
+/// A tick label of a log10 axis position `v`: the value 10^v with two
+/// significant digits (`0.01`, `0.032`, `2.5e-5`).
+fn log_tick(v: f64) -> String {
+    let x = 10f64.powf(v);
+    if (1e-3..1e4).contains(&x) {
+        let digits = (1.0 - x.log10().floor()).max(0.0) as usize;
+        format!("{x:.digits$}")
+    } else {
+        format!("{x:.1e}")
+    }
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     c: &Chart,
+    log: bool,
 ) -> std::result::Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -178,8 +191,8 @@ where
         .x_desc(&c.x_label)
         .y_desc(&c.y_label)
         .label_style(("sans-serif", 14))
-        .x_label_formatter(&|v| tick(*v, x1 - x0))
-        .y_label_formatter(&|v| tick(*v, y1 - y0))
+        .x_label_formatter(&|v| if log { log_tick(*v) } else { tick(*v, x1 - x0) })
+        .y_label_formatter(&|v| if log { log_tick(*v) } else { tick(*v, y1 - y0) })
         .axis_desc_style(("sans-serif", 16))
         .draw()
         .map_err(|e| e.to_string())?;
@@ -253,26 +266,65 @@ pub fn svg_string(c: &Chart, size: (u32, u32)) -> Result<String> {
     let mut s = String::new();
     {
         let root = SVGBackend::with_string(&mut s, size).into_drawing_area();
-        draw(root, c).map_err(|e| Error::Model(format!("chart: {e}")))?;
+        draw(root, c, false).map_err(|e| Error::Model(format!("chart: {e}")))?;
+    }
+    Ok(s)
+}
+
+/// The chart with logarithmic axes as an SVG document: points, reference
+/// lines and ticks on log10 scales (non-positive values dropped).
+pub fn svg_string_log(c: &Chart, size: (u32, u32)) -> Result<String> {
+    register_font();
+    let l = |v: f64| if v > 0.0 { v.log10() } else { f64::NAN };
+    let logged = Chart {
+        title: c.title.clone(),
+        x_label: c.x_label.clone(),
+        y_label: c.y_label.clone(),
+        series: c
+            .series
+            .iter()
+            .map(|s| Series {
+                label: s.label.clone(),
+                points: s
+                    .points
+                    .iter()
+                    .map(|&(x, y)| (l(x), l(y)))
+                    .filter(|(x, y)| x.is_finite() && y.is_finite())
+                    .collect(),
+                markers: s.markers,
+            })
+            .collect(),
+        h_lines: c.h_lines.iter().map(|(n, y)| (n.clone(), l(*y))).collect(),
+        v_lines: c.v_lines.iter().map(|(n, x)| (n.clone(), l(*x))).collect(),
+    };
+    let mut s = String::new();
+    {
+        let root = SVGBackend::with_string(&mut s, size).into_drawing_area();
+        draw(root, &logged, true).map_err(|e| Error::Model(format!("chart: {e}")))?;
     }
     Ok(s)
 }
 
 /// Writes the chart to `path` as SVG or PNG (by extension), atomically.
 pub fn write_chart(path: &Path, c: &Chart) -> Result<()> {
+    write_svg_or_png(path, svg_string(c, (900, 560))?)
+}
+
+/// Writes the chart with logarithmic axes (see [`svg_string_log`]).
+pub fn write_chart_log(path: &Path, c: &Chart) -> Result<()> {
+    write_svg_or_png(path, svg_string_log(c, (900, 560))?)
+}
+
+fn write_svg_or_png(path: &Path, svg: String) -> Result<()> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    let size = (900, 560);
     match ext.as_str() {
-        "svg" => {
-            let s = svg_string(c, size)?;
-            crate::io::write_atomic(path, |w| w.write_all(s.as_bytes()))
-        }
+        "svg" => crate::io::write_atomic(path, |w| w.write_all(svg.as_bytes())),
         "png" => {
-            let png = png_bytes(&svg_string(c, size)?)?;
+            let png = png_bytes(&svg)?;
             crate::io::write_atomic(path, |w| w.write_all(&png))
         }
         _ => Err(Error::file(path, "a chart is written as .svg or .png")),
@@ -323,6 +375,14 @@ pub fn png_bytes(svg: &str) -> Result<Vec<u8>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn log_ticks_are_the_values() {
+        assert_eq!(log_tick(-2.0), "0.010");
+        assert_eq!(log_tick(0.0), "1.0");
+        assert_eq!(log_tick(-1.5), "0.032");
+        assert_eq!(log_tick(-6.0), "1.0e-6");
+    }
 
     #[test]
     fn ticks_have_the_precision_the_span_needs() {
