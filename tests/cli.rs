@@ -608,3 +608,36 @@ fn profile_commands_and_measured_runs() {
         "--class",
     );
 }
+
+/// A sweep over a measured profile varies speeds (and vehicles) only.
+#[test]
+fn sweep_over_a_measured_profile() {
+    let p = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/sample_profile.erd");
+    let csv = run_ok(&[
+        "sweep",
+        "--profile",
+        p,
+        "--joint",
+        "150",
+        "--speeds-kmh",
+        "60,100",
+    ]);
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    let one = json(&[
+        "run",
+        "--profile",
+        p,
+        "--joint",
+        "150",
+        "--speed-kmh",
+        "100",
+        "--json",
+    ]);
+    let header: Vec<&str> = rows[0].split(',').collect();
+    let col = header.iter().position(|h| *h == "mtvv_m_s2").unwrap();
+    let mtvv: f64 = rows[2].split(',').nth(col).unwrap().parse().unwrap();
+    assert!((mtvv / one["mtvv_m_s2"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    run_err(&["sweep", "--profile", p, "--steps", "0.01"], "--steps");
+    run_err(&["sweep", "--profile", p, "--allowable"], "--allowable");
+}

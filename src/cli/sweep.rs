@@ -128,6 +128,11 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
             plan.len()
         );
     }
+    if c.allowable && matches!(base.approach, bridgebump::scenario::Approach::Profile(..)) {
+        anyhow::bail!(
+            "--allowable: an allowable search needs --approach step or slab (a surveyed profile has no single unknown)"
+        );
+    }
     let task = if c.allowable {
         Task::Allowable(
             criteria(&c.criteria, &sc.criteria)?,

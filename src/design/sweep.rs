@@ -105,16 +105,27 @@ impl Grid {
         } else {
             self.vehicles.clone()
         };
+        let keep_approach = matches!(base.approach, Approach::Profile(..));
         let (is_slab, slope0, len0, step0) = match base.approach {
             Approach::Step { step_m } => (false, 0.0, 0.0, step_m),
             Approach::Slab { slope, length_m } => (true, slope, length_m, 0.0),
-            Approach::Profile(..) => {
-                return Err(Error::invalid(
-                    "--profile",
-                    "a sweep needs --approach step or slab",
-                ));
-            }
+            Approach::Profile(..) => (false, 0.0, 0.0, 0.0),
         };
+        if keep_approach {
+            // A measured or surveyed road: only vehicles and speeds vary.
+            for (axis, flag) in [
+                (&self.steps_m, "--steps"),
+                (&self.slab_slopes, "--slab-slopes"),
+                (&self.slab_lengths_m, "--slab-lengths"),
+            ] {
+                if !axis.is_empty() {
+                    return Err(Error::invalid(
+                        flag,
+                        "a sweep over a --profile varies only --speeds and --vehicles",
+                    ));
+                }
+            }
+        }
         if is_slab && !self.steps_m.is_empty() {
             return Err(Error::invalid(
                 "--steps",
@@ -169,6 +180,7 @@ impl Grid {
             },
             speeds_m_s: or(&self.speeds_m_s, base.speed_m_s),
             is_slab,
+            keep_approach,
         })
     }
 
@@ -189,6 +201,8 @@ pub struct GridPlan {
     amounts: Vec<f64>,
     speeds_m_s: Vec<f64>,
     is_slab: bool,
+    /// A profile: the base approach at every point.
+    keep_approach: bool,
 }
 
 impl GridPlan {
@@ -215,7 +229,9 @@ impl GridPlan {
         let mut case = self.base.clone();
         case.vehicle = vehicle;
         case.speed_m_s = speed;
-        case.approach = if self.is_slab {
+        case.approach = if self.keep_approach {
+            self.base.approach.clone()
+        } else if self.is_slab {
             Approach::Slab {
                 slope: amount,
                 length_m,
