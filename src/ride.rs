@@ -66,6 +66,12 @@ pub struct RunMetrics {
 }
 
 impl RunMetrics {
+    /// Whether a wheel left the road under unilateral contact (the response
+    /// is then not affine in the road).
+    pub fn lift_off_unilateral(&self) -> bool {
+        self.take_offs.iter().any(|&n| n > 0)
+    }
+
     /// One sentence on the run's validity as to tire contact: which model,
     /// and whether (and how long) a wheel left the road — or, with the linear
     /// tire, pulled on it (docs/model.md §2.3).
@@ -131,6 +137,8 @@ struct Collector {
     event_peak: f64,
     /// Contact events: time, tire, airborne after it.
     contacts: Vec<(f64, usize, bool)>,
+    /// Rider acceleration and tire forces at every event instant (1 + tires each).
+    event_outs: Vec<f64>,
     /// The solver's smallest `F_lin` of each tire (unilateral runs), N.
     f_lin_min: Option<Vec<f64>>,
 }
@@ -272,6 +280,7 @@ impl Observer for Collector {
         self.events_s.clear();
         self.event_peak = 0.0;
         self.contacts.clear();
+        self.event_outs.clear();
         self.f_lin_min = None;
     }
     #[inline]
@@ -282,6 +291,7 @@ impl Observer for Collector {
     fn event(&mut self, t_s: f64, out: &[f64]) {
         let nt = self.tmax.len();
         self.events_s.push(t_s);
+        self.event_outs.extend_from_slice(&out[..1 + nt]);
         self.event_peak = self.event_peak.max(out[0].abs());
         for ((&f, hi), lo) in out[1..1 + nt]
             .iter()
@@ -292,6 +302,20 @@ impl Observer for Collector {
             *lo = lo.min(f);
         }
     }
+}
+
+/// The signals of one run kept for superposition ([`Evaluator::combine`]).
+#[derive(Debug, Clone)]
+pub struct Kept {
+    n: usize,
+    rider: Vec<f64>,
+    filtered: Vec<Vec<f64>>,
+    forces: Vec<Vec<f64>>,
+    event_outs: Vec<f64>,
+    events_s: Vec<f64>,
+    /// A wheel left the road in this run (the response is not affine).
+    pub hopped: bool,
+    unilateral: bool,
 }
 
 /// Evaluates runs of one prepared model, reusing filters and buffers.
@@ -370,6 +394,7 @@ impl Evaluator {
                 tmin: vec![0.0; nt],
                 event_peak: 0.0,
                 contacts: Vec::new(),
+                event_outs: Vec::new(),
                 f_lin_min: None,
             },
             model,
@@ -390,6 +415,75 @@ impl Evaluator {
     /// Simulates `drive` and computes its metrics.
     pub fn evaluate(&mut self, drive: &Drive) -> Result<RunMetrics> {
         let n = simulate(&self.model, drive, &mut self.collector)?;
+        self.metrics(n)
+    }
+
+    /// Simulates `drive`, keeps its signals (for [`Evaluator::combine`])
+    /// and computes its metrics.
+    pub fn evaluate_kept(&mut self, drive: &Drive) -> Result<(RunMetrics, Kept)> {
+        let n = simulate(&self.model, drive, &mut self.collector)?;
+        let c = &self.collector;
+        let kept = Kept {
+            n,
+            rider: c.rider.clone(),
+            filtered: c.filtered.clone(),
+            forces: c.forces.clone(),
+            event_outs: c.event_outs.clone(),
+            events_s: c.events_s.clone(),
+            hopped: !c.contacts.is_empty(),
+            unilateral: c.f_lin_min.is_some(),
+        };
+        Ok((self.metrics(n)?, kept))
+    }
+
+    /// The metrics of the response `a + w·(b − a)` of two kept runs of the
+    /// same drive but for one road amplitude (docs/model.md §5.1): exact when
+    /// the response is affine in it (a linear tire, or no wheel leaving the
+    /// road), as every signal and every event output is then that sum.
+    pub fn combine(&mut self, a: &Kept, b: &Kept, w: f64) -> Result<RunMetrics> {
+        let mix = |out: &mut Vec<f64>, x: &[f64], y: &[f64]| {
+            out.clear();
+            out.extend(x.iter().zip(y).map(|(p, q)| p + w * (q - p)));
+        };
+        let c = &mut self.collector;
+        mix(&mut c.rider, &a.rider, &b.rider);
+        for (o, (x, y)) in c
+            .filtered
+            .iter_mut()
+            .zip(a.filtered.iter().zip(&b.filtered))
+        {
+            mix(o, x, y);
+        }
+        for (o, (x, y)) in c.forces.iter_mut().zip(a.forces.iter().zip(&b.forces)) {
+            mix(o, x, y);
+        }
+        mix(&mut c.event_outs, &a.event_outs, &b.event_outs);
+        c.events_s.clone_from(&a.events_s);
+        c.contacts.clear();
+        let nt = c.forces.len();
+        c.tmax.iter_mut().for_each(|v| *v = f64::NEG_INFINITY);
+        c.tmin.iter_mut().for_each(|v| *v = f64::INFINITY);
+        c.event_peak = 0.0;
+        for e in c.event_outs.chunks_exact(1 + nt) {
+            c.event_peak = c.event_peak.max(e[0].abs());
+            for i in 0..nt {
+                c.tmax[i] = c.tmax[i].max(e[1 + i]);
+                c.tmin[i] = c.tmin[i].min(e[1 + i]);
+            }
+        }
+        c.f_lin_min = a.unilateral.then(|| {
+            (0..nt)
+                .map(|i| {
+                    let lo = c.forces[i].iter().copied().fold(c.tmin[i], f64::min);
+                    c.static_n[i] + lo
+                })
+                .collect()
+        });
+        self.metrics(a.n)
+    }
+
+    /// The metrics of the collector's record of `n` samples.
+    fn metrics(&mut self, n: usize) -> Result<RunMetrics> {
         let dt = self.model.dt_s;
         let rm = match self.weighted_at {
             Some(i) => {

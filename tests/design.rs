@@ -230,3 +230,64 @@ fn sweep_rows_identical_with_one_and_two_threads() {
         assert!(a[0].contains(",12,") && a[1].contains(",20,"), "{a:?}");
     }
 }
+
+/// Superposition answers as the full search does (to its tolerance, 1e-4),
+/// with three simulations; a wheel hop falls back to the root finder.
+#[test]
+fn superposition_equals_the_full_search() {
+    use bridgebump::scenario::Scenario;
+    let full = SearchOptions {
+        superposition: false,
+        ..SearchOptions::default()
+    };
+    let cases: Vec<(&str, Scenario)> = vec![
+        (
+            "slab, unilateral",
+            Scenario {
+                tire_contact: Some("unilateral".into()),
+                ..paper::case_two_slab()
+            },
+        ),
+        ("step, compliant, linear tire", paper::case_one_step()),
+        (
+            "slab, deck slope, linear tire",
+            Scenario {
+                deck_slope: Some(0.01),
+                ..paper::case_two_slab()
+            },
+        ),
+    ];
+    for (name, sc) in cases {
+        let case = sc.resolve().unwrap();
+        let mut ev = evaluator(&case);
+        let fast = solve(&case, &Criteria::default(), &mut ev).unwrap();
+        let slow = allowable(&case, &Criteria::default(), &mut ev, full).unwrap();
+        assert_eq!(fast.method, "superposition", "{name}");
+        assert_eq!(slow.method, "root_finder", "{name}");
+        assert_eq!(fast.simulations, 3, "{name}");
+        let (a, b) = (
+            fast.allowable_step_m.or(fast.allowable_slope).unwrap(),
+            slow.allowable_step_m.or(slow.allowable_slope).unwrap(),
+        );
+        assert!((a / b - 1.0).abs() < 2e-4, "{name}: {a} vs {b}");
+        assert!(fast.simulations < slow.simulations, "{name}");
+    }
+    // The default step: the rear wheel hops at the answer — the full search.
+    let case = Scenario::default().resolve().unwrap();
+    let mut ev = evaluator(&case);
+    let a = solve(&case, &Criteria::default(), &mut ev).unwrap();
+    assert_eq!(a.method, "root_finder");
+    assert!(a.metrics.lift_off);
+    // A frequency-dependent limit re-evaluates the combined response's frequency.
+    let cr = Criteria {
+        mtvv: MtvvLimit::Curve(LimitCurve::parse("x", "1:0.8,4:1.6").unwrap()),
+        ..Criteria::default()
+    };
+    let case = paper::case_two_slab().resolve().unwrap();
+    let mut ev = evaluator(&case);
+    let fast = solve(&case, &cr, &mut ev).unwrap();
+    let slow = allowable(&case, &cr, &mut ev, full).unwrap();
+    assert_eq!(fast.method, "superposition");
+    let (a, b) = (fast.allowable_slope.unwrap(), slow.allowable_slope.unwrap());
+    assert!((a / b - 1.0).abs() < 2e-4, "{a} vs {b}");
+}

@@ -50,14 +50,15 @@ pub(crate) fn allowable_sentence(
     };
     match (a.allowable_step_m, a.allowable_slope) {
         (Some(step), _) => format!(
-            "For the {veh} vehicle driving {} at {speed}, the allowable step at the bridge joint is {} ({crit}, {} weighting); {gov}. Found in {} simulations.",
+            "For the {veh} vehicle driving {} at {speed}, the allowable step at the bridge joint is {} ({crit}, {} weighting); {gov}. Found in {} simulations, {}.",
             case.direction.name(),
             u.small_length(step),
             m.weighting,
-            a.simulations
+            a.simulations,
+            method_words(&a.method)
         ),
         (None, Some(t)) => format!(
-            "For the {veh} vehicle driving {} at {speed}, the allowable approach-slab slope is {:.4} (1/{:.0}), i.e. a differential settlement of {} over the {} slab ({crit}, {} weighting); {gov}. Found in {} simulations.",
+            "For the {veh} vehicle driving {} at {speed}, the allowable approach-slab slope is {:.4} (1/{:.0}), i.e. a differential settlement of {} over the {} slab ({crit}, {} weighting); {gov}. Found in {} simulations, {}.",
             case.direction.name(),
             t,
             1.0 / t,
@@ -70,9 +71,19 @@ pub(crate) fn allowable_sentence(
                 1
             ),
             m.weighting,
-            a.simulations
+            a.simulations,
+            method_words(&a.method)
         ),
         _ => "no allowable value".into(),
+    }
+}
+
+/// How the answer was found, in words.
+fn method_words(method: &str) -> &'static str {
+    if method == "superposition" {
+        "by superposition (the response is affine in the settlement)"
+    } else {
+        "by the root finder on full simulations (a wheel leaves the road)"
     }
 }
 

@@ -246,6 +246,10 @@ pub struct Allowable {
     pub metrics: RunMetrics,
     /// Number of simulations run.
     pub simulations: usize,
+    /// How it was found: `superposition` (two simulations and one check, the
+    /// response affine in the settlement) or `root_finder` (a wheel left the
+    /// road: a simulation per trial).
+    pub method: String,
 }
 
 /// Settings of the root search.
@@ -255,6 +259,8 @@ pub struct SearchOptions {
     pub rel_tol: f64,
     /// Most simulations before giving up.
     pub max_simulations: usize,
+    /// Try superposition first (see [`allowable`]); `false` forces the full search.
+    pub superposition: bool,
 }
 
 impl Default for SearchOptions {
@@ -262,6 +268,7 @@ impl Default for SearchOptions {
         SearchOptions {
             rel_tol: 1e-4,
             max_simulations: 100,
+            superposition: true,
         }
     }
 }
@@ -294,67 +301,14 @@ pub fn unknown_of(case: &Case) -> Result<Unknown> {
     }
 }
 
-/// Finds the allowable step (Case I) or slab slope (Case II) of `case`
-/// under `criteria`, using `ev` (built from `case.model()`) for every trial.
-///
-/// The margin g(x) = max over criteria of (value/limit − 1) is bracketed by
-/// doubling from a first trial (10 mm, or slope 0.005) up to a bound (1 m, or
-/// slope 0.5), then Brent's method finds g = 0 to `opts.rel_tol`.
-pub fn allowable(
-    case: &Case,
-    criteria: &Criteria,
-    ev: &mut Evaluator,
-    opts: SearchOptions,
-) -> Result<Allowable> {
-    let unknown = unknown_of(case)?;
-    let (first, bound, what) = match unknown {
-        Unknown::Step => (0.01, 1.0, "step"),
-        Unknown::SlabSlope => (0.005, 0.5, "slab slope"),
-    };
-    let mut sims = 0usize;
-    let mut memo: Vec<(f64, Governing, RunMetrics)> = Vec::new();
-    let mut eval = |x: f64| -> Result<(f64, Governing, RunMetrics)> {
-        if let Some((_, g, m)) = memo.iter().find(|(mx, _, _)| *mx == x) {
-            let (gv, _) = criteria.margin(m);
-            return Ok((gv, *g, m.clone()));
-        }
-        if sims >= opts.max_simulations {
-            return Err(Error::NoSolution(format!(
-                "no convergence within {} simulations",
-                opts.max_simulations
-            )));
-        }
-        sims += 1;
-        let c = with_unknown(case, unknown, x);
-        let m = ev.evaluate(&c.drive())?;
-        let (g, gov) = criteria.margin(&m);
-        memo.push((x, gov, m.clone()));
-        Ok((g, gov, m))
-    };
-    // At zero settlement the criteria must hold, or nothing is allowable.
-    let (g0, gov0, _) = eval(0.0)?;
-    if g0 >= 0.0 {
-        return Err(Error::NoSolution(format!(
-            "even with no {what} the {} criterion is not met (the deck slope or roadway alone exceeds the limit)",
-            gov0.name()
-        )));
-    }
-    let (mut lo, mut g_lo) = (0.0, g0);
-    let mut hi = first;
-    let (mut g_hi, _, _) = eval(hi)?;
-    while g_hi < 0.0 {
-        lo = hi;
-        g_lo = g_hi;
-        hi *= 2.0;
-        if hi > bound {
-            return Err(Error::NoSolution(format!(
-                "no {what} up to {bound} reaches the limit ({}); the criteria never bind",
-                criteria.mtvv.describe()
-            )));
-        }
-        g_hi = eval(hi)?.0;
-    }
-    // Brent's method (zeroin) on [lo, hi] with g(lo) < 0 ≤ g(hi).
+/// The largest x in `[lo, hi]` with `g(x) ≤ 0` where g changes sign, by
+/// Brent's method (zeroin) to `rel_tol`: g(lo) < 0 ≤ g(hi).
+fn brent(
+    g: &mut dyn FnMut(f64) -> Result<f64>,
+    (lo, g_lo): (f64, f64),
+    (hi, g_hi): (f64, f64),
+    rel_tol: f64,
+) -> Result<f64> {
     let (mut a, mut fa, mut b, mut fb) = (lo, g_lo, hi, g_hi);
     let (mut c, mut fc) = (a, fa);
     let (mut d, mut e) = (b - a, b - a);
@@ -373,7 +327,7 @@ pub fn allowable(
             fb = fc;
             fc = fa;
         }
-        let tol = 0.5 * opts.rel_tol * b.abs().max(1e-12);
+        let tol = 0.5 * rel_tol * b.abs().max(1e-12);
         let m = 0.5 * (c - b);
         if m.abs() <= tol || fb == 0.0 {
             break;
@@ -409,26 +363,141 @@ pub fn allowable(
         a = b;
         fa = fb;
         b += if d.abs() > tol { d } else { tol * m.signum() };
-        fb = eval(b)?.0;
+        fb = g(b)?;
     }
-    // Report the satisfied side of the bracket: the largest x found with g ≤ 0.
-    let x = if fb <= 0.0 { b } else { c };
-    let (_, governing, metrics) = eval(x)?;
-    let (step, slope, settlement) = match (unknown, &case.approach) {
-        (Unknown::Step, _) => (Some(x), None, None),
-        (Unknown::SlabSlope, Approach::Slab { length_m, .. }) => {
-            (None, Some(x), Some(x * length_m))
+    // The satisfied side of the bracket: the largest x found with g ≤ 0.
+    Ok(if fb <= 0.0 { b } else { c })
+}
+
+/// Brackets the root of `g` by doubling from `first` up to `bound` (g(0)
+/// must be < 0), then [`brent`]; `what` names the unknown in messages.
+fn bracket_and_solve(
+    g: &mut dyn FnMut(f64) -> Result<(f64, Governing)>,
+    first: f64,
+    bound: f64,
+    what: &str,
+    criteria: &Criteria,
+    rel_tol: f64,
+) -> Result<f64> {
+    let (g0, gov0) = g(0.0)?;
+    if g0 >= 0.0 {
+        return Err(Error::NoSolution(format!(
+            "even with no {what} the {} criterion is not met (the deck slope or roadway alone exceeds the limit)",
+            gov0.name()
+        )));
+    }
+    let (mut lo, mut g_lo) = (0.0, g0);
+    let mut hi = first;
+    let mut g_hi = g(hi)?.0;
+    while g_hi < 0.0 {
+        lo = hi;
+        g_lo = g_hi;
+        hi *= 2.0;
+        if hi > bound {
+            return Err(Error::NoSolution(format!(
+                "no {what} up to {bound} reaches the limit ({}); the criteria never bind",
+                criteria.mtvv.describe()
+            )));
         }
-        (Unknown::SlabSlope, _) => (None, Some(x), None),
+        g_hi = g(hi)?.0;
+    }
+    brent(&mut |x| Ok(g(x)?.0), (lo, g_lo), (hi, g_hi), rel_tol)
+}
+
+/// Finds the allowable step (Case I) or slab slope (Case II) of `case`
+/// under `criteria`, using `ev` (built from `case.model()`) for every trial.
+///
+/// The margin g(x) = max over criteria of (value/limit − 1) is bracketed by
+/// doubling from a first trial (10 mm, or slope 0.005) up to a bound (1 m, or
+/// slope 0.5), then Brent's method finds g = 0 to `opts.rel_tol`.
+///
+/// By superposition first (docs/model.md §5.1): the response is affine in
+/// the settlement x when no wheel leaves the road, so two simulations (x = 0
+/// and the first trial) give every trial's signals as their weighted sum and
+/// the search runs on them; one simulation at the answer checks it (the same
+/// margin to 1e-9 and no take-off). Otherwise — a wheel hops, or the check
+/// differs — the full search runs on simulations. `method` says which.
+pub fn allowable(
+    case: &Case,
+    criteria: &Criteria,
+    ev: &mut Evaluator,
+    opts: SearchOptions,
+) -> Result<Allowable> {
+    let unknown = unknown_of(case)?;
+    let (first, bound, what) = match unknown {
+        Unknown::Step => (0.01, 1.0, "step"),
+        Unknown::SlabSlope => (0.005, 0.5, "slab slope"),
     };
-    Ok(Allowable {
-        allowable_step_m: step,
-        allowable_slope: slope,
-        allowable_settlement_m: settlement,
-        governing,
-        metrics,
-        simulations: sims,
-    })
+    let answer = |x: f64, governing: Governing, metrics: RunMetrics, sims: usize, method: &str| {
+        let (step, slope, settlement) = match (unknown, &case.approach) {
+            (Unknown::Step, _) => (Some(x), None, None),
+            (Unknown::SlabSlope, Approach::Slab { length_m, .. }) => {
+                (None, Some(x), Some(x * length_m))
+            }
+            (Unknown::SlabSlope, _) => (None, Some(x), None),
+        };
+        Allowable {
+            allowable_step_m: step,
+            allowable_slope: slope,
+            allowable_settlement_m: settlement,
+            governing,
+            metrics,
+            simulations: sims,
+            method: method.to_string(),
+        }
+    };
+    // Superposition.
+    let mut sims = 0usize;
+    let (m0, k0) = ev.evaluate_kept(&with_unknown(case, unknown, 0.0).drive())?;
+    let (m1, k1) = ev.evaluate_kept(&with_unknown(case, unknown, first).drive())?;
+    sims += 2;
+    if opts.superposition
+        && !k0.hopped
+        && !k1.hopped
+        && !m0.lift_off_unilateral()
+        && !m1.lift_off_unilateral()
+    {
+        let mut cheap = |x: f64| -> Result<(f64, Governing)> {
+            Ok(criteria.margin(&ev.combine(&k0, &k1, x / first)?))
+        };
+        let x = bracket_and_solve(&mut cheap, first, bound, what, criteria, opts.rel_tol)?;
+        let predicted = cheap(x)?.0;
+        let m = ev.evaluate(&with_unknown(case, unknown, x).drive())?;
+        sims += 1;
+        let (g, governing) = criteria.margin(&m);
+        if (g - predicted).abs() <= 1e-9 && !m.lift_off_unilateral() {
+            return Ok(answer(x, governing, m, sims, "superposition"));
+        }
+    }
+    // The full search on simulations (the two runs above count).
+    let mut memo: Vec<(f64, Governing, RunMetrics)> = Vec::new();
+    for (x, m) in [(0.0, m0), (first, m1)] {
+        let gov = criteria.margin(&m).1;
+        memo.push((x, gov, m));
+    }
+    let mut full = |x: f64| -> Result<(f64, Governing)> {
+        if let Some((_, g, m)) = memo.iter().find(|(mx, _, _)| *mx == x) {
+            return Ok((criteria.margin(m).0, *g));
+        }
+        if sims >= opts.max_simulations {
+            return Err(Error::NoSolution(format!(
+                "no convergence within {} simulations",
+                opts.max_simulations
+            )));
+        }
+        sims += 1;
+        let m = ev.evaluate(&with_unknown(case, unknown, x).drive())?;
+        let (g, gov) = criteria.margin(&m);
+        memo.push((x, gov, m));
+        Ok((g, gov))
+    };
+    let x = bracket_and_solve(&mut full, first, bound, what, criteria, opts.rel_tol)?;
+    let (_, governing, metrics) = memo
+        .iter()
+        .find(|(mx, _, _)| *mx == x)
+        .cloned()
+        .expect("the answer was simulated");
+    Ok(answer(x, governing, metrics, sims, "root_finder"))
 }
 
 /// The case at its allowable value: the step or slab slope replaced by the

@@ -279,6 +279,7 @@ pub fn header(allowable: bool) -> Vec<&'static str> {
             "airborne_time_s",
             "tire_contact",
             "simulations",
+            "method",
             "note",
         ]);
     } else {
@@ -357,12 +358,13 @@ pub fn row(p: &GridPoint, o: &Outcome) -> Vec<String> {
                 format!("{}", longest_flight_s(&a.metrics)),
                 a.metrics.tire_contact.clone(),
                 format!("{}", a.simulations),
+                a.method.clone(),
                 String::new(),
             ]);
         }
         Outcome::NoSolution(msg) => {
             r.extend([String::new(), String::new(), opt(len), String::new()]);
-            r.extend(std::iter::repeat_n(String::new(), 12));
+            r.extend(std::iter::repeat_n(String::new(), 13));
             r.push(msg.clone());
         }
     }

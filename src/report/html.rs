@@ -495,7 +495,18 @@ pub fn render(
                 "tire contact at the allowable value".into(),
                 a.metrics.contact_sentence(),
             ));
-            rows.push(("simulations".into(), a.simulations.to_string()));
+            rows.push((
+                "simulations".into(),
+                format!(
+                    "{} ({})",
+                    a.simulations,
+                    if a.method == "superposition" {
+                        "superposition: the response is affine in the settlement"
+                    } else {
+                        "root finder on full simulations"
+                    }
+                ),
+            ));
             format!(
                 "<h2>Allowable differential settlement</h2>\n{}",
                 table(&rows)
