@@ -482,6 +482,26 @@ impl Evaluator {
         self.metrics(a.n)
     }
 
+    /// The MTVV of `a + w·(b − a)` for every w (a quadratic per sample of the
+    /// running mean square; no filtering or spectrum per trial).
+    pub fn mtvv_quadratic(&self, a: &Kept, b: &Kept) -> crate::comfort::metrics::QuadraticRms {
+        let pick = |k: &'_ Kept| -> Vec<f64> {
+            match self.weighted_at {
+                Some(i) => k.filtered[i].clone(),
+                None => k.rider.clone(),
+            }
+        };
+        let (wa, wb) = (pick(a), pick(b));
+        let d: Vec<f64> = wb.iter().zip(&wa).map(|(y, x)| y - x).collect();
+        crate::comfort::metrics::QuadraticRms::new(
+            &wa,
+            &d,
+            self.comfort.averaging,
+            self.comfort.tau_s,
+            self.model.dt_s,
+        )
+    }
+
     /// The metrics of the collector's record of `n` samples.
     fn metrics(&mut self, n: usize) -> Result<RunMetrics> {
         let dt = self.model.dt_s;

@@ -110,6 +110,64 @@ impl RunningRms {
     }
 }
 
+/// The running mean square of `x0 + w·d` for every w at once: at each
+/// sample it is `A + 2w·B + w²·C`, with A, B, C the running means of `x0²`,
+/// `x0·d` and `d²` (the same window as [`RunningRms`]), so the MTVV of any
+/// weighted sum of two records is the largest of these quadratics
+/// (docs/model.md §5.1).
+#[derive(Debug, Clone)]
+pub struct QuadraticRms {
+    abc: Vec<[f64; 3]>,
+}
+
+impl QuadraticRms {
+    /// The running means of the products of `x0` and `d` (equal lengths).
+    pub fn new(x0: &[f64], d: &[f64], averaging: Averaging, tau_s: f64, dt_s: f64) -> QuadraticRms {
+        let n = ((tau_s / dt_s).round() as usize).max(1);
+        let f = dt_s / tau_s;
+        let decay = (-dt_s / tau_s).exp();
+        let mut abc = Vec::with_capacity(x0.len());
+        let mut sum = [0.0f64; 3];
+        for k in 0..x0.len() {
+            let p = [x0[k] * x0[k], x0[k] * d[k], d[k] * d[k]];
+            match averaging {
+                Averaging::Linear => {
+                    for i in 0..3 {
+                        sum[i] += p[i];
+                    }
+                    if k >= n {
+                        let q = [
+                            x0[k - n] * x0[k - n],
+                            x0[k - n] * d[k - n],
+                            d[k - n] * d[k - n],
+                        ];
+                        for i in 0..3 {
+                            sum[i] -= q[i];
+                        }
+                    }
+                    abc.push([sum[0] * f, sum[1] * f, sum[2] * f]);
+                }
+                Averaging::Exponential => {
+                    for i in 0..3 {
+                        sum[i] = sum[i] * decay + p[i] * f;
+                    }
+                    abc.push(sum);
+                }
+            }
+        }
+        QuadraticRms { abc }
+    }
+
+    /// The MTVV of `x0 + w·d`, m/s².
+    pub fn mtvv(&self, w: f64) -> f64 {
+        self.abc
+            .iter()
+            .map(|[a, b, c]| a + 2.0 * w * b + w * w * c)
+            .fold(0.0, f64::max)
+            .sqrt()
+    }
+}
+
 /// Accumulates the metrics of one weighted record, sample by sample.
 #[derive(Debug, Clone)]
 pub struct MetricsAccumulator {
@@ -354,6 +412,28 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The quadratic form is the running RMS of the summed record.
+    #[test]
+    fn quadratic_rms_is_the_running_rms_of_the_sum() {
+        let x0: Vec<f64> = (0..3000).map(|k| (k as f64 * 0.013).sin()).collect();
+        let d: Vec<f64> = (0..3000)
+            .map(|k| 0.3 * (k as f64 * 0.041).cos() + 0.1)
+            .collect();
+        for av in [Averaging::Linear, Averaging::Exponential] {
+            let q = QuadraticRms::new(&x0, &d, av, 1.0, 1e-3);
+            for w in [0.0, 0.7, -2.5, 11.0] {
+                let mut r = RunningRms::new(av, 1.0, 1e-3);
+                let direct = x0
+                    .iter()
+                    .zip(&d)
+                    .map(|(a, b)| r.push_mean_square(a + w * b))
+                    .fold(0.0, f64::max)
+                    .sqrt();
+                assert!((q.mtvv(w) / direct - 1.0).abs() < 1e-10, "{av:?} {w}");
+            }
+        }
+    }
     use std::f64::consts::PI;
 
     #[test]

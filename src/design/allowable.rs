@@ -457,8 +457,20 @@ pub fn allowable(
         && !m0.lift_off_unilateral()
         && !m1.lift_off_unilateral()
     {
+        // A constant MTVV limit alone needs only the MTVV: the largest of a
+        // quadratic per sample; other criteria take the combined metrics.
+        let only_mtvv = criteria.max_tire_force_n.is_none()
+            && criteria.max_dynamic_load_factor.is_none()
+            && !criteria.no_lift_off;
+        let quadratic = match (&criteria.mtvv, only_mtvv) {
+            (MtvvLimit::Constant(limit), true) => Some((ev.mtvv_quadratic(&k0, &k1), *limit)),
+            _ => None,
+        };
         let mut cheap = |x: f64| -> Result<(f64, Governing)> {
-            Ok(criteria.margin(&ev.combine(&k0, &k1, x / first)?))
+            match &quadratic {
+                Some((q, limit)) => Ok((q.mtvv(x / first) / limit - 1.0, Governing::Mtvv)),
+                None => Ok(criteria.margin(&ev.combine(&k0, &k1, x / first)?)),
+            }
         };
         let x = bracket_and_solve(&mut cheap, first, bound, what, criteria, opts.rel_tol)?;
         let predicted = cheap(x)?.0;
