@@ -457,19 +457,22 @@ pub fn allowable(
         && !m0.lift_off_unilateral()
         && !m1.lift_off_unilateral()
     {
-        // A constant MTVV limit alone needs only the MTVV: the largest of a
-        // quadratic per sample; other criteria take the combined metrics.
+        // Each trial's MTVV is the largest of a quadratic per sample; a
+        // constant MTVV limit alone needs nothing else, other criteria (and a
+        // limit curve's frequency) take the combined metrics.
         let only_mtvv = criteria.max_tire_force_n.is_none()
             && criteria.max_dynamic_load_factor.is_none()
             && !criteria.no_lift_off;
-        let quadratic = match (&criteria.mtvv, only_mtvv) {
-            (MtvvLimit::Constant(limit), true) => Some((ev.mtvv_quadratic(&k0, &k1), *limit)),
-            _ => None,
-        };
+        let q = ev.mtvv_quadratic(&k0, &k1);
         let mut cheap = |x: f64| -> Result<(f64, Governing)> {
-            match &quadratic {
-                Some((q, limit)) => Ok((q.mtvv(x / first) / limit - 1.0, Governing::Mtvv)),
-                None => Ok(criteria.margin(&ev.combine(&k0, &k1, x / first)?)),
+            let mtvv = q.mtvv(x / first);
+            match (&criteria.mtvv, only_mtvv) {
+                (MtvvLimit::Constant(limit), true) => Ok((mtvv / limit - 1.0, Governing::Mtvv)),
+                _ => {
+                    let mut m = ev.combine(&k0, &k1, x / first)?;
+                    m.mtvv_m_s2 = mtvv;
+                    Ok(criteria.margin(&m))
+                }
             }
         };
         let x = bracket_and_solve(&mut cheap, first, bound, what, criteria, opts.rel_tol)?;
