@@ -392,7 +392,13 @@ pub fn run_sweep(
     mut sink: impl FnMut(&GridPoint, &Outcome) -> Result<()>,
     mut progress: impl FnMut(usize),
 ) -> Result<()> {
-    // One evaluator per thread and vehicle, reused across points.
+    // One evaluator per worker thread and vehicle for the whole sweep (a
+    // rayon split is not a thread: per-split evaluators were rebuilt hundreds
+    // of times); each worker locks only its own slot.
+    let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
+    let slots: Vec<std::sync::Mutex<Vec<(VehicleKind, Evaluator)>>> = (0..=threads)
+        .map(|_| std::sync::Mutex::new(Vec::new()))
+        .collect();
     let block = block.max(1);
     let mut done = 0;
     let mut chunk = Vec::with_capacity(block);
@@ -402,7 +408,9 @@ pub fn run_sweep(
         let solve = || -> Vec<Result<Outcome>> {
             chunk
                 .par_iter()
-                .map_init(Vec::<(VehicleKind, Evaluator)>::new, |evs, p| {
+                .map(|p| {
+                    let slot = rayon::current_thread_index().map_or(threads, |i| i.min(threads));
+                    let mut evs = slots[slot].lock().unwrap_or_else(|e| e.into_inner());
                     // Only the vehicle differs between grid points' models.
                     let c = &p.case;
                     let i = match evs.iter().position(|(k, _)| *k == c.vehicle) {

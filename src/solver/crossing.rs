@@ -735,7 +735,14 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                     road_a[i] = xi[i] + rate[i] * (t - t0);
                 }
                 sj[..np].copy_from_slice(&s_a);
-                let mut n_block = 0;
+                // The samples left in the interval, in closed form (then the
+                // boundary checked exactly against `inside`).
+                let bound = if last { t1 + tol } else { t1 - tol };
+                let k_end = ((bound / dt).floor().max(0.0) as usize).min(n_steps);
+                let mut n_block = (k_end + 1).saturating_sub(k);
+                while n_block > 0 && !inside(k + n_block - 1) {
+                    n_block -= 1;
+                }
                 while inside(k + n_block) {
                     n_block += 1;
                 }
