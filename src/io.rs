@@ -27,6 +27,14 @@ pub fn remove_temporaries() {
     }
 }
 
+/// The extension of `path`, lower case (empty without one).
+pub fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase()
+}
+
 /// Checks, before any work, that `path` can be written: its folder exists
 /// and it is not a folder itself. `flag` names the option.
 pub fn check_output_path(flag: &str, path: &Path) -> Result<()> {

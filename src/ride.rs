@@ -127,17 +127,12 @@ struct Collector {
     /// Dynamic force of each tire at every sample, N.
     forces: Vec<Vec<f64>>,
     dt_s: f64,
-    /// Extremes of each tire's dynamic force at breakpoint instants
-    /// (one-sided limits), N.
-    tmax: Vec<f64>,
-    tmin: Vec<f64>,
-    /// Breakpoint instants, s.
+    /// Breakpoint and contact-event instants, s.
     events_s: Vec<f64>,
-    /// Largest |rider acceleration| at breakpoint instants (one-sided limits).
-    event_peak: f64,
     /// Contact events: time, tire, airborne after it.
     contacts: Vec<(f64, usize, bool)>,
-    /// Rider acceleration and tire forces at every event instant (1 + tires each).
+    /// Rider acceleration and tire forces at every event instant (1 + tires
+    /// each; one-sided limits, two per breakpoint).
     event_outs: Vec<f64>,
     /// The solver's smallest `F_lin` of each tire (unilateral runs), N.
     f_lin_min: Option<Vec<f64>>,
@@ -172,11 +167,11 @@ impl Collector {
     /// counted exactly instead), and the breakpoint limits.
     fn extreme(&self, i: usize, sign: f64) -> f64 {
         let f = &self.forces[i];
-        let at_events = if sign > 0.0 {
-            self.tmax[i]
-        } else {
-            -self.tmin[i]
-        };
+        let nt = self.forces.len();
+        let at_events = self
+            .event_outs
+            .chunks_exact(1 + nt)
+            .fold(f64::NEG_INFINITY, |m, e| m.max(sign * e[1 + i]));
         // The extreme value by a vectorisable reduction, then its first index.
         let top = f.iter().fold(f64::NEG_INFINITY, |m, &v| {
             let v = sign * v;
@@ -275,10 +270,7 @@ impl Observer for Collector {
             f.clear();
             f.reserve(n);
         }
-        self.tmax.iter_mut().for_each(|v| *v = f64::NEG_INFINITY);
-        self.tmin.iter_mut().for_each(|v| *v = f64::INFINITY);
         self.events_s.clear();
-        self.event_peak = 0.0;
         self.contacts.clear();
         self.event_outs.clear();
         self.f_lin_min = None;
@@ -289,18 +281,9 @@ impl Observer for Collector {
     }
 
     fn event(&mut self, t_s: f64, out: &[f64]) {
-        let nt = self.tmax.len();
+        let nt = self.forces.len();
         self.events_s.push(t_s);
         self.event_outs.extend_from_slice(&out[..1 + nt]);
-        self.event_peak = self.event_peak.max(out[0].abs());
-        for ((&f, hi), lo) in out[1..1 + nt]
-            .iter()
-            .zip(&mut self.tmax)
-            .zip(&mut self.tmin)
-        {
-            *hi = hi.max(f);
-            *lo = lo.min(f);
-        }
     }
 }
 
@@ -313,8 +296,6 @@ pub struct Kept {
     forces: Vec<Vec<f64>>,
     event_outs: Vec<f64>,
     events_s: Vec<f64>,
-    /// A wheel left the road in this run (the response is not affine).
-    pub hopped: bool,
     unilateral: bool,
 }
 
@@ -390,9 +371,6 @@ impl Evaluator {
                 forces: vec![Vec::new(); nt],
                 dt_s: model.dt_s,
                 events_s: Vec::new(),
-                tmax: vec![0.0; nt],
-                tmin: vec![0.0; nt],
-                event_peak: 0.0,
                 contacts: Vec::new(),
                 event_outs: Vec::new(),
                 f_lin_min: None,
@@ -430,7 +408,6 @@ impl Evaluator {
             forces: c.forces.clone(),
             event_outs: c.event_outs.clone(),
             events_s: c.events_s.clone(),
-            hopped: !c.contacts.is_empty(),
             unilateral: c.f_lin_min.is_some(),
         };
         Ok((self.metrics(n)?, kept))
@@ -461,20 +438,15 @@ impl Evaluator {
         c.events_s.clone_from(&a.events_s);
         c.contacts.clear();
         let nt = c.forces.len();
-        c.tmax.iter_mut().for_each(|v| *v = f64::NEG_INFINITY);
-        c.tmin.iter_mut().for_each(|v| *v = f64::INFINITY);
-        c.event_peak = 0.0;
-        for e in c.event_outs.chunks_exact(1 + nt) {
-            c.event_peak = c.event_peak.max(e[0].abs());
-            for i in 0..nt {
-                c.tmax[i] = c.tmax[i].max(e[1 + i]);
-                c.tmin[i] = c.tmin[i].min(e[1 + i]);
-            }
-        }
         c.f_lin_min = a.unilateral.then(|| {
             (0..nt)
                 .map(|i| {
-                    let lo = c.forces[i].iter().copied().fold(c.tmin[i], f64::min);
+                    let events = c.event_outs.chunks_exact(1 + nt).map(|e| e[1 + i]);
+                    let lo = c.forces[i]
+                        .iter()
+                        .copied()
+                        .chain(events)
+                        .fold(f64::INFINITY, f64::min);
                     c.static_n[i] + lo
                 })
                 .collect()
@@ -485,16 +457,16 @@ impl Evaluator {
     /// The MTVV of `a + w·(b − a)` for every w (a quadratic per sample of the
     /// running mean square; no filtering or spectrum per trial).
     pub fn mtvv_quadratic(&self, a: &Kept, b: &Kept) -> crate::comfort::metrics::QuadraticRms {
-        let pick = |k: &'_ Kept| -> Vec<f64> {
-            match self.weighted_at {
-                Some(i) => k.filtered[i].clone(),
-                None => k.rider.clone(),
+        fn pick(k: &Kept, at: Option<usize>) -> &[f64] {
+            match at {
+                Some(i) => &k.filtered[i],
+                None => &k.rider,
             }
-        };
-        let (wa, wb) = (pick(a), pick(b));
-        let d: Vec<f64> = wb.iter().zip(&wa).map(|(y, x)| y - x).collect();
+        }
+        let (wa, wb) = (pick(a, self.weighted_at), pick(b, self.weighted_at));
+        let d: Vec<f64> = wb.iter().zip(wa).map(|(y, x)| y - x).collect();
         crate::comfort::metrics::QuadraticRms::new(
-            &wa,
+            wa,
             &d,
             self.comfort.averaging,
             self.comfort.tau_s,
@@ -577,7 +549,11 @@ impl Evaluator {
             tire_max_force_n: tmax,
             tire_min_force_n: tmin,
             tire_static_force_n: c.static_n.clone(),
-            peak_rider_acceleration_m_s2: c.rider.iter().fold(c.event_peak, |m, v| m.max(v.abs())),
+            peak_rider_acceleration_m_s2: c
+                .rider
+                .iter()
+                .chain(c.event_outs.iter().step_by(1 + c.forces.len()))
+                .fold(0.0, |m, v| m.max(v.abs())),
             lift_off,
             tire_contact: tire_contact.into(),
             airborne_time_s: cs.airborne_time_s,

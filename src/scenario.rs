@@ -398,7 +398,7 @@ impl Scenario {
             ));
         }
         let background = roughness.map(|r| (r, self.seed.unwrap_or(1)));
-        Ok(Case {
+        let case = Case {
             vehicle,
             params,
             approach,
@@ -430,7 +430,9 @@ impl Scenario {
                 .transpose()?,
             dt_s: positive("--dt", self.dt_s.unwrap_or(0.001))?,
             comfort,
-        })
+        };
+        case.check_background()?;
+        Ok(case)
     }
 }
 
@@ -471,22 +473,21 @@ pub enum Approach {
 
 /// Whether a CSV is today's breakpoint form (header `x_m,z_m`, uneven, a
 /// repeated x a jump) rather than a measured profile of stations and tracks.
+/// Only the lines up to the first one that is neither blank nor a comment
+/// are read (the reader then reads the file once).
 fn is_breakpoint_csv(path: &Path) -> bool {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    if ext == "erd" {
+    use std::io::BufRead;
+    if crate::io::extension(path) == "erd" {
         return false;
     }
-    let Ok(text) = std::fs::read_to_string(path) else {
+    let Ok(file) = std::fs::File::open(path) else {
         // Let the reader report the file.
         return true;
     };
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    text.lines()
-        .map(str::trim)
+    std::io::BufReader::new(file)
+        .lines()
+        .map_while(|l| l.ok())
+        .map(|l| l.trim_start_matches('\u{feff}').trim().to_string())
         .find(|l| !l.is_empty() && !l.starts_with('#'))
         .is_none_or(|l| {
             let cells: Vec<&str> = l.split([',', ';']).map(str::trim).collect();
@@ -686,13 +687,18 @@ impl Case {
         out
     }
 
-    /// The road profile in road coordinates (with the background roughness).
-    pub fn profile(&self) -> Profile {
-        let p = match &self.approach {
+    /// The approach's profile without background roughness.
+    fn idealised_profile(&self) -> Profile {
+        match &self.approach {
             Approach::Step { step_m } => Profile::step(*step_m, self.deck_slope),
             Approach::Slab { slope, length_m } => Profile::slab(*slope, *length_m, self.deck_slope),
             Approach::Profile(_, p) => p.clone(),
-        };
+        }
+    }
+
+    /// The road profile in road coordinates (with the background roughness).
+    pub fn profile(&self) -> Profile {
+        let p = self.idealised_profile();
         match &self.background {
             Some((r, seed)) => self.with_background(p, r, *seed),
             None => p,
@@ -703,14 +709,10 @@ impl Case {
     /// of the ISO 8608 band, 1/2.83 m).
     pub const BACKGROUND_DX_M: f64 = 0.05;
 
-    /// `p` plus a random profile of `r` from `seed`, sampled every
-    /// [`Case::BACKGROUND_DX_M`] over the stretch the wheels travel.
-    fn with_background(
-        &self,
-        p: Profile,
-        r: &crate::roughness::synth::Roughness,
-        seed: u64,
-    ) -> Profile {
+    /// The first station and the number of samples of the background
+    /// roughness under `p`: every [`Case::BACKGROUND_DX_M`] over the stretch
+    /// the wheels travel.
+    fn background_stretch(&self, p: &Profile) -> (f64, usize) {
         let first = p.breaks.first().map_or(0.0, |b| b.x_m);
         let last = p.breaks.last().map_or(0.0, |b| b.x_m);
         let l = self.params.wheelbase_m();
@@ -722,10 +724,42 @@ impl Case {
             Direction::Down => (first - self.lead_in_m - 1.0, first + reach),
             Direction::Up => (last - reach, last + self.lead_in_m + 1.0),
         };
+        (x0, ((x1 - x0) / Case::BACKGROUND_DX_M).ceil() as usize + 1)
+    }
+
+    /// Refuses a background roughness longer than the synthesis makes.
+    fn check_background(&self) -> Result<()> {
+        if self.background.is_some() {
+            let (_, n) = self.background_stretch(&self.idealised_profile());
+            if n > crate::roughness::synth::MAX_SAMPLES {
+                return Err(Error::invalid(
+                    "--roughness",
+                    format!(
+                        "the wheels travel {:.0} km: too long for background roughness (at most {} km); shorten --duration",
+                        n as f64 * Case::BACKGROUND_DX_M / 1e3,
+                        crate::roughness::synth::MAX_SAMPLES as f64 * Case::BACKGROUND_DX_M / 1e3
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `p` plus a random profile of `r` from `seed` (see
+    /// [`Case::background_stretch`]; its length is checked when the case is
+    /// resolved).
+    fn with_background(
+        &self,
+        p: Profile,
+        r: &crate::roughness::synth::Roughness,
+        seed: u64,
+    ) -> Profile {
+        let (x0, n) = self.background_stretch(&p);
         let dx = Case::BACKGROUND_DX_M;
-        let n = ((x1 - x0) / dx).ceil() as usize + 1;
         match crate::roughness::synth::synthesize(r, n, dx, seed) {
             Ok(z) => p.plus_samples(x0, dx, &z),
+            // Only a stretch past the checked length fails: a case changed
+            // after resolving (a sweep's speed) to a run of over 5000 km.
             Err(_) => p,
         }
     }

@@ -276,9 +276,9 @@ impl Reference {
         jumps.sort_by(|a, b| a.0.total_cmp(&b.0));
         // Static equilibrium on the first level: every bounce DOF at its height.
         let mut y = DVector::zeros(2 * n + nf);
-        for (b, name) in mb.bodies.iter().zip(0..) {
-            let _ = name;
-            let idx = mb.dof_names().iter().position(|d| *d == b.bounce).unwrap();
+        let names = mb.dof_names();
+        for b in &mb.bodies {
+            let idx = names.iter().position(|d| *d == b.bounce).unwrap();
             y[idx] = heights[0];
         }
         let mut contact = vec![true; nt];

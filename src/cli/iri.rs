@@ -64,10 +64,7 @@ fn plot(
     path: &std::path::Path,
 ) -> Result<()> {
     use bridgebump::report::plot::{Chart, Series, write_chart};
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if !matches!(ext, "svg" | "png") {
-        anyhow::bail!("--plot: {} must end in .svg or .png", path.display());
-    }
+    let ext = bridgebump::io::extension(path);
     let us = u == units::System::Us;
     let (lf, lu) = if us { (1.0 / 0.3048, "ft") } else { (1.0, "m") };
     let (zf, zu) = if us {
@@ -78,15 +75,16 @@ fn plot(
     let (rf, ru) = if us { (63.36, "in/mi") } else { (1.0, "m/km") };
     let stem = path.with_extension("");
     let profile_path = std::path::PathBuf::from(format!("{}_profile.{ext}", stem.display()));
+    let stations: Vec<f64> = (0..p.len())
+        .map(|k| (p.start_m + k as f64 * p.dx_m) * lf)
+        .collect();
     let series: Vec<Series> = p
         .tracks
         .iter()
         .map(|t| Series {
             label: t.name.clone(),
             points: bridgebump::report::figures::decimate(
-                &(0..p.len())
-                    .map(|k| (p.start_m + k as f64 * p.dx_m) * lf)
-                    .collect::<Vec<_>>(),
+                &stations,
                 &t.z_m.iter().map(|z| z * zf).collect::<Vec<_>>(),
                 3000,
             ),
@@ -161,6 +159,9 @@ fn stretch_json(s: &Stretch, segment: bool) -> serde_json::Value {
 pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
     if let Some(p) = &c.output {
         bridgebump::io::check_output_path("--output", p)?;
+    }
+    if let Some(p) = &c.plot {
+        bridgebump::report::plot::check_chart_path("--plot", p)?;
     }
     let u = c.units.system()?;
     let mut p = MeasuredProfile::read(&c.input)?;

@@ -190,10 +190,7 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
                 bridgebump::io::check_output_path("--output", o)?;
             }
             if let Some(o) = &a.plot {
-                let ext = o.extension().and_then(|e| e.to_str()).unwrap_or("");
-                if !matches!(ext, "svg" | "png") {
-                    bail!("--plot: {} must end in .svg or .png", o.display());
-                }
+                bridgebump::report::plot::check_chart_path("--plot", o)?;
             }
             let p = MeasuredProfile::read(&a.input)?;
             p.validate("--input")?;

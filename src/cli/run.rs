@@ -98,15 +98,7 @@ pub(crate) fn print_summary(case: &Case, m: &RunMetrics, u: units::System) {
 
 /// The contact lines of a summary: the model, and each wheel's hops.
 pub(crate) fn print_contact(case: &Case, m: &RunMetrics, u: units::System) {
-    let envelope = match case.tire_envelope {
-        bridgebump::profile::Envelope::Point => "point contact".to_string(),
-        bridgebump::profile::Envelope::Footprint { length_m } => {
-            format!("footprint of {}", u.length(length_m, 3))
-        }
-        bridgebump::profile::Envelope::RollingCircle { radius_m } => {
-            format!("rolling circle of radius {}", u.length(radius_m, 3))
-        }
-    };
+    let envelope = case.tire_envelope.describe(|l| u.length(l, 3));
     outln!(
         "  tire contact:                 {}, {envelope}",
         m.tire_contact

@@ -60,15 +60,7 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
     use bridgebump::design::sweep::{header, row};
     use std::io::IsTerminal;
     if let Some(p) = &c.plot {
-        let ext = p
-            .extension()
-            .and_then(|e| e.to_str())
-            .unwrap_or("")
-            .to_ascii_lowercase();
-        if ext != "svg" && ext != "png" {
-            bail!("--plot: {} must end in .svg or .png", p.display());
-        }
-        bridgebump::io::check_output_path("--plot", p)?;
+        bridgebump::report::plot::check_chart_path("--plot", p)?;
     }
     if let Some(p) = &c.output {
         bridgebump::io::check_output_path("--output", p)?;

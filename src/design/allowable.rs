@@ -451,12 +451,7 @@ pub fn allowable(
     let (m0, k0) = ev.evaluate_kept(&with_unknown(case, unknown, 0.0).drive())?;
     let (m1, k1) = ev.evaluate_kept(&with_unknown(case, unknown, first).drive())?;
     sims += 2;
-    if opts.superposition
-        && !k0.hopped
-        && !k1.hopped
-        && !m0.lift_off_unilateral()
-        && !m1.lift_off_unilateral()
-    {
+    if opts.superposition && !m0.lift_off_unilateral() && !m1.lift_off_unilateral() {
         // Each trial's MTVV is the largest of a quadratic per sample; a
         // constant MTVV limit alone needs nothing else, other criteria (and a
         // limit curve's frequency) take the combined metrics.

@@ -213,12 +213,7 @@ impl MeasuredProfile {
 
     /// Reads a profile, by extension: `.erd` (text or binary ERD) or `.csv`.
     pub fn read(path: &std::path::Path) -> Result<MeasuredProfile> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .unwrap_or("")
-            .to_ascii_lowercase();
-        match ext.as_str() {
+        match crate::io::extension(path).as_str() {
             "erd" => erd::read(path),
             "csv" | "txt" => csv_format::read(path),
             _ => Err(Error::file(path, "a profile is read from .erd or .csv")),
@@ -228,12 +223,7 @@ impl MeasuredProfile {
     /// Writes a profile, by extension: `.erd` (text ERD, with `.bin` for
     /// binary: `NAME.erd` + `NAME.bin` when `binary`) or `.csv`.
     pub fn write(&self, path: &std::path::Path, binary: bool) -> Result<()> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .unwrap_or("")
-            .to_ascii_lowercase();
-        match ext.as_str() {
+        match crate::io::extension(path).as_str() {
             "erd" => erd::write(self, path, binary),
             "csv" => csv_format::write(self, path),
             _ => Err(Error::file(path, "a profile is written as .erd or .csv")),

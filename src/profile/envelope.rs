@@ -60,6 +60,17 @@ impl Envelope {
         }
     }
 
+    /// In words, with lengths formatted by `len` (e.g. `footprint of 0.3 m`).
+    pub fn describe(self, len: impl Fn(f64) -> String) -> String {
+        match self {
+            Envelope::Point => "point contact".to_string(),
+            Envelope::Footprint { length_m } => format!("footprint of {}", len(length_m)),
+            Envelope::RollingCircle { radius_m } => {
+                format!("rolling circle of radius {}", len(radius_m))
+            }
+        }
+    }
+
     /// The enveloped profile, tabulated to `tol_m` (see the module).
     pub fn apply_with(self, p: &Profile, tol_m: f64) -> Profile {
         match self {
@@ -78,20 +89,14 @@ impl Envelope {
 /// `∫ z dx` from the first breakpoint to `x` (the profile's exact integral:
 /// piecewise quadratic), with the prefix integrals `pre` at the breakpoints.
 fn integral(p: &Profile, pre: &[f64], x: f64) -> f64 {
-    let b = &p.breaks;
-    let i = b.partition_point(|br| br.x_m <= x);
-    if i == 0 {
-        let d = x - b[0].x_m;
-        return b[0].z_before_m * d + 0.5 * p.slope_before * d * d;
+    let j = p.piece_at(x);
+    let (x0, _, z0, slope) = p.piece(j);
+    if j == 0 {
+        let d = x - p.breaks[0].x_m;
+        return z0 * d + 0.5 * slope * d * d;
     }
-    let left = b[i - 1];
-    let d = x - left.x_m;
-    let slope = if i == b.len() {
-        p.slope_after
-    } else {
-        (b[i].z_before_m - left.z_after_m) / (b[i].x_m - left.x_m)
-    };
-    pre[i - 1] + left.z_after_m * d + 0.5 * slope * d * d
+    let d = x - x0;
+    pre[j - 1] + z0 * d + 0.5 * slope * d * d
 }
 
 fn prefix(p: &Profile) -> Vec<f64> {
@@ -155,18 +160,8 @@ pub fn footprint(p: &Profile, length_m: f64, tol_m: f64) -> Profile {
     // a whole number of intervals away): merge those that rounding separates.
     let merge = 1e-9 * length_m;
     knots.dedup_by(|a, b| (*a - *b).abs() <= merge);
-    let slope_at = |x: f64| {
-        // dz/dx at x (x is never a breakpoint here: the midpoint of a knot interval).
-        let b = &p.breaks;
-        let i = b.partition_point(|br| br.x_m <= x);
-        if i == 0 {
-            p.slope_before
-        } else if i == b.len() {
-            p.slope_after
-        } else {
-            (b[i].z_before_m - b[i - 1].z_after_m) / (b[i].x_m - b[i - 1].x_m)
-        }
-    };
+    // dz/dx at x (x is never a breakpoint here: the midpoint of a knot interval).
+    let slope_at = |x: f64| p.piece(p.piece_at(x)).3;
     let mut xs = Vec::with_capacity(knots.len() * 4);
     for w in knots.windows(2) {
         let (a, b) = (w[0], w[1]);
@@ -195,28 +190,6 @@ pub fn footprint(p: &Profile, length_m: f64, tol_m: f64) -> Profile {
 pub fn rolling_circle(p: &Profile, radius_m: f64, tol_m: f64) -> Profile {
     let r = radius_m;
     let b = &p.breaks;
-    let seg = |j: usize| -> (f64, f64, f64, f64) {
-        // Segment j (0: before the first break, n: after the last): x range, z at start, slope.
-        let n = b.len();
-        if j == 0 {
-            (f64::NEG_INFINITY, b[0].x_m, b[0].z_before_m, p.slope_before)
-        } else if j == n {
-            (
-                b[n - 1].x_m,
-                f64::INFINITY,
-                b[n - 1].z_after_m,
-                p.slope_after,
-            )
-        } else {
-            let (l, rr) = (b[j - 1], b[j]);
-            (
-                l.x_m,
-                rr.x_m,
-                l.z_after_m,
-                (rr.z_before_m - l.z_after_m) / (rr.x_m - l.x_m),
-            )
-        }
-    };
     let e = |x: f64| -> f64 {
         let (lo, hi) = (x - r, x + r);
         let j0 = b.partition_point(|br| br.x_m <= lo);
@@ -227,7 +200,7 @@ pub fn rolling_circle(p: &Profile, radius_m: f64, tol_m: f64) -> Profile {
         };
         let mut best = f64::NEG_INFINITY;
         for j in j0..=j1 {
-            let (xa, xb, za, m) = seg(j);
+            let (xa, xb, za, m) = p.piece(j);
             let xref = if xa.is_finite() { xa } else { xb };
             let zref = za;
             let line = |s: f64| zref + m * (s - xref);

@@ -303,6 +303,43 @@ impl Profile {
         }
     }
 
+    /// Straight piece `j` of the profile (0: before the first breakpoint,
+    /// `breaks.len()`: after the last): its x range (infinite at the open
+    /// ends), its height where it starts (at the first breakpoint for piece
+    /// 0) and its slope.
+    pub fn piece(&self, j: usize) -> (f64, f64, f64, f64) {
+        let b = &self.breaks;
+        let n = b.len();
+        if j == 0 {
+            (
+                f64::NEG_INFINITY,
+                b[0].x_m,
+                b[0].z_before_m,
+                self.slope_before,
+            )
+        } else if j >= n {
+            (
+                b[n - 1].x_m,
+                f64::INFINITY,
+                b[n - 1].z_after_m,
+                self.slope_after,
+            )
+        } else {
+            let (l, r) = (b[j - 1], b[j]);
+            (
+                l.x_m,
+                r.x_m,
+                l.z_after_m,
+                (r.z_before_m - l.z_after_m) / (r.x_m - l.x_m),
+            )
+        }
+    }
+
+    /// The index of the straight piece containing `x_m` (just after it at a breakpoint).
+    pub fn piece_at(&self, x_m: f64) -> usize {
+        self.breaks.partition_point(|br| br.x_m <= x_m)
+    }
+
     /// Height at `x_m` (right-continuous at jumps), m.
     pub fn height_m(&self, x_m: f64) -> f64 {
         let b = &self.breaks;

@@ -268,15 +268,7 @@ fn verdict(r: &RunRecord, allowable: Option<(&Criteria, &Allowable)>) -> String 
     } else {
         "linear (the paper's): the tire may pull on the road; a negative force means the wheel would leave it"
     };
-    let envelope = match r.case.tire_envelope {
-        crate::profile::Envelope::Point => "point contact (the paper's)".to_string(),
-        crate::profile::Envelope::Footprint { length_m } => {
-            format!("footprint: the road averaged over {length_m} m")
-        }
-        crate::profile::Envelope::RollingCircle { radius_m } => {
-            format!("rolling circle: the path of a wheel of radius {radius_m} m")
-        }
-    };
+    let envelope = r.case.tire_envelope.describe(|l| format!("{l} m"));
     let mut validity = vec![
         ("tire contact model".to_string(), contact_model.to_string()),
         ("tire envelope".to_string(), envelope),

@@ -315,13 +315,20 @@ pub fn write_chart_log(path: &Path, c: &Chart) -> Result<()> {
     write_svg_or_png(path, svg_string_log(c, (900, 560))?)
 }
 
+/// Checks, before any work, that `path` names a chart file (.svg or .png)
+/// that can be written; `flag` names the option.
+pub fn check_chart_path(flag: &str, path: &Path) -> Result<()> {
+    if !matches!(crate::io::extension(path).as_str(), "svg" | "png") {
+        return Err(Error::invalid(
+            flag,
+            format!("{} must end in .svg or .png", path.display()),
+        ));
+    }
+    crate::io::check_output_path(flag, path)
+}
+
 fn write_svg_or_png(path: &Path, svg: String) -> Result<()> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    match ext.as_str() {
+    match crate::io::extension(path).as_str() {
         "svg" => crate::io::write_atomic(path, |w| w.write_all(svg.as_bytes())),
         "png" => {
             let png = png_bytes(&svg)?;

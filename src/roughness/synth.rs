@@ -54,6 +54,9 @@ impl Roughness {
     }
 }
 
+/// The most samples [`synthesize`] makes (10⁸: 5000 km at 0.05 m).
+pub const MAX_SAMPLES: usize = 100_000_000;
+
 /// `n` samples at `dx_m` of a random profile of `r`, from `seed` (mean zero;
 /// periodic over n·dx).
 pub fn synthesize(r: &Roughness, n: usize, dx_m: f64, seed: u64) -> Result<Vec<f64>> {
@@ -65,7 +68,7 @@ pub fn synthesize(r: &Roughness, n: usize, dx_m: f64, seed: u64) -> Result<Vec<f
             "a profile needs at least two samples",
         ));
     }
-    if n > 100_000_000 {
+    if n > MAX_SAMPLES {
         return Err(Error::invalid(
             "--length",
             format!("{n} samples is over the limit of 1e8; lengthen --dx or shorten --length"),

@@ -8,7 +8,7 @@
 //! ([`super::contact`]).
 
 use super::contact::{self, TireContact, Watch, Window};
-use super::{Block, Config, Drive, MAX_SAMPLES, Model, Observer, Sample, Step, StepImpulse};
+use super::{Block, Config, Drive, MAX_SAMPLES, Model, Observer, Sample, StepImpulse};
 use super::{Timeline, modal};
 use crate::error::{Error, Result};
 use crate::vehicle::Contact;
@@ -114,7 +114,7 @@ fn set_inputs(cfg: &Config, w: &mut [f64], xi: &[f64], rate: &[f64], t0: f64, t:
     let nt = xi.len();
     let nz = w.len() - 2 * nt;
     for i in 0..nt {
-        if cfg.airborne & (1 << i) == 0 {
+        if cfg.airborne() & (1 << i) == 0 {
             w[nz + i] = xi[i] + rate[i] * (t - t0);
             w[nz + nt + i] = rate[i];
         } else {
@@ -122,6 +122,28 @@ fn set_inputs(cfg: &Config, w: &mut [f64], xi: &[f64], rate: &[f64], t0: f64, t:
             w[nz + nt + i] = 0.0;
         }
     }
+}
+
+/// The road under each tire at `t` from the heights `xi` at `t0` and their
+/// rates, m.
+#[inline]
+fn road_at(xi: &[f64], rate: &[f64], t0: f64, t: f64, out: &mut [f64]) {
+    for (o, (x, r)) in out.iter_mut().zip(xi.iter().zip(rate)) {
+        *o = x + r * (t - t0);
+    }
+}
+
+/// The state of `from` at a contact change (a take-off or landing with the
+/// road continuous, `road` under the tires) re-expressed in `to`: a roadway
+/// node reappearing under a landing wheel starts on the unloaded surface.
+fn switch_contact(from: &Config, to: &Config, z: &DVector<f64>, road: &[f64]) -> DVector<f64> {
+    let here = DVector::from_column_slice(road);
+    let start: Vec<f64> = road
+        .iter()
+        .zip(&from.landing_shift_m)
+        .map(|(r, s)| r + s)
+        .collect();
+    transfer_state(from, to, z, &here, &here, &start)
 }
 
 /// Turns the raw outputs `out` of `cfg` (rows on w) into the contact
@@ -137,12 +159,10 @@ fn contact_outputs(
     out: &mut [f64],
     g: &mut [f64],
 ) {
+    let air = cfg.airborne();
     for i in 0..p_n.len() {
-        if cfg.airborne & (1 << i) == 0 {
-            g[i] = p_n[i] + out[1 + i];
-        } else {
-            let (k, c) = cfg.landing_kc[i];
-            g[i] = p_n[i] + out[1 + i] + k * (road[i] + cfg.landing_shift_m[i]) + c * rate[i];
+        g[i] = p_n[i] + out[1 + i] + cfg.landing_road_n(i, road[i], rate[i]);
+        if air & (1 << i) != 0 {
             out[1 + i] = -p_n[i];
         }
     }
@@ -159,9 +179,8 @@ fn contact_g(cfg: &Config, w: &[f64], xi: f64, rate: f64, p: f64, i: usize) -> (
         g += row[c] * v;
         dg += drow[c] * v;
     }
-    if cfg.airborne & (1 << i) != 0 {
-        let (k, c) = cfg.landing_kc[i];
-        g += k * (xi + cfg.landing_shift_m[i]) + c * rate;
+    if let Some((k, _)) = cfg.landing_kc(i) {
+        g += cfg.landing_road_n(i, xi, rate);
         dg += k * rate;
     }
     (g, dg)
@@ -170,13 +189,11 @@ fn contact_g(cfg: &Config, w: &[f64], xi: f64, rate: f64, p: f64, i: usize) -> (
 /// A piece of a crossing: one configuration from `t_a` on, whose state at
 /// any later instant of the interval is a closed form of its state at `t_a`.
 struct Piece<'a> {
+    model: &'a Model,
     cfg: &'a Config,
     t_a: f64,
     /// `w = [z; u; u̇]` at `t_a`.
     w_a: &'a [f64],
-    /// The modal coordinates of z at `t_a` (modal configurations), computed
-    /// when an event is first located in the piece.
-    zeta_a: std::cell::OnceCell<Vec<f64>>,
     /// The interval's start and road heights and rates there.
     t0: f64,
     xi: &'a [f64],
@@ -185,7 +202,9 @@ struct Piece<'a> {
 }
 
 impl<'a> Piece<'a> {
+    #[allow(clippy::too_many_arguments)]
     fn new(
+        model: &'a Model,
         cfg: &'a Config,
         t_a: f64,
         w_a: &'a [f64],
@@ -195,10 +214,10 @@ impl<'a> Piece<'a> {
         p_n: &'a [f64],
     ) -> Piece<'a> {
         Piece {
+            model,
             cfg,
             t_a,
             w_a,
-            zeta_a: std::cell::OnceCell::new(),
             t0,
             xi,
             rate,
@@ -206,49 +225,17 @@ impl<'a> Piece<'a> {
         }
     }
 
-    /// The state z at `t` (≥ `t_a`), exactly: modal closed forms, or the
-    /// dense exponential of the step `t − t_a`.
+    /// The state z at `t` (≥ `t_a`), exactly: the configuration's partial
+    /// step of `t − t_a` from the piece start (modal closed forms, or the
+    /// dense exponential).
     fn state(&self, t: f64) -> Vec<f64> {
-        let cfg = self.cfg;
-        let (nz, nu) = (cfg.ss.nz(), cfg.ss.nu());
+        let nz = self.cfg.ss.nz();
         let h = t - self.t_a;
-        if h <= 0.0 {
-            return self.w_a[..nz].to_vec();
+        let mut z = self.w_a[..nz].to_vec();
+        if h > 0.0 {
+            self.cfg.partial_step(self.model, h, self.w_a, &mut z);
         }
-        match &cfg.modal {
-            Some(md) => {
-                let st = modal::ModalStep::analytic(&md.basis, &md.b_modal, h);
-                let mut zeta = self
-                    .zeta_a
-                    .get_or_init(|| {
-                        (&md.basis.vinv * DVector::from_column_slice(&self.w_a[..nz]))
-                            .iter()
-                            .copied()
-                            .collect()
-                    })
-                    .clone();
-                let s: Vec<f64> = (0..md.basis.np)
-                    .map(|p| {
-                        (0..nu)
-                            .map(|u| {
-                                st.g0[(p, u)] * self.w_a[nz + u]
-                                    + st.g1[(p, u)] * self.w_a[nz + nu + u]
-                            })
-                            .sum()
-                    })
-                    .collect();
-                st.advance(&mut zeta, &s);
-                (&md.basis.v * DVector::from_vec(zeta))
-                    .iter()
-                    .copied()
-                    .collect()
-            }
-            None => {
-                let mut z = vec![0.0; nz];
-                Step::new(&cfg.ss, h).apply(self.w_a, &mut z);
-                z
-            }
-        }
+        z
     }
 
     /// `w` at `t`.
@@ -265,9 +252,7 @@ impl<'a> Piece<'a> {
 
     /// The road under each tire at `t`, m.
     fn road(&self, t: f64, out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.xi[i] + self.rate[i] * (t - self.t0);
-        }
+        road_at(self.xi, self.rate, self.t0, t, out);
     }
 
     /// Contact function `G_i(t)` (N) and its time derivative (N/s).
@@ -286,7 +271,7 @@ impl<'a> Piece<'a> {
 
     /// The distance to tire i's next event (`±G_i`) and its derivative.
     fn h(&self, t: f64, i: usize) -> (f64, f64) {
-        let s = Watch::sign(self.cfg.airborne, i);
+        let s = Watch::sign(self.cfg.airborne(), i);
         let (g, dg) = self.g(t, i);
         (s * g, s * dg)
     }
@@ -308,7 +293,7 @@ impl<'a> Piece<'a> {
             } else {
                 let t_min = contact::minimum(|t| self.h(t, i).1, w.l_s, w.r_s, TOL_S);
                 let h_min = self.h(t_min, i).0;
-                let s = Watch::sign(self.cfg.airborne, i);
+                let s = Watch::sign(self.cfg.airborne(), i);
                 f_lin_min[i] = f_lin_min[i].min(s * h_min);
                 if h_min >= -eps_n[i] {
                     continue;
@@ -484,9 +469,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 .iter()
                 .zip(xi_prev.iter())
                 .all(|(a, b)| (a - b).abs() <= 1e-9);
-        if same {
-            cfg = model.config(cfg.mask);
-        } else {
+        if !same {
             let xi_new = DVector::from_column_slice(&xi);
             // Transition at t0 (docs/model.md §2): include → states (integrated
             // forces) held while ξ jumps, so the axle takes the damper's impulse;
@@ -512,7 +495,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                         xi_enc[i] = xi_new[i] - if include { jump.max(0.0) } else { 0.0 };
                         continue;
                     }
-                    let (kk, _) = cfg.landing_kc[i];
+                    let (kk, _) = cfg.landing_kc(i).expect("an airborne wheel");
                     let y: f64 = cfg
                         .ss
                         .axle_pos
@@ -569,7 +552,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 for (i, eps) in watch.eps_n.iter().enumerate() {
                     let xi_i = xi[i] + rate[i] * (t_a - t0);
                     let (g, dg) = contact_g(cfg, w, xi_i, rate[i], p_n[i], i);
-                    let s = Watch::sign(cfg.airborne, i);
+                    let s = Watch::sign(cfg.airborne(), i);
                     let (h, dh) = (s * g, s * dg);
                     if h < -eps || (h <= *eps && dh < 0.0 && t_a > t0) {
                         change |= 1 << i;
@@ -578,13 +561,8 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 if change != 0 {
                     air ^= change;
                     let new_cfg = model.config_for(pav | air << nt)?;
-                    for i in 0..nt {
-                        road[i] = xi[i] + rate[i] * (t_a - t0);
-                    }
-                    let here = DVector::from_column_slice(&road);
-                    let start: Vec<f64> =
-                        (0..nt).map(|i| road[i] + cfg.landing_shift_m[i]).collect();
-                    z = transfer_state(cfg, new_cfg, &z, &here, &here, &start);
+                    road_at(&xi, &rate, t0, t_a, &mut road);
+                    z = switch_contact(cfg, new_cfg, &z, &road);
                     for i in 0..nt {
                         if change & (1 << i) != 0 {
                             deferred.push((i, air & (1 << i) != 0));
@@ -600,15 +578,10 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             cur[..nz].copy_from_slice(z.as_slice());
             set_inputs(cfg, cur, &xi, &rate, t0, t_a);
             nxt[nz..].copy_from_slice(&cur[nz..]);
-            let road_at = |t: f64, road: &mut [f64]| {
-                for i in 0..nt {
-                    road[i] = xi[i] + rate[i] * (t - t0);
-                }
-            };
             if t_a > 0.0 {
                 // The right-hand limit at a breakpoint or event instant.
                 cfg.outputs.apply(cur, &mut out);
-                road_at(t_a, &mut road);
+                road_at(&xi, &rate, t0, t_a, &mut road);
                 if unilateral {
                     contact_outputs(cfg, &p_n, &road, &rate, &mut out, &mut g);
                 }
@@ -621,13 +594,14 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 anchor.clear();
                 anchor.extend_from_slice(cur);
             }
-            let piece = unilateral.then(|| Piece::new(cfg, t_a, &anchor, t0, &xi, &rate, &p_n));
+            let piece =
+                unilateral.then(|| Piece::new(model, cfg, t_a, &anchor, t0, &xi, &rate, &p_n));
             if let Some(p) = &piece {
                 for i in 0..nt {
                     (g[i], dg[i]) = p.g(t_a, i);
                     f_lin_min[i] = f_lin_min[i].min(g[i]);
                 }
-                watch.reset(t_a, &g, &dg, cfg.airborne);
+                watch.reset(t_a, &g, &dg, cfg.airborne());
             }
             let inside = |k: usize| {
                 let tk = k as f64 * dt;
@@ -651,7 +625,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 first = false;
                 t = tk;
                 cfg.outputs.apply(cur, &mut out);
-                road_at(tk, &mut road);
+                road_at(&xi, &rate, t0, tk, &mut road);
                 if let Some(p) = &piece {
                     contact_outputs(cfg, &p_n, &road, &rate, &mut out, &mut g);
                     if h > tol {
@@ -724,10 +698,8 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 }
                 // An airborne wheel's element force adds the road it would land on.
                 for i in 0..nt {
-                    if cfg.airborne & (1 << i) != 0 {
-                        let (kk, cc) = cfg.landing_kc[i];
-                        let xi_t = xi[i] + rate[i] * (t - t0) + cfg.landing_shift_m[i];
-                        o_a[1 + i] += kk * xi_t + cc * rate[i];
+                    if let Some((kk, _)) = cfg.landing_kc(i) {
+                        o_a[1 + i] += cfg.landing_road_n(i, xi[i] + rate[i] * (t - t0), rate[i]);
                         d_o[1 + i] += kk * rate[i] * dt;
                     }
                 }
@@ -780,10 +752,10 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                     if quiet {
                         // No event can lie in this block: the per-sample watch is skipped.
                         watch.skip(&ybuf, n_out, m, &p_n, (k + done + m - 1) as f64 * dt, dt);
-                        if cfg.airborne != 0 {
+                        if cfg.airborne() != 0 {
                             for y in ybuf.chunks_exact_mut(n_out).take(m) {
                                 for i in 0..nt {
-                                    if cfg.airborne & (1 << i) != 0 {
+                                    if cfg.airborne() & (1 << i) != 0 {
                                         y[1 + i] = -p_n[i];
                                     }
                                 }
@@ -796,7 +768,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                             for i in 0..nt {
                                 g[i] = p_n[i] + y[1 + i];
                                 f_lin_min[i] = f_lin_min[i].min(g[i]);
-                                if cfg.airborne & (1 << i) != 0 {
+                                if cfg.airborne() & (1 << i) != 0 {
                                     y[1 + i] = -p_n[i];
                                 }
                             }
@@ -864,7 +836,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                     windows.clear();
                     if !last {
                         cfg.outputs.apply(cur, &mut out);
-                        road_at(t1, &mut road);
+                        road_at(&xi, &rate, t0, t1, &mut road);
                         contact_outputs(cfg, &p_n, &road, &rate, &mut out, &mut g);
                         for i in 0..nt {
                             f_lin_min[i] = f_lin_min[i].min(g[i]);
@@ -894,11 +866,10 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 let w_e = p.w(t_e);
                 // The left-hand limit at the event (equal to the right-hand
                 // one: the force of the switching tire is zero).
-                let mut o = vec![0.0; n_out_all];
-                cfg.outputs.apply(&w_e, &mut o);
+                cfg.outputs.apply(&w_e, &mut out);
                 p.road(t_e, &mut road);
-                contact_outputs(cfg, &p_n, &road, &rate, &mut o, &mut g);
-                obs.event(t_e, &o);
+                contact_outputs(cfg, &p_n, &road, &rate, &mut out, &mut g);
+                obs.event(t_e, &out);
                 // Every tire at its zero moving across it switches (simultaneous events).
                 let mut change = 1usize << tire;
                 for i in 0..nt {
@@ -909,16 +880,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 }
                 air ^= change;
                 let new_cfg = model.config_for(pav | air << nt)?;
-                let here = DVector::from_column_slice(&road);
-                let start: Vec<f64> = (0..nt).map(|i| road[i] + cfg.landing_shift_m[i]).collect();
-                z = transfer_state(
-                    cfg,
-                    new_cfg,
-                    &DVector::from_column_slice(&w_e[..nz]),
-                    &here,
-                    &here,
-                    &start,
-                );
+                z = switch_contact(cfg, new_cfg, &DVector::from_column_slice(&w_e[..nz]), &road);
                 for i in 0..nt {
                     if change & (1 << i) != 0 {
                         obs.contact(t_e, i, air & (1 << i) != 0);
@@ -939,7 +901,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             if !last {
                 // The left-hand limit at the next breakpoint instant.
                 cfg.outputs.apply(cur, &mut out);
-                road_at(t1, &mut road);
+                road_at(&xi, &rate, t0, t1, &mut road);
                 if unilateral {
                     contact_outputs(cfg, &p_n, &road, &rate, &mut out, &mut g);
                 }
@@ -951,7 +913,13 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
             } else {
                 z = DVector::from_column_slice(&w[..nz]);
             }
-            road_at(t1.min(tl.duration_s), xi_prev.as_mut_slice());
+            road_at(
+                &xi,
+                &rate,
+                t0,
+                t1.min(tl.duration_s),
+                xi_prev.as_mut_slice(),
+            );
             break 'piece;
         }
     }

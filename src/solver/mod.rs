@@ -126,14 +126,9 @@ pub struct Config {
     pub outputs: discrete::Rows,
     /// Road offset per tire, m: `−P_static/k` on a compliant pavement.
     pub offset_m: Vec<f64>,
-    /// Which wheels are airborne (bit i: tire i).
-    pub airborne: usize,
     /// For an airborne wheel, the shift from the road as the solver sees it
     /// to the surface it lands on, m (`P/k` of a released roadway node, else 0).
     pub landing_shift_m: Vec<f64>,
-    /// For an airborne wheel, stiffness (N/m) and damping (N·s/m) of the
-    /// element it lands on; (0, 0) in contact.
-    pub landing_kc: Vec<(f64, f64)>,
     /// The output rows as a matrix (1 + tires) × nw.
     pub out_matrix: nalgebra::DMatrix<f64>,
     /// The time derivative of each tire's output row (tires × nw): with
@@ -157,6 +152,33 @@ pub struct ModalData {
 }
 
 impl Config {
+    /// Which wheels are airborne (bit i: tire i).
+    #[inline]
+    pub fn airborne(&self) -> usize {
+        self.mask >> self.contacts.len()
+    }
+
+    /// Stiffness (N/m) and damping (N·s/m) of the element airborne wheel `i`
+    /// would land on; `None` in contact.
+    #[inline]
+    pub fn landing_kc(&self, i: usize) -> Option<(f64, f64)> {
+        match self.contacts[i] {
+            Contact::Airborne { k_n_m, c_n_s_m } => Some((k_n_m, c_n_s_m)),
+            _ => None,
+        }
+    }
+
+    /// The part of airborne wheel `i`'s contact function that the road
+    /// gives, `k·(ξ + shift) + c·ξ̇` (N), for the road `road_m` and its rate
+    /// (docs/model.md §2.3); 0 in contact (the output row holds it all).
+    #[inline]
+    pub fn landing_road_n(&self, i: usize, road_m: f64, rate_m_s: f64) -> f64 {
+        match self.landing_kc(i) {
+            Some((k, c)) => k * (road_m + self.landing_shift_m[i]) + c * rate_m_s,
+            None => 0.0,
+        }
+    }
+
     /// Advances `w = [z; ξ0; ξ̇]` by a step of `h_s` (≤ dt, to or from a
     /// breakpoint instant) into `z_out`: in modal form by closed forms when
     /// the basis exists, else with the model's cached dense exponential.
@@ -429,23 +451,14 @@ impl Model {
                 b_modal,
             }
         });
-        let landing_kc = contacts
-            .iter()
-            .map(|c| match *c {
-                Contact::Airborne { k_n_m, c_n_s_m } => (k_n_m, c_n_s_m),
-                _ => (0.0, 0.0),
-            })
-            .collect();
         Ok(Config {
             mask: index,
-            airborne: index >> nt,
             contacts,
             ss,
             step,
             outputs,
             offset_m,
             landing_shift_m,
-            landing_kc,
             out_matrix: out_rows,
             rate_rows,
             modal,

@@ -265,10 +265,75 @@ fn phis(z: Complex<f64>) -> (Complex<f64>, Complex<f64>, Complex<f64>) {
     (ez, p1, (p1 - 1.0) * inv)
 }
 
+/// A 2×2 real matrix, row-major.
+type M2 = [[f64; 2]; 2];
+
+/// Multiplication by the complex number c on (x, y) = x + jy.
+fn complex_m2(c: Complex<f64>) -> M2 {
+    [[c.re, -c.im], [c.im, c.re]]
+}
+
+/// `m·(x, y)`.
+#[inline]
+fn mul_m2(m: &M2, x: f64, y: f64) -> (f64, f64) {
+    (m[0][0] * x + m[0][1] * y, m[1][0] * x + m[1][1] * y)
+}
+
+/// One block of the exact step of length h in modal coordinates: the
+/// transition `Φ = e^{Λh}` and the input integrals `Γ0 = ∫₀ʰ e^{Λτ}dτ`,
+/// `Γ1 = ∫₀ʰ (h − τ)·e^{Λτ}dτ` of a complex pair or a Jordan block acting on
+/// (ζ_p, ζ_q), or of a real mode at p (`q` None: only the `[0][0]` entries).
+struct BlockStep {
+    p: usize,
+    q: Option<usize>,
+    phi: M2,
+    g0: M2,
+    g1: M2,
+}
+
+/// The blocks of the step of length `h_s`: the one place its closed forms
+/// are written (a pair acts on ζ = x + jy as multiplication by μ = σ − jω:
+/// `e^{μh}`, `φ1(μh)·h`, `φ2(μh)·h²`; a Jordan block `[[0, 1], [0, 0]]` gives
+/// `[[1, h], [0, 1]]`, `[[h, h²/2], [0, h]]`, `[[h²/2, h³/6], [0, h²/2]]`).
+fn block_steps(m: &Modal, h_s: f64) -> impl Iterator<Item = BlockStep> + '_ {
+    let pairs = m.pairs.iter().enumerate().map(move |(i, &(s, w))| {
+        let (ez, p1, p2) = phis(Complex::new(s, -w) * h_s);
+        BlockStep {
+            p: 2 * i,
+            q: Some(2 * i + 1),
+            phi: complex_m2(ez),
+            g0: complex_m2(p1 * h_s),
+            g1: complex_m2(p2 * (h_s * h_s)),
+        }
+    });
+    let np = m.pairs.len();
+    let (h, h2, h3) = (h_s, h_s * h_s, h_s * h_s * h_s);
+    let jordan = (0..m.jordan).map(move |j| BlockStep {
+        p: 2 * (np + j),
+        q: Some(2 * (np + j) + 1),
+        phi: [[1.0, h], [0.0, 1.0]],
+        g0: [[h, 0.5 * h2], [0.0, h]],
+        g1: [[0.5 * h2, h3 / 6.0], [0.0, 0.5 * h2]],
+    });
+    let first_real = 2 * (np + m.jordan);
+    let reals = m.reals.iter().enumerate().map(move |(k, &r)| {
+        let (ez, p1, p2) = phis(Complex::new(r * h_s, 0.0));
+        let one = |v: f64| [[v, 0.0], [0.0, 0.0]];
+        BlockStep {
+            p: first_real + k,
+            q: None,
+            phi: one(ez.re),
+            g0: one(p1.re * h_s),
+            g1: one(p2.re * h_s * h_s),
+        }
+    });
+    pairs.chain(jordan).chain(reals)
+}
+
 /// Advances modal coordinates `zeta` in place by the exact step of length
 /// `h_s` with inputs `u + urate·t` (`bm`: B in modal coordinates, np × nu):
-/// the closed forms of [`ModalStep::analytic`] applied at once, without
-/// building the step's matrices (a partial step to or from an event).
+/// the blocks of [`block_steps`] applied at once, without building the
+/// step's matrices (a partial step to or from an event).
 pub fn advance_exact(
     m: &Modal,
     bm: &DMatrix<f64>,
@@ -279,7 +344,8 @@ pub fn advance_exact(
 ) {
     let np = bm.nrows();
     let cols = bm.as_slice();
-    let input = |p: usize| -> (f64, f64) {
+    let input = |p: Option<usize>| -> (f64, f64) {
+        let Some(p) = p else { return (0.0, 0.0) };
         let (mut a, mut b) = (0.0, 0.0);
         for (j, (uj, rj)) in u.iter().zip(urate).enumerate() {
             let c = cols[j * np + p];
@@ -288,36 +354,17 @@ pub fn advance_exact(
         }
         (a, b)
     };
-    for (i, &(s, w)) in m.pairs.iter().enumerate() {
-        let (p, q) = (2 * i, 2 * i + 1);
-        let (ez, p1, p2) = phis(Complex::new(s, -w) * h_s);
-        let (up, rp) = input(p);
-        let (uq, rq) = input(q);
-        let (bu, br) = (Complex::new(up, uq), Complex::new(rp, rq));
-        let z = ez * Complex::new(zeta[p], zeta[q]) + p1 * bu * h_s + p2 * br * (h_s * h_s);
-        zeta[p] = z.re;
-        zeta[q] = z.im;
-    }
-    for j in 0..m.jordan {
-        let (p, q) = (2 * (m.pairs.len() + j), 2 * (m.pairs.len() + j) + 1);
-        let (up, rp) = input(p);
-        let (uq, rq) = input(q);
-        let h = h_s;
-        let x = zeta[p]
-            + h * zeta[q]
-            + h * up
-            + 0.5 * h * h * uq
-            + 0.5 * h * h * rp
-            + h * h * h / 6.0 * rq;
-        let y = zeta[q] + h * uq + 0.5 * h * h * rq;
-        zeta[p] = x;
-        zeta[q] = y;
-    }
-    for (k, &r) in m.reals.iter().enumerate() {
-        let i = 2 * (m.pairs.len() + m.jordan) + k;
-        let (ez, p1, p2) = phis(Complex::new(r * h_s, 0.0));
-        let (ui, ri) = input(i);
-        zeta[i] = ez.re * zeta[i] + p1.re * h_s * ui + p2.re * h_s * h_s * ri;
+    for blk in block_steps(m, h_s) {
+        let (up, rp) = input(Some(blk.p));
+        let (uq, rq) = input(blk.q);
+        let y = blk.q.map_or(0.0, |q| zeta[q]);
+        let (x0, y0) = mul_m2(&blk.phi, zeta[blk.p], y);
+        let (x1, y1) = mul_m2(&blk.g0, up, uq);
+        let (x2, y2) = mul_m2(&blk.g1, rp, rq);
+        zeta[blk.p] = x0 + x1 + x2;
+        if let Some(q) = blk.q {
+            zeta[q] = y0 + y1 + y2;
+        }
     }
 }
 
@@ -354,48 +401,25 @@ impl ModalStep {
         let mut beta = vec![0.0; np];
         let mut g0 = DMatrix::zeros(np, nu);
         let mut g1 = DMatrix::zeros(np, nu);
-        for (i, &(s, w)) in m.pairs.iter().enumerate() {
-            let (p, q) = (2 * i, 2 * i + 1);
-            let mu = Complex::new(s, -w);
-            let (ez, p1, p2) = phis(mu * h_s);
-            // Multiplication by e = a + jb on (x, y): x' = a x − b y, y' = b x + a y.
-            alpha[p] = ez.re;
-            beta[p] = -ez.im;
-            alpha[q] = ez.re;
-            beta[q] = ez.im;
-            for u in 0..nu {
-                let b = Complex::new(bm[(p, u)], bm[(q, u)]);
-                let c0 = p1 * b * h_s;
-                let c1 = p2 * b * h_s * h_s;
-                g0[(p, u)] = c0.re;
-                g0[(q, u)] = c0.im;
-                g1[(p, u)] = c1.re;
-                g1[(q, u)] = c1.im;
+        // ζ'_p = α_p ζ_p + β_p ζ_q, ζ'_q = β_q ζ_p + α_q ζ_q.
+        for blk in block_steps(m, h_s) {
+            let p = blk.p;
+            alpha[p] = blk.phi[0][0];
+            beta[p] = blk.phi[0][1];
+            if let Some(q) = blk.q {
+                alpha[q] = blk.phi[1][1];
+                beta[q] = blk.phi[1][0];
             }
-        }
-        for j in 0..m.jordan {
-            // e^{Λh} = [[1, h], [0, 1]]; Γ0 = [[h, h²/2], [0, h]]·b and
-            // Γ1 = [[h²/2, h³/6], [0, h²/2]]·b (the integrals of e^{Λτ} and (h − τ)·e^{Λτ}).
-            let (p, q) = (2 * (m.pairs.len() + j), 2 * (m.pairs.len() + j) + 1);
-            alpha[p] = 1.0;
-            beta[p] = h_s;
-            alpha[q] = 1.0;
-            beta[q] = 0.0;
             for u in 0..nu {
-                let (bp, bq) = (bm[(p, u)], bm[(q, u)]);
-                g0[(p, u)] = h_s * bp + 0.5 * h_s * h_s * bq;
-                g0[(q, u)] = h_s * bq;
-                g1[(p, u)] = 0.5 * h_s * h_s * bp + h_s * h_s * h_s / 6.0 * bq;
-                g1[(q, u)] = 0.5 * h_s * h_s * bq;
-            }
-        }
-        for (k, &r) in m.reals.iter().enumerate() {
-            let i = 2 * (m.pairs.len() + m.jordan) + k;
-            let (ez, p1, p2) = phis(Complex::new(r * h_s, 0.0));
-            alpha[i] = ez.re;
-            for u in 0..nu {
-                g0[(i, u)] = p1.re * h_s * bm[(i, u)];
-                g1[(i, u)] = p2.re * h_s * h_s * bm[(i, u)];
+                let bq = blk.q.map_or(0.0, |q| bm[(q, u)]);
+                let (a0, b0) = mul_m2(&blk.g0, bm[(p, u)], bq);
+                let (a1, b1) = mul_m2(&blk.g1, bm[(p, u)], bq);
+                g0[(p, u)] = a0;
+                g1[(p, u)] = a1;
+                if let Some(q) = blk.q {
+                    g0[(q, u)] = b0;
+                    g1[(q, u)] = b1;
+                }
             }
         }
         ModalStep {
