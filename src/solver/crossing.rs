@@ -54,7 +54,28 @@ fn transfer_state(
     xi_encode: &DVector<f64>,
     node_start_m: &[f64],
 ) -> DVector<f64> {
-    let mut z_to = transfer_vehicle_state(from, to, z, xi_from, xi_encode, node_start_m);
+    let (q, vm) = from.ss.decode(z, xi_from);
+    let mut z_to = if from.contacts == to.contacts {
+        to.ss.encode(&q, &vm, xi_encode)
+    } else {
+        let nv = from.ss.dof_names.len() - node_count(&from.contacts);
+        let mut q_to = DVector::zeros(to.ss.dof_names.len());
+        q_to.rows_mut(0, nv).copy_from(&q.rows(0, nv));
+        let (mut k_from, mut k_to) = (nv, nv);
+        for (i, (cf, ct)) in from.contacts.iter().zip(&to.contacts).enumerate() {
+            let had = matches!(cf, Contact::Node { .. });
+            let has = matches!(ct, Contact::Node { .. });
+            if has {
+                q_to[k_to] = if had { q[k_from] } else { node_start_m[i] };
+                k_to += 1;
+            }
+            if had {
+                k_from += 1;
+            }
+        }
+        // Vehicle massive DOFs are the same set in every configuration.
+        to.ss.encode(&q_to, &vm, xi_encode)
+    };
     let nf = to.ss.n_filter;
     if nf > 0 {
         let z0 = to.ss.nz() - nf;
@@ -67,38 +88,6 @@ fn transfer_state(
         );
     }
     z_to
-}
-
-fn transfer_vehicle_state(
-    from: &Config,
-    to: &Config,
-    z: &DVector<f64>,
-    xi_from: &DVector<f64>,
-    xi_encode: &DVector<f64>,
-    node_start_m: &[f64],
-) -> DVector<f64> {
-    let (q, vm) = from.ss.decode(z, xi_from);
-    if from.contacts == to.contacts {
-        return to.ss.encode(&q, &vm, xi_encode);
-    }
-    let nv = from.ss.dof_names.len() - node_count(&from.contacts);
-    let n_to = to.ss.dof_names.len();
-    let mut q_to = DVector::zeros(n_to);
-    q_to.rows_mut(0, nv).copy_from(&q.rows(0, nv));
-    let (mut k_from, mut k_to) = (nv, nv);
-    for (i, (cf, ct)) in from.contacts.iter().zip(&to.contacts).enumerate() {
-        let had = matches!(cf, Contact::Node { .. });
-        let has = matches!(ct, Contact::Node { .. });
-        if has {
-            q_to[k_to] = if had { q[k_from] } else { node_start_m[i] };
-            k_to += 1;
-        }
-        if had {
-            k_from += 1;
-        }
-    }
-    // Vehicle massive DOFs are the same set in every configuration.
-    to.ss.encode(&q_to, &vm, xi_encode)
 }
 
 fn node_count(c: &[Contact]) -> usize {
