@@ -20,6 +20,7 @@
 //! assert!(m.mtvv_m_s2 > 0.0 && m.frequency_hz > 0.5);
 //! ```
 
+pub mod assess;
 pub mod comfort;
 pub mod design;
 pub mod error;

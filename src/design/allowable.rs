@@ -371,16 +371,37 @@ fn brent(
 
 /// Brackets the root of `g` by doubling from `first` up to `bound` (g(0)
 /// must be < 0), then [`brent`]; `what` names the unknown in messages.
+/// With `g(0) ≥ 0` and a `lower` bound below 0, the largest x in
+/// `[lower, 0]` with g ≤ 0 instead: eight equal trials down from 0 find the
+/// first satisfied one, then [`brent`] between it and the trial above.
 fn bracket_and_solve(
     g: &mut dyn FnMut(f64) -> Result<(f64, Governing)>,
     first: f64,
     bound: f64,
+    lower: f64,
     what: &str,
     criteria: &Criteria,
     rel_tol: f64,
 ) -> Result<f64> {
     let (g0, gov0) = g(0.0)?;
     if g0 >= 0.0 {
+        if lower < 0.0 {
+            const TRIALS: usize = 8;
+            let (mut above, mut g_above) = (0.0, g0);
+            for k in 1..=TRIALS {
+                let x = lower * k as f64 / TRIALS as f64;
+                let gx = g(x)?.0;
+                if gx < 0.0 {
+                    return brent(&mut |x| Ok(g(x)?.0), (x, gx), (above, g_above), rel_tol);
+                }
+                (above, g_above) = (x, gx);
+            }
+            return Err(Error::NoSolution(format!(
+                "the {} criterion is not met even with {:.1} mm of {what} removed",
+                gov0.name(),
+                -lower * 1e3
+            )));
+        }
         return Err(Error::NoSolution(format!(
             "even with no {what} the {} criterion is not met (the deck slope or roadway alone exceeds the limit)",
             gov0.name()
@@ -404,52 +425,62 @@ fn bracket_and_solve(
     brent(&mut |x| Ok(g(x)?.0), (lo, g_lo), (hi, g_hi), rel_tol)
 }
 
-/// Finds the allowable step (Case I) or slab slope (Case II) of `case`
-/// under `criteria`, using `ev` (built from `case.model()`) for every trial.
-///
-/// The margin g(x) = max over criteria of (value/limit − 1) is bracketed by
-/// doubling from a first trial (10 mm, or slope 0.005) up to a bound (1 m, or
-/// slope 0.5), then Brent's method finds g = 0 to `opts.rel_tol`.
-///
-/// By superposition first (docs/model.md §5.1): the response is affine in
-/// the settlement x when no wheel leaves the road, so two simulations (x = 0
-/// and the first trial) give every trial's signals as their weighted sum and
-/// the search runs on them; one simulation at the answer checks it (the same
-/// margin to 1e-9 and no take-off). Otherwise — a wheel hops, or the check
-/// differs — the full search runs on simulations. `method` says which.
-pub fn allowable(
-    case: &Case,
+/// A one-unknown family of crossings for [`solve`]: the drive at each value
+/// x of the unknown, the response affine in x while no wheel leaves the road
+/// (every drive has the same breakpoints and samples).
+pub struct Family<'a> {
+    /// The drive at x.
+    pub drive_at: &'a dyn Fn(f64) -> crate::solver::Drive,
+    /// The first trial above 0 (its doubling brackets the root).
+    pub first: f64,
+    /// The largest x tried before giving up.
+    pub bound: f64,
+    /// The smallest x tried when x = 0 already fails (0: none).
+    pub lower: f64,
+    /// The unknown's name in messages ("step", "settlement").
+    pub what: &'a str,
+}
+
+/// The answer of [`solve`].
+#[derive(Debug, Clone)]
+pub struct Solution {
+    /// The largest x with every criterion met, in the unknown's units.
+    pub x: f64,
+    /// The binding criterion at x.
+    pub governing: Governing,
+    /// The metrics at x (a simulation).
+    pub metrics: RunMetrics,
+    /// The metrics at x = 0 (a simulation).
+    pub at_zero: RunMetrics,
+    /// Full simulations run.
+    pub simulations: usize,
+    /// `superposition` or `root_finder`.
+    pub method: &'static str,
+}
+
+/// The largest x of `family` for which every criterion holds (docs/model.md
+/// §5, §5.1): by superposition first — two simulations (x = 0 and the first
+/// trial) give every trial's signals as their weighted sum, and one
+/// simulation at the answer checks it (the same margin to 1e-9 and no
+/// take-off) — else, when a wheel hops or the check differs, by the root
+/// finder on a simulation per trial. With x = 0 failing, the answer is the
+/// largest x in `[family.lower, 0]` that meets them (an error without one).
+pub fn solve(
+    family: &Family,
     criteria: &Criteria,
     ev: &mut Evaluator,
     opts: SearchOptions,
-) -> Result<Allowable> {
-    let unknown = unknown_of(case)?;
-    let (first, bound, what) = match unknown {
-        Unknown::Step => (0.01, 1.0, "step"),
-        Unknown::SlabSlope => (0.005, 0.5, "slab slope"),
-    };
-    let answer = |x: f64, governing: Governing, metrics: RunMetrics, sims: usize, method: &str| {
-        let (step, slope, settlement) = match (unknown, &case.approach) {
-            (Unknown::Step, _) => (Some(x), None, None),
-            (Unknown::SlabSlope, Approach::Slab { length_m, .. }) => {
-                (None, Some(x), Some(x * length_m))
-            }
-            (Unknown::SlabSlope, _) => (None, Some(x), None),
-        };
-        Allowable {
-            allowable_step_m: step,
-            allowable_slope: slope,
-            allowable_settlement_m: settlement,
-            governing,
-            metrics,
-            simulations: sims,
-            method: method.to_string(),
-        }
-    };
-    // Superposition.
+) -> Result<Solution> {
+    let Family {
+        drive_at,
+        first,
+        bound,
+        lower,
+        what,
+    } = *family;
     let mut sims = 0usize;
-    let (m0, k0) = ev.evaluate_kept(&with_unknown(case, unknown, 0.0).drive())?;
-    let (m1, k1) = ev.evaluate_kept(&with_unknown(case, unknown, first).drive())?;
+    let (m0, k0) = ev.evaluate_kept(&drive_at(0.0))?;
+    let (m1, k1) = ev.evaluate_kept(&drive_at(first))?;
     sims += 2;
     if opts.superposition && !m0.lift_off_unilateral() && !m1.lift_off_unilateral() {
         // Each trial's MTVV is the largest of a quadratic per sample; a
@@ -470,18 +501,37 @@ pub fn allowable(
                 }
             }
         };
-        let x = bracket_and_solve(&mut cheap, first, bound, what, criteria, opts.rel_tol)?;
-        let predicted = cheap(x)?.0;
-        let m = ev.evaluate(&with_unknown(case, unknown, x).drive())?;
-        sims += 1;
-        let (g, governing) = criteria.margin(&m);
-        if (g - predicted).abs() <= 1e-9 && !m.lift_off_unilateral() {
-            return Ok(answer(x, governing, m, sims, "superposition"));
+        let solved = bracket_and_solve(
+            &mut cheap,
+            first,
+            bound,
+            lower,
+            what,
+            criteria,
+            opts.rel_tol,
+        );
+        // Only an answer that checks is taken; any other outcome (no answer
+        // on the superposed signals included) goes to the full search.
+        if let Ok(x) = solved {
+            let predicted = cheap(x)?.0;
+            let m = ev.evaluate(&drive_at(x))?;
+            sims += 1;
+            let (g, governing) = criteria.margin(&m);
+            if (g - predicted).abs() <= 1e-9 && !m.lift_off_unilateral() {
+                return Ok(Solution {
+                    x,
+                    governing,
+                    metrics: m,
+                    at_zero: m0,
+                    simulations: sims,
+                    method: "superposition",
+                });
+            }
         }
     }
     // The full search on simulations (the two runs above count).
     let mut memo: Vec<(f64, Governing, RunMetrics)> = Vec::new();
-    for (x, m) in [(0.0, m0), (first, m1)] {
+    for (x, m) in [(0.0, m0.clone()), (first, m1)] {
         let gov = criteria.margin(&m).1;
         memo.push((x, gov, m));
     }
@@ -496,18 +546,75 @@ pub fn allowable(
             )));
         }
         sims += 1;
-        let m = ev.evaluate(&with_unknown(case, unknown, x).drive())?;
+        let m = ev.evaluate(&drive_at(x))?;
         let (g, gov) = criteria.margin(&m);
         memo.push((x, gov, m));
         Ok((g, gov))
     };
-    let x = bracket_and_solve(&mut full, first, bound, what, criteria, opts.rel_tol)?;
+    let x = bracket_and_solve(&mut full, first, bound, lower, what, criteria, opts.rel_tol)?;
     let (_, governing, metrics) = memo
         .iter()
         .find(|(mx, _, _)| *mx == x)
         .cloned()
         .expect("the answer was simulated");
-    Ok(answer(x, governing, metrics, sims, "root_finder"))
+    Ok(Solution {
+        x,
+        governing,
+        metrics,
+        at_zero: m0,
+        simulations: sims,
+        method: "root_finder",
+    })
+}
+
+/// Finds the allowable step (Case I) or slab slope (Case II) of `case`
+/// under `criteria`, using `ev` (built from `case.model()`) for every trial.
+///
+/// The margin g(x) = max over criteria of (value/limit − 1) is bracketed by
+/// doubling from a first trial (10 mm, or slope 0.005) up to a bound (1 m, or
+/// slope 0.5), then Brent's method finds g = 0 to `opts.rel_tol`, by
+/// superposition where the response is affine in x (see [`solve`]);
+/// `method` says how.
+pub fn allowable(
+    case: &Case,
+    criteria: &Criteria,
+    ev: &mut Evaluator,
+    opts: SearchOptions,
+) -> Result<Allowable> {
+    let unknown = unknown_of(case)?;
+    let (first, bound, what) = match unknown {
+        Unknown::Step => (0.01, 1.0, "step"),
+        Unknown::SlabSlope => (0.005, 0.5, "slab slope"),
+    };
+    let drive_at = |x: f64| with_unknown(case, unknown, x).drive();
+    let s = solve(
+        &Family {
+            drive_at: &drive_at,
+            first,
+            bound,
+            lower: 0.0,
+            what,
+        },
+        criteria,
+        ev,
+        opts,
+    )?;
+    let (step, slope, settlement) = match (unknown, &case.approach) {
+        (Unknown::Step, _) => (Some(s.x), None, None),
+        (Unknown::SlabSlope, Approach::Slab { length_m, .. }) => {
+            (None, Some(s.x), Some(s.x * length_m))
+        }
+        (Unknown::SlabSlope, _) => (None, Some(s.x), None),
+    };
+    Ok(Allowable {
+        allowable_step_m: step,
+        allowable_slope: slope,
+        allowable_settlement_m: settlement,
+        governing: s.governing,
+        metrics: s.metrics,
+        simulations: s.simulations,
+        method: s.method.to_string(),
+    })
 }
 
 /// The case at its allowable value: the step or slab slope replaced by the

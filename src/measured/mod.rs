@@ -23,29 +23,7 @@ pub fn drive_profile(
     to_m: Option<f64>,
 ) -> Result<(String, crate::profile::Profile)> {
     m.validate("--profile")?;
-    let lr = m.track("left").ok().zip(m.track("right").ok());
-    let want = track.map(str::to_ascii_lowercase);
-    let (name, z): (String, Vec<f64>) = match (want.as_deref(), lr) {
-        (Some("mean"), Some((l, r))) | (None, Some((l, r))) => (
-            format!("mean of {} and {}", l.name, r.name),
-            l.z_m
-                .iter()
-                .zip(&r.z_m)
-                .map(|(a, b)| 0.5 * (a + b))
-                .collect(),
-        ),
-        (Some("mean"), None) => {
-            return Err(Error::invalid(
-                "--track",
-                "'mean' needs a left and a right track; name one of the tracks",
-            ));
-        }
-        (Some(n), _) => {
-            let t = m.track(n)?;
-            (t.name.clone(), t.z_m.clone())
-        }
-        (None, None) => (m.tracks[0].name.clone(), m.tracks[0].z_m.clone()),
-    };
+    let (name, z) = track_heights(m, track)?;
     let last = m.start_m + m.length_m();
     let from = from_m.unwrap_or(m.start_m);
     let to = to_m.unwrap_or(last);
@@ -75,6 +53,35 @@ pub fn drive_profile(
     }
     let p = crate::profile::Profile::from_points(&pts, "--profile")?;
     Ok((name, p))
+}
+
+/// The heights of the track a vehicle drives: `track` (a name, `left`,
+/// `right` or `mean` of the two; default the mean of left and right when
+/// both exist, else the first track). Returns its name and heights, m.
+pub fn track_heights(m: &MeasuredProfile, track: Option<&str>) -> Result<(String, Vec<f64>)> {
+    let lr = m.track("left").ok().zip(m.track("right").ok());
+    let want = track.map(str::to_ascii_lowercase);
+    Ok(match (want.as_deref(), lr) {
+        (Some("mean"), Some((l, r))) | (None, Some((l, r))) => (
+            format!("mean of {} and {}", l.name, r.name),
+            l.z_m
+                .iter()
+                .zip(&r.z_m)
+                .map(|(a, b)| 0.5 * (a + b))
+                .collect(),
+        ),
+        (Some("mean"), None) => {
+            return Err(Error::invalid(
+                "--track",
+                "'mean' needs a left and a right track; name one of the tracks",
+            ));
+        }
+        (Some(n), _) => {
+            let t = m.track(n)?;
+            (t.name.clone(), t.z_m.clone())
+        }
+        (None, None) => (m.tracks[0].name.clone(), m.tracks[0].z_m.clone()),
+    })
 }
 
 /// A length unit as profile files name it, with its size in metres.

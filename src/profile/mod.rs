@@ -303,6 +303,43 @@ impl Profile {
         }
     }
 
+    /// Height just before `x_m` (left-continuous at jumps), m.
+    pub fn height_before_m(&self, x_m: f64) -> f64 {
+        match self.breaks.binary_search_by(|b| b.x_m.total_cmp(&x_m)) {
+            Ok(i) => self.breaks[i].z_before_m,
+            Err(_) => self.height_m(x_m),
+        }
+    }
+
+    /// `self + w·other` on the union of both breakpoint sets (every
+    /// breakpoint of either kept, whatever `w`, so the sum for any `w` has
+    /// the same breakpoints: docs/model.md §8); slopes beyond the ends add,
+    /// the pavement is `self`'s.
+    pub fn plus(&self, other: &Profile, w: f64) -> Profile {
+        let mut xs: Vec<f64> = self
+            .breaks
+            .iter()
+            .chain(&other.breaks)
+            .map(|b| b.x_m)
+            .collect();
+        xs.sort_by(f64::total_cmp);
+        xs.dedup();
+        let breaks = xs
+            .iter()
+            .map(|&x| Break {
+                x_m: x,
+                z_before_m: self.height_before_m(x) + w * other.height_before_m(x),
+                z_after_m: self.height_m(x) + w * other.height_m(x),
+            })
+            .collect();
+        Profile {
+            breaks,
+            slope_before: self.slope_before + w * other.slope_before,
+            slope_after: self.slope_after + w * other.slope_after,
+            pavement_from_x_m: self.pavement_from_x_m,
+        }
+    }
+
     /// Straight piece `j` of the profile (0: before the first breakpoint,
     /// `breaks.len()`: after the last): its x range (infinite at the open
     /// ends), its height where it starts (at the first breakpoint for piece

@@ -1,0 +1,816 @@
+//! Assessing an existing bridge end from a measured profile (docs/model.md
+//! §8): the roughness indices near the joint, the vehicle response at the
+//! speeds and vehicles asked for, the equivalent idealised approach (the
+//! paper's step and slab, fitted), and the remaining allowable settlement —
+//! how much more settlement of a chosen shape the measured approach can take
+//! before a ride criterion fails, found with the allowable solver.
+//!
+//! Coordinates: x is measured from the joint, positive away from the bridge
+//! (the model's road coordinates, docs/model.md §2), whichever side of the
+//! joint the deck lies on in station order; `down` leaves the bridge.
+
+pub mod fit;
+
+use crate::design::allowable::{Family, Solution, dynamic_load_factor, solve};
+use crate::design::{Criteria, Governing, SearchOptions};
+use crate::error::{Error, Result};
+use crate::measured::{MeasuredProfile, Track};
+use crate::profile::{Direction, Envelope, Profile};
+use crate::scenario::Case;
+use crate::solver::Drive;
+use crate::vehicle::VehicleKind;
+
+pub use fit::ShapeFit;
+
+/// On which side of a joint, in station order, the bridge deck lies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    /// At smaller stations (the profile runs off the bridge).
+    Before,
+    /// At larger stations (the profile runs onto the bridge).
+    After,
+}
+
+impl Side {
+    /// Parses `before` or `after`; `what` names the flag.
+    pub fn parse(what: &str, s: &str) -> Result<Side> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "before" => Ok(Side::Before),
+            "after" => Ok(Side::After),
+            _ => Err(Error::invalid(
+                what,
+                format!("'{s}': the bridge lies 'before' or 'after' the joint (in station order)"),
+            )),
+        }
+    }
+
+    /// `before` or `after`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Before => "before",
+            Side::After => "after",
+        }
+    }
+}
+
+/// A joint to assess: its station and the side of the deck.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointSpec {
+    /// Station of the joint, m.
+    pub station_m: f64,
+    /// Where the deck lies.
+    pub bridge: Side,
+}
+
+/// The shape of the additional settlement.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    /// The fitted approach slab settling further at its far end (its
+    /// length the fitted L′): z = −Δ·clamp(x, 0, L′)/L′.
+    Slab,
+    /// A step at the joint: z = −Δ·H(x).
+    Step,
+}
+
+impl Shape {
+    /// Parses `slab` or `step`.
+    pub fn parse(what: &str, s: &str) -> Result<Shape> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "slab" => Ok(Shape::Slab),
+            "step" => Ok(Shape::Step),
+            _ => Err(Error::invalid(what, format!("'{s}': use slab or step"))),
+        }
+    }
+
+    /// `slab` or `step`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Shape::Slab => "slab",
+            Shape::Step => "step",
+        }
+    }
+}
+
+/// Settings of an assessment (docs/model.md §8).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Half-width of the stretch about the joint that is fitted, indexed and
+    /// driven, m (clipped at the profile's ends and at the other joints).
+    pub window_m: f64,
+    /// Range of slab lengths L′ the fit searches, m.
+    pub slab_length_range_m: (f64, f64),
+    /// Base length of the continuous IRI, m.
+    pub base_length_m: f64,
+    /// Threshold of localized roughness on the continuous IRI, m/km.
+    pub alr_threshold_m_km: Option<f64>,
+    /// Straightedge length, m.
+    pub straightedge_m: f64,
+    /// Moving-average base of the deviation check, m.
+    pub moving_average_m: f64,
+    /// Deviation limit of the moving-average check, m.
+    pub moving_average_limit_m: f64,
+    /// The shape of the additional settlement.
+    pub shape: Shape,
+    /// Directions of travel.
+    pub directions: Vec<Direction>,
+    /// Speeds, m/s.
+    pub speeds_m_s: Vec<f64>,
+    /// Vehicles.
+    pub vehicles: Vec<VehicleKind>,
+    /// Rate of further settlement, m/year (for `years_to_limit`).
+    pub settlement_rate_m_yr: Option<f64>,
+    /// The track driven (see [`crate::measured::track_heights`]).
+    pub track: Option<String>,
+    /// The root search.
+    pub search: SearchOptions,
+}
+
+/// 25 ft, m: the continuous-IRI base length and the moving-average base of
+/// the usual localized-roughness checks.
+pub const FEET_25_M: f64 = 7.62;
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            window_m: 40.0,
+            slab_length_range_m: (2.0, 30.0),
+            base_length_m: FEET_25_M,
+            alr_threshold_m_km: None,
+            straightedge_m: 3.048,
+            moving_average_m: FEET_25_M,
+            moving_average_limit_m: 150.0 * 0.0254e-3,
+            shape: Shape::Slab,
+            directions: vec![Direction::Down, Direction::Up],
+            speeds_m_s: [40.0, 60.0, 80.0, 100.0, 120.0]
+                .iter()
+                .map(|v| v / 3.6)
+                .collect(),
+            vehicles: vec![VehicleKind::FiveDof],
+            settlement_rate_m_yr: None,
+            track: None,
+            search: SearchOptions::default(),
+        }
+    }
+}
+
+/// The equivalent idealised approach (JSON `equivalent`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Equivalent {
+    /// Drop at the joint when leaving the bridge, m.
+    pub step_m: f64,
+    /// Settlement of the slab's far end below the joint (θ·L′), m.
+    pub slab_settlement_m: f64,
+    /// Slab length L′, m.
+    pub slab_length_m: f64,
+    /// Slab slope θ.
+    pub slab_slope: f64,
+    /// Grade of the fitted line (x away from the bridge).
+    pub grade: f64,
+    /// RMS of the residual (measured minus fitted), m.
+    pub residual_rms_m: f64,
+    /// The residual's ISO 8608 class (w = 2 fit).
+    pub residual_class: String,
+    /// The residual's Gd(n0), m³.
+    pub residual_gd_n0_m3: f64,
+    /// The stations fitted, m (first, last).
+    pub window_m: (f64, f64),
+    /// The slab lengths searched, m.
+    pub slab_length_range_m: (f64, f64),
+}
+
+/// Roughness indices near the joint (JSON `indices`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct JointIndices {
+    /// The track indexed (the one driven).
+    pub track: String,
+    /// The stations indexed, m (first, last).
+    pub window_m: (f64, f64),
+    /// Base length of the continuous index, m.
+    pub base_length_m: f64,
+    /// Largest continuous IRI in the window, m/km.
+    pub peak_continuous_iri_m_km: Option<f64>,
+    /// Its window centre, m.
+    pub peak_at_m: Option<f64>,
+    /// Largest continuous MRI (mean of the left and right IRI), m/km.
+    pub peak_continuous_mri_m_km: Option<f64>,
+    /// Largest continuous HRI (IRI of the mean profile), m/km.
+    pub peak_continuous_hri_m_km: Option<f64>,
+    /// The continuous-IRI threshold used, m/km.
+    pub alr_threshold_m_km: Option<f64>,
+    /// Areas of localized roughness in the window (as `iri` reports them).
+    pub localized_roughness: Vec<crate::roughness::indices::RoughArea>,
+    /// Straightedge length, m.
+    pub straightedge_m: f64,
+    /// Largest |midpoint deviation| from the straightedge's chord, m.
+    pub straightedge_max_m: f64,
+    /// Its station, m.
+    pub straightedge_at_m: f64,
+    /// Moving-average base, m.
+    pub moving_average_m: f64,
+    /// Largest |profile − moving average|, m.
+    pub moving_average_deviation_max_m: f64,
+    /// Its station, m.
+    pub moving_average_at_m: f64,
+    /// The deviation limit, m.
+    pub moving_average_limit_m: f64,
+}
+
+/// The vehicle response at one speed (JSON `response`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Response {
+    /// Speed, m/s.
+    pub speed_m_s: f64,
+    /// Vehicle.
+    pub vehicle: String,
+    /// MTVV, m/s².
+    pub mtvv_m_s2: f64,
+    /// Vibration frequency, Hz.
+    pub frequency_hz: f64,
+    /// Largest tire force, N.
+    pub max_tire_force_n: f64,
+    /// max F_max,i / P_static,i.
+    pub dynamic_load_factor: f64,
+    /// Whether a wheel left the road.
+    pub lift_off: bool,
+    /// Longest airborne time of a tire, s.
+    pub airborne_time_s: f64,
+    /// The largest additional settlement this speed and vehicle allow, m
+    /// (negative: to be removed; `None`: not reached up to 1 m, or not met
+    /// even with the fitted settlement removed).
+    pub allowable_additional_m: Option<f64>,
+    /// The criterion that binds at it.
+    pub governing: Option<Governing>,
+    /// How it was found.
+    pub method: String,
+    /// Full simulations used.
+    pub simulations: usize,
+}
+
+/// The assessment of one joint in one direction (an element of JSON `joints`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct JointAssessment {
+    /// Station of the joint, m.
+    pub station_m: f64,
+    /// Side of the deck.
+    pub bridge: Side,
+    /// `down` (leaving the bridge) or `up`.
+    pub direction: String,
+    /// The fitted idealised approach.
+    pub equivalent: Equivalent,
+    /// Roughness near the joint.
+    pub indices: JointIndices,
+    /// Response at every speed and vehicle.
+    pub response: Vec<Response>,
+    /// The shape of the additional settlement.
+    pub shape: String,
+    /// The largest additional settlement meeting every criterion at every
+    /// speed and vehicle, m (negative: how much of the fitted settlement
+    /// must be removed; `None`: see `already_fails`).
+    pub remaining_allowable_settlement_m: Option<f64>,
+    /// Whether the criteria fail on the profile as measured.
+    pub already_fails: bool,
+    /// `superposition` when every speed's answer was, else `root_finder`.
+    pub method: String,
+    /// The binding criterion.
+    pub governing_criterion: Option<Governing>,
+    /// The speed that governs, m/s.
+    pub governing_speed_m_s: Option<f64>,
+    /// The vehicle that governs.
+    pub governing_vehicle: Option<String>,
+    /// Years until the limit at the given settlement rate (0 when it already fails).
+    pub years_to_limit: Option<f64>,
+    /// The verdict in one sentence.
+    pub verdict: String,
+}
+
+/// The stretch about one joint: stations, x from the joint and heights of
+/// the driven track.
+#[derive(Debug, Clone)]
+pub struct Stretch {
+    /// Name of the track.
+    pub track: String,
+    /// First and last station, m.
+    pub stations_m: (f64, f64),
+    /// Sample indices into the profile, [first, last].
+    pub samples: (usize, usize),
+    /// x of every sample from the joint (away from the bridge), increasing, m.
+    pub x_m: Vec<f64>,
+    /// Heights at `x_m`, m.
+    pub z_m: Vec<f64>,
+}
+
+/// The stretch of `m` about `joint`: within `window_m` of it, clipped at the
+/// profile's ends and at the other joints; gaps refused with their station.
+pub fn stretch(
+    m: &MeasuredProfile,
+    track: Option<&str>,
+    joint: JointSpec,
+    others: &[f64],
+    window_m: f64,
+) -> Result<Stretch> {
+    m.validate("--input")?;
+    crate::error::positive("--window", window_m)?;
+    let (name, z) = crate::measured::track_heights(m, track)?;
+    let last = m.start_m + m.length_m();
+    let j = joint.station_m;
+    if !(j > m.start_m && j < last) {
+        return Err(Error::invalid(
+            "--joint",
+            format!(
+                "station {j} m is not inside the profile ({} m to {last} m)",
+                m.start_m
+            ),
+        ));
+    }
+    let mut lo = (j - window_m).max(m.start_m);
+    let mut hi = (j + window_m).min(last);
+    for &o in others {
+        if o < j && o > lo {
+            lo = o;
+        }
+        if o > j && o < hi {
+            hi = o;
+        }
+    }
+    let a = ((lo - m.start_m) / m.dx_m - 1e-9).ceil().max(0.0) as usize;
+    let b = (((hi - m.start_m) / m.dx_m + 1e-9).floor() as usize).min(m.len() - 1);
+    let mut x = Vec::with_capacity(b + 1 - a);
+    let mut zz = Vec::with_capacity(b + 1 - a);
+    for (k, &zk) in z.iter().enumerate().take(b + 1).skip(a) {
+        let station = m.start_m + k as f64 * m.dx_m;
+        if !zk.is_finite() {
+            return Err(Error::invalid(
+                "--input",
+                format!(
+                    "track {name} has a missing sample at station {station} m, {:.1} m from the joint at {j} m; narrow --window",
+                    station - j
+                ),
+            ));
+        }
+        x.push(match joint.bridge {
+            Side::Before => station - j,
+            Side::After => j - station,
+        });
+        zz.push(zk);
+    }
+    if joint.bridge == Side::After {
+        x.reverse();
+        zz.reverse();
+    }
+    Ok(Stretch {
+        track: name,
+        stations_m: (m.start_m + a as f64 * m.dx_m, m.start_m + b as f64 * m.dx_m),
+        samples: (a, b),
+        x_m: x,
+        z_m: zz,
+    })
+}
+
+/// The equivalent approach of a stretch: the fit, and its residual's class.
+pub fn equivalent(s: &Stretch, range_m: (f64, f64)) -> Result<(ShapeFit, Equivalent)> {
+    use crate::roughness::spectrum;
+    let last = *s.x_m.last().expect("a stretch has samples");
+    // The longest slab leaves 2 m of pavement beyond it in the window.
+    let hi = range_m.1.min(last - 2.0);
+    if hi <= range_m.0 {
+        return Err(Error::invalid(
+            "--window",
+            format!(
+                "the window reaches {last:.1} m past the joint: too short for slabs of {} m or more (widen --window or move the other joint)",
+                range_m.0
+            ),
+        ));
+    }
+    let f = fit::fit(&s.x_m, &s.z_m, (range_m.0, hi))?;
+    let r: Vec<f64> = s
+        .x_m
+        .iter()
+        .zip(&s.z_m)
+        .map(|(&x, &z)| z - f.height_m(x))
+        .collect();
+    let dx = (s.x_m[s.x_m.len() - 1] - s.x_m[0]) / (s.x_m.len() - 1) as f64;
+    let sp = spectrum::welch(&r, dx, spectrum::default_segment_samples(r.len()))?;
+    let gd = spectrum::fit(&sp, spectrum::BAND_CYCLES_M, Some(2.0))?.gd_n0_m3;
+    Ok((
+        f,
+        Equivalent {
+            step_m: f.step_m,
+            slab_settlement_m: f.slab_settlement_m(),
+            slab_length_m: f.slab_length_m,
+            slab_slope: f.slab_slope,
+            grade: f.grade,
+            residual_rms_m: f.residual_rms_m,
+            residual_class: spectrum::class_of(gd).to_string(),
+            residual_gd_n0_m3: gd,
+            window_m: s.stations_m,
+            slab_length_range_m: (range_m.0, hi),
+        },
+    ))
+}
+
+/// The indices of the stretch's samples of `m`.
+pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<JointIndices> {
+    use crate::roughness::indices;
+    let (a, b) = s.samples;
+    let (_, z) = crate::measured::track_heights(m, o.track.as_deref())?;
+    let sub = |tracks: Vec<Track>| MeasuredProfile {
+        start_m: m.start_m + a as f64 * m.dx_m,
+        dx_m: m.dx_m,
+        tracks,
+        title: String::new(),
+        metadata: Vec::new(),
+    };
+    let driven = sub(vec![Track {
+        name: s.track.clone(),
+        z_m: z[a..=b].to_vec(),
+    }]);
+    let ix = indices::indices(&driven, None, Some(o.base_length_m), o.alr_threshold_m_km)
+        .map_err(|e| rename(e, "--continuous", "--base-length"))?;
+    let cont = ix.continuous.as_ref();
+    let peak = cont.and_then(|c| c.peak_m_km.get(&s.track).copied());
+    let peak_at = cont.and_then(|c| c.peak_at_m.get(&s.track).copied());
+    let base = cont.map_or(o.base_length_m, |c| c.base_length_m);
+    // MRI and HRI when the profile has both wheel paths.
+    let (mut mri, mut hri) = (None, None);
+    if let (Ok(l), Ok(r)) = (m.track("left"), m.track("right")) {
+        let mean: Vec<f64> = l.z_m[a..=b]
+            .iter()
+            .zip(&r.z_m[a..=b])
+            .map(|(p, q)| 0.5 * (p + q))
+            .collect();
+        let lr = sub(vec![
+            Track {
+                name: "left".into(),
+                z_m: l.z_m[a..=b].to_vec(),
+            },
+            Track {
+                name: "right".into(),
+                z_m: r.z_m[a..=b].to_vec(),
+            },
+            Track {
+                name: "mean".into(),
+                z_m: mean,
+            },
+        ]);
+        let i2 = indices::indices(&lr, None, Some(o.base_length_m), None)?;
+        if let Some(series) = &i2.continuous_series {
+            let get = |n: &str| series.iter().find(|t| t.0 == n).map(|t| &t.2);
+            if let (Some(sl), Some(sr)) = (get("left"), get("right")) {
+                mri = sl
+                    .iter()
+                    .zip(sr)
+                    .map(|(p, q)| 0.5 * (p + q))
+                    .filter(|v| v.is_finite())
+                    .fold(None, |acc: Option<f64>, v| Some(acc.map_or(v, |a| a.max(v))));
+            }
+            hri = get("mean").and_then(|sm| {
+                sm.iter()
+                    .copied()
+                    .filter(|v| v.is_finite())
+                    .fold(None, |acc: Option<f64>, v| Some(acc.map_or(v, |a| a.max(v))))
+            });
+        }
+    }
+    let se = indices::straightedge(&driven, o.straightedge_m)?;
+    let (_, se_max, se_at) = se[0].clone();
+    let (_, ma_max, ma_at) =
+        indices::moving_average_defects(&driven, o.moving_average_m, o.moving_average_limit_m)
+            .map_err(|e| rename(e, "--txdot-base", "--moving-average"))?;
+    Ok(JointIndices {
+        track: s.track.clone(),
+        window_m: s.stations_m,
+        base_length_m: base,
+        peak_continuous_iri_m_km: peak,
+        peak_at_m: peak_at,
+        peak_continuous_mri_m_km: mri,
+        peak_continuous_hri_m_km: hri,
+        alr_threshold_m_km: o.alr_threshold_m_km,
+        localized_roughness: ix.localized,
+        straightedge_m: o.straightedge_m,
+        straightedge_max_m: se_max,
+        straightedge_at_m: se_at,
+        moving_average_m: o.moving_average_m,
+        moving_average_deviation_max_m: ma_max,
+        moving_average_at_m: ma_at,
+        moving_average_limit_m: o.moving_average_limit_m,
+    })
+}
+
+/// An error of a shared routine renamed to the flag of this command.
+fn rename(e: Error, from: &str, to: &str) -> Error {
+    match e {
+        Error::Invalid { name, message } if name == from => Error::Invalid {
+            name: to.into(),
+            message,
+        },
+        other => other,
+    }
+}
+
+/// The roads of an assessment: the measured stretch less its fitted grade,
+/// through the tire envelope, and the unit shape of the additional
+/// settlement through the same envelope; the road with Δ more settlement is
+/// `measured.plus(&unit, Δ)` (docs/model.md §8.3).
+#[derive(Debug, Clone)]
+pub struct Roads {
+    /// The measured road the tires follow, m.
+    pub measured: Profile,
+    /// The tires' road of one metre of additional settlement, m.
+    pub unit: Profile,
+}
+
+impl Roads {
+    /// Builds the roads of a stretch with its fit.
+    pub fn new(s: &Stretch, f: &ShapeFit, shape: Shape, case: &Case) -> Result<Roads> {
+        if let Envelope::RollingCircle { .. } = case.tire_envelope {
+            return Err(Error::invalid(
+                "--tire-envelope",
+                "assess adds settlement to the measured road, which needs an envelope linear in the road: use footprint (the default) or point",
+            ));
+        }
+        let pts: Vec<(f64, f64)> = s
+            .x_m
+            .iter()
+            .zip(&s.z_m)
+            .map(|(&x, &z)| (x, z - f.a_m - f.grade * x))
+            .collect();
+        let raw = Profile::from_points(&pts, "--input")?;
+        let measured = crate::profile::envelope::simplified(
+            &case.tire_envelope.apply(&raw),
+            Case::MEASURED_ROAD_TOLERANCE_M,
+        );
+        let unit_raw = match shape {
+            Shape::Slab => Profile::slab(1.0 / f.slab_length_m, f.slab_length_m, 0.0),
+            Shape::Step => Profile::step(1.0, 0.0),
+        };
+        Ok(Roads {
+            measured,
+            unit: case.tire_envelope.apply(&unit_raw),
+        })
+    }
+
+    /// The drive of `case` (speed, direction replaced) with `delta_m` more settlement.
+    pub fn drive(&self, case: &Case, speed_m_s: f64, dir: Direction, delta_m: f64) -> Drive {
+        Drive {
+            travel: self.measured.plus(&self.unit, delta_m).travel(dir),
+            speed_m_s,
+            lead_in_m: case.lead_in_m,
+            duration_s: case.duration_s,
+            step_impulse: case.step_impulse,
+            tire_contact: case.tire_contact,
+        }
+    }
+}
+
+/// The fitted settlement of `shape`, m (what removing it all takes back).
+fn fitted_settlement_m(f: &ShapeFit, shape: Shape) -> f64 {
+    match shape {
+        Shape::Slab => f.slab_settlement_m(),
+        Shape::Step => f.step_m,
+    }
+}
+
+/// Assesses every joint of `m` in every direction of `o`: `case` gives the
+/// vehicle parameters, roadway, contact, envelope, timing and comfort (its
+/// approach is not used), `criteria` the limits.
+pub fn assess(
+    m: &MeasuredProfile,
+    joints: &[JointSpec],
+    case: &Case,
+    criteria: &Criteria,
+    o: &Options,
+) -> Result<Vec<JointAssessment>> {
+    if o.speeds_m_s.is_empty() || o.vehicles.is_empty() || o.directions.is_empty() {
+        return Err(Error::invalid(
+            "--speeds",
+            "needs at least one speed, vehicle and direction",
+        ));
+    }
+    for &v in &o.speeds_m_s {
+        crate::error::positive("--speeds", v)?;
+    }
+    let mut evaluators = Vec::new();
+    for &v in &o.vehicles {
+        let c = Case {
+            vehicle: v,
+            ..case.clone()
+        };
+        evaluators.push(c.evaluator(false)?);
+    }
+    let mut out = Vec::new();
+    for (i, &joint) in joints.iter().enumerate() {
+        let others: Vec<f64> = joints
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k != i)
+            .map(|(_, j)| j.station_m)
+            .collect();
+        let s = stretch(m, o.track.as_deref(), joint, &others, o.window_m)?;
+        let (f, eq) = equivalent(&s, o.slab_length_range_m)?;
+        let ix = joint_indices(m, &s, o)?;
+        let roads = Roads::new(&s, &f, o.shape, case)?;
+        let lower = -fitted_settlement_m(&f, o.shape).max(0.0);
+        for &dir in &o.directions {
+            let mut response = Vec::new();
+            for (vi, &v) in o.vehicles.iter().enumerate() {
+                let ev = &mut evaluators[vi];
+                for &speed in &o.speeds_m_s {
+                    let r = respond(&roads, case, speed, dir, lower, criteria, ev, o.search)?;
+                    response.push(response_row(v, speed, r));
+                }
+            }
+            out.push(combine(joint, dir, eq.clone(), ix.clone(), response, o));
+        }
+    }
+    Ok(out)
+}
+
+/// One speed's solve: its solution, or the metrics at Δ = 0 when no answer
+/// exists (with whether they fail).
+enum Answer {
+    Solved(Solution),
+    None(crate::ride::RunMetrics, bool),
+}
+
+#[allow(clippy::too_many_arguments)]
+fn respond(
+    roads: &Roads,
+    case: &Case,
+    speed: f64,
+    dir: Direction,
+    lower: f64,
+    criteria: &Criteria,
+    ev: &mut crate::ride::Evaluator,
+    search: SearchOptions,
+) -> Result<Answer> {
+    let drive_at = |d: f64| roads.drive(case, speed, dir, d);
+    let family = Family {
+        drive_at: &drive_at,
+        first: 0.01,
+        bound: 1.0,
+        lower,
+        what: "settlement",
+    };
+    match solve(&family, criteria, ev, search) {
+        Ok(s) => Ok(Answer::Solved(s)),
+        Err(Error::NoSolution(_)) => {
+            let m = ev.evaluate(&drive_at(0.0))?;
+            let fails = criteria.margin(&m).0 >= 0.0;
+            Ok(Answer::None(m, fails))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+fn response_row(v: VehicleKind, speed: f64, a: Answer) -> (Response, bool) {
+    let (m, x, gov, method, sims, fails) = match a {
+        Answer::Solved(s) => (
+            s.at_zero,
+            Some(s.x),
+            Some(s.governing),
+            s.method.to_string(),
+            s.simulations,
+            s.x < 0.0,
+        ),
+        Answer::None(m, fails) => (m, None, None, "none".to_string(), 0, fails),
+    };
+    (
+        Response {
+            speed_m_s: speed,
+            vehicle: v.name().to_string(),
+            mtvv_m_s2: m.mtvv_m_s2,
+            frequency_hz: m.frequency_hz,
+            max_tire_force_n: m.max_tire_force_n,
+            dynamic_load_factor: dynamic_load_factor(&m),
+            lift_off: m.lift_off,
+            airborne_time_s: m.airborne_time_s.iter().copied().fold(0.0, f64::max),
+            allowable_additional_m: x,
+            governing: gov,
+            method,
+            simulations: sims,
+        },
+        fails,
+    )
+}
+
+/// One joint and direction from its speeds' answers: the smallest allowable
+/// additional settlement governs.
+fn combine(
+    joint: JointSpec,
+    dir: Direction,
+    eq: Equivalent,
+    ix: JointIndices,
+    rows: Vec<(Response, bool)>,
+    o: &Options,
+) -> JointAssessment {
+    let already_fails = rows.iter().any(|(_, f)| *f);
+    // A speed that fails with no remedy leaves no answer; one that never
+    // binds (up to 1 m) does not govern.
+    let unmet = rows
+        .iter()
+        .any(|(r, f)| *f && r.allowable_additional_m.is_none());
+    let gov = rows
+        .iter()
+        .filter_map(|(r, _)| r.allowable_additional_m.map(|x| (x, r)))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    let remaining = if unmet { None } else { gov.map(|g| g.0) };
+    let method = if rows
+        .iter()
+        .all(|(r, _)| r.method == "superposition" || r.method == "none")
+    {
+        "superposition"
+    } else {
+        "root_finder"
+    };
+    let years = o.settlement_rate_m_yr.and_then(|rate| {
+        remaining.map(|x| if x <= 0.0 { 0.0 } else { x / rate })
+    });
+    let (gs, gv, gc) = match gov {
+        Some((_, r)) if !unmet => (Some(r.speed_m_s), Some(r.vehicle.clone()), r.governing),
+        _ => (None, None, None),
+    };
+    let verdict = verdict(
+        joint, dir, &eq, remaining, already_fails, unmet, gs, gv.as_deref(), gc, years, o,
+    );
+    JointAssessment {
+        station_m: joint.station_m,
+        bridge: joint.bridge,
+        direction: dir.name().to_string(),
+        equivalent: eq,
+        indices: ix,
+        response: rows.into_iter().map(|(r, _)| r).collect(),
+        shape: o.shape.name().to_string(),
+        remaining_allowable_settlement_m: remaining,
+        already_fails,
+        method: method.to_string(),
+        governing_criterion: gc,
+        governing_speed_m_s: gs,
+        governing_vehicle: gv,
+        years_to_limit: years,
+        verdict,
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn verdict(
+    joint: JointSpec,
+    dir: Direction,
+    eq: &Equivalent,
+    remaining: Option<f64>,
+    already_fails: bool,
+    unmet: bool,
+    speed: Option<f64>,
+    vehicle: Option<&str>,
+    gov: Option<Governing>,
+    years: Option<f64>,
+    o: &Options,
+) -> String {
+    let way = match dir {
+        Direction::Down => "leaving the bridge",
+        Direction::Up => "onto the bridge",
+    };
+    let fitted = format!(
+        "fitted: a {:.1} mm step and {:.1} mm of settlement over a {:.1} m slab",
+        eq.step_m * 1e3,
+        eq.slab_settlement_m * 1e3,
+        eq.slab_length_m
+    );
+    let what = match o.shape {
+        Shape::Slab => "slab settlement",
+        Shape::Step => "step",
+    };
+    let at = match (speed, vehicle, gov) {
+        (Some(s), Some(v), Some(g)) => format!(
+            "; the {} criterion governs at {:.0} km/h ({v})",
+            g.name(),
+            s * 3.6
+        ),
+        _ => String::new(),
+    };
+    let head = format!("Joint at {:.3} m, {way} ({fitted})", joint.station_m);
+    match remaining {
+        _ if unmet => format!(
+            "{head}: FAILS the criteria, and removing all the fitted {what} is not enough."
+        ),
+        Some(x) if already_fails => format!(
+            "{head}: FAILS the criteria; {:.1} mm of the {what} must be removed to meet them{at}.",
+            -x * 1e3
+        ),
+        Some(x) => {
+            let yrs = years.map_or(String::new(), |y| {
+                format!(
+                    "; at {:.1} mm/year that is {y:.1} years",
+                    o.settlement_rate_m_yr.unwrap_or(0.0) * 1e3
+                )
+            });
+            format!(
+                "{head}: meets the criteria; it can take {:.1} mm more {what}{at}{yrs}.",
+                x * 1e3
+            )
+        }
+        None => format!(
+            "{head}: meets the criteria; they do not bind up to 1 m more {what}."
+        ),
+    }
+}

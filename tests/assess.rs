@@ -1,0 +1,257 @@
+//! Assessing a bridge end: the equivalent fit recovers a known shape under
+//! known roughness, the remaining allowable settlement agrees with
+//! `allowable` on a smooth synthetic approach, and adding it brings the
+//! governing criterion to its limit.
+
+use bridgebump::assess::{self, JointSpec, Options, Shape, ShapeFit, Side};
+use bridgebump::design::{Criteria, SearchOptions, allowable};
+use bridgebump::measured::{MeasuredProfile, Track};
+use bridgebump::profile::Direction;
+use bridgebump::roughness::synth::{Roughness, synthesize};
+use bridgebump::scenario::{Approach, Case, Scenario};
+
+/// A 200 m profile at `dx` with the joint at 100 m (deck before it): the
+/// idealised shape `shape` plus ISO 8608 roughness of `gd` (none when 0).
+fn bridge_end(shape: &ShapeFit, dx: f64, gd: f64, seed: u64, side: Side) -> MeasuredProfile {
+    let n = (200.0 / dx).round() as usize + 1;
+    let r = if gd > 0.0 {
+        synthesize(
+            &Roughness {
+                gd_n0_m3: gd,
+                waviness: 2.0,
+                band_cycles_m: bridgebump::roughness::spectrum::BAND_CYCLES_M,
+            },
+            n,
+            dx,
+            seed,
+        )
+        .unwrap()
+    } else {
+        vec![0.0; n]
+    };
+    let z = (0..n)
+        .map(|k| {
+            let s = k as f64 * dx;
+            let x = match side {
+                Side::Before => s - 100.0,
+                Side::After => 100.0 - s,
+            };
+            shape.height_m(x) + r[k]
+        })
+        .collect();
+    MeasuredProfile {
+        start_m: 0.0,
+        dx_m: dx,
+        tracks: vec![Track {
+            name: "z".into(),
+            z_m: z,
+        }],
+        title: String::new(),
+        metadata: Vec::new(),
+    }
+}
+
+fn shape(step_m: f64, settlement_m: f64, length_m: f64) -> ShapeFit {
+    ShapeFit {
+        a_m: 0.0,
+        grade: 0.0,
+        step_m,
+        slab_slope: settlement_m / length_m,
+        slab_length_m: length_m,
+        residual_rms_m: 0.0,
+    }
+}
+
+fn template() -> Case {
+    // The footprint envelope (assess's default on measured profiles) for
+    // the idealised cases too, so both see the same tire road.
+    Scenario {
+        tire_envelope: Some("footprint".into()),
+        ..Scenario::default()
+    }
+    .resolve()
+    .unwrap()
+}
+
+fn one_speed(kmh: f64, dir: Direction) -> Options {
+    Options {
+        speeds_m_s: vec![kmh / 3.6],
+        directions: vec![dir],
+        ..Options::default()
+    }
+}
+
+/// The standard deviations of the step and the settlement that the linear
+/// least-squares estimator (L′ known) gives on roughness of `gd` (w = 2):
+/// each estimate is Σ wᵢ·r(xᵢ) for the estimator's row w, so its variance
+/// is ∫ Gd(n)·|Σ wᵢ·e^{2πi·n·xᵢ}|² dn over the synthesis band (the random
+/// phases make the cosines uncorrelated).
+fn predicted_sigma(x: &[f64], l: f64, gd: f64) -> (f64, f64) {
+    use nalgebra::{DMatrix, Matrix4};
+    let f = DMatrix::from_fn(x.len(), 4, |i, j| {
+        let h = if x[i] >= 0.0 { 1.0 } else { 0.0 };
+        [1.0, x[i], -h, -x[i].clamp(0.0, l)][j]
+    });
+    let ftf: Matrix4<f64> = (f.transpose() * &f).fixed_view::<4, 4>(0, 0).into();
+    let est = DMatrix::from_iterator(4, 4, ftf.try_inverse().unwrap().iter().copied())
+        * f.transpose();
+    let (lo, hi) = bridgebump::roughness::spectrum::BAND_CYCLES_M;
+    let k = 3000;
+    let (mut vu, mut vs) = (0.0, 0.0);
+    for q in 0..k {
+        // Log-spaced midpoints.
+        let n0 = lo * (hi / lo).powf(q as f64 / k as f64);
+        let n1 = lo * (hi / lo).powf((q + 1) as f64 / k as f64);
+        let n = (n0 * n1).sqrt();
+        let g = gd * (n / 0.1).powi(-2) * (n1 - n0);
+        let w = |row: usize, scale: f64| {
+            let (mut c, mut s) = (0.0, 0.0);
+            for (i, &xi) in x.iter().enumerate() {
+                let ph = 2.0 * std::f64::consts::PI * n * xi;
+                c += est[(row, i)] * ph.cos();
+                s += est[(row, i)] * ph.sin();
+            }
+            scale * scale * (c * c + s * s)
+        };
+        vu += g * w(2, 1.0);
+        vs += g * w(3, l);
+    }
+    (vu.sqrt(), vs.sqrt())
+}
+
+#[test]
+fn fit_recovers_the_shape_under_known_roughness() {
+    // Roughness of Gd(n0) = 4e-6 m³ (class A's lower half): every seed's
+    // step and settlement within 3σ of the truth and the mean of 20 seeds
+    // within 3σ/√20, σ the linear estimator's standard deviation predicted
+    // from the roughness spectrum (about 2.3 mm and 4 mm here).
+    let truth = shape(0.015, 0.040, 8.0);
+    let gd = 4e-6;
+    let j = JointSpec {
+        station_m: 100.0,
+        bridge: Side::Before,
+    };
+    let x: Vec<f64> = (0..=3200).map(|k| -40.0 + k as f64 * 0.025).collect();
+    let (su, ss) = predicted_sigma(&x, 8.0, gd);
+    assert!(su > 1e-3 && su < 5e-3 && ss > 1e-3 && ss < 8e-3, "{su} {ss}");
+    let (mut sum_u, mut sum_s) = (0.0, 0.0);
+    let seeds = 20;
+    for seed in 1..=seeds {
+        let m = bridge_end(&truth, 0.025, gd, seed, Side::Before);
+        let s = assess::stretch(&m, None, j, &[], 40.0).unwrap();
+        let (f, eq) = assess::equivalent(&s, (2.0, 30.0)).unwrap();
+        let (eu, es) = (f.step_m - 0.015, f.slab_settlement_m() - 0.040);
+        assert!(
+            eu.abs() < 3.0 * su && es.abs() < 3.0 * ss,
+            "seed {seed}: step {:.2} mm, settlement {:.2} mm, L' {:.2} m (σ {:.2}, {:.2} mm)",
+            f.step_m * 1e3,
+            f.slab_settlement_m() * 1e3,
+            f.slab_length_m,
+            su * 1e3,
+            ss * 1e3
+        );
+        // The residual is the roughness: class A (its Gd within 2× of 4e-6).
+        assert_eq!(eq.residual_class, "A", "seed {seed}");
+        sum_u += eu;
+        sum_s += es;
+    }
+    let n = seeds as f64;
+    assert!((sum_u / n).abs() < 3.0 * su / n.sqrt() && (sum_s / n).abs() < 3.0 * ss / n.sqrt());
+}
+
+#[test]
+fn fit_recovers_a_smooth_shape_exactly_on_either_side() {
+    // Zero roughness, breakpoints on samples: the joint's sample belongs to
+    // the approach (H(0) = 1), so the step is the one-sample ramp from the
+    // last deck sample — exact, as is everything else, to rounding.
+    for side in [Side::Before, Side::After] {
+        let m = bridge_end(&shape(0.012, 0.030, 10.0), 0.025, 0.0, 1, side);
+        let j = JointSpec {
+            station_m: 100.0,
+            bridge: side,
+        };
+        let s = assess::stretch(&m, None, j, &[], 40.0).unwrap();
+        let (f, _) = assess::equivalent(&s, (2.0, 30.0)).unwrap();
+        assert!((f.step_m - 0.012).abs() < 1e-6, "{side:?} {f:?}");
+        assert!((f.slab_settlement_m() - 0.030).abs() < 1e-6, "{side:?} {f:?}");
+        assert!((f.slab_length_m - 10.0).abs() < 1e-6, "{side:?} {f:?}");
+    }
+}
+
+#[test]
+fn remaining_equals_allowable_minus_present_on_a_smooth_slab() {
+    // A slab 10 m long settled 30 mm, no step, no roughness: the remaining
+    // allowable settlement is the idealised Case II allowable settlement
+    // less the 30 mm present (same criteria, speed, direction, envelope).
+    let template = template();
+    let criteria = Criteria::default();
+    let m = bridge_end(&shape(0.0, 0.030, 10.0), 0.025, 0.0, 1, Side::Before);
+    let j = [JointSpec {
+        station_m: 100.0,
+        bridge: Side::Before,
+    }];
+    for (kmh, dir) in [(100.0, Direction::Down), (60.0, Direction::Up)] {
+        let o = one_speed(kmh, dir);
+        let a = assess::assess(&m, &j, &template, &criteria, &o).unwrap();
+        let got = a[0].remaining_allowable_settlement_m.unwrap();
+        let case = Case {
+            approach: Approach::Slab {
+                slope: 0.003,
+                length_m: 10.0,
+            },
+            speed_m_s: kmh / 3.6,
+            direction: dir,
+            ..template.clone()
+        };
+        let mut ev = case.evaluator(false).unwrap();
+        let want = allowable(&case, &criteria, &mut ev, SearchOptions::default())
+            .unwrap()
+            .allowable_settlement_m
+            .unwrap()
+            - 0.030;
+        assert!(
+            (got - want).abs() < 0.01 * want.abs(),
+            "{kmh} km/h {dir:?}: remaining {got} vs allowable − present {want}"
+        );
+        assert_eq!(a[0].method, "superposition");
+        assert!(!a[0].already_fails);
+    }
+}
+
+#[test]
+fn adding_the_remaining_settlement_brings_the_criterion_to_its_limit() {
+    // Rough (class A) approach with a step and a settled slab; then the
+    // same with a 70 mm step, which fails: the (negative) remaining value
+    // is how much of the step must be removed (grinding the joint). Either way the governing speed's MTVV with
+    // the remaining settlement added equals the limit (the root finder's
+    // 1e-4 relative tolerance on Δ moves the MTVV by less than 1e-3).
+    let template = template();
+    let criteria = Criteria::default();
+    for (step, fails, sh) in [(0.010, false, Shape::Slab), (0.070, true, Shape::Step)] {
+        let m = bridge_end(&shape(step, 0.025, 8.0), 0.025, 8e-6, 5, Side::Before);
+        let j = JointSpec {
+            station_m: 100.0,
+            bridge: Side::Before,
+        };
+        let o = Options {
+            speeds_m_s: vec![60.0 / 3.6, 100.0 / 3.6],
+            directions: vec![Direction::Down],
+            shape: sh,
+            ..Options::default()
+        };
+        let a = &assess::assess(&m, &[j], &template, &criteria, &o).unwrap()[0];
+        assert_eq!(a.already_fails, fails, "{}", a.verdict);
+        let x = a.remaining_allowable_settlement_m.unwrap_or_else(|| panic!("{}\n{:#?}", a.verdict, a.response));
+        assert_eq!(x < 0.0, fails);
+        let s = assess::stretch(&m, None, j, &[], o.window_m).unwrap();
+        let (f, _) = assess::equivalent(&s, o.slab_length_range_m).unwrap();
+        let roads = assess::Roads::new(&s, &f, sh, &template).unwrap();
+        let speed = a.governing_speed_m_s.unwrap();
+        let mut ev = template.evaluator(false).unwrap();
+        let mtvv = ev
+            .evaluate(&roads.drive(&template, speed, Direction::Down, x))
+            .unwrap()
+            .mtvv_m_s2;
+        assert!((mtvv - 1.0).abs() < 1e-3, "step {step}: MTVV {mtvv} at the limit");
+    }
+}
