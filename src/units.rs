@@ -32,6 +32,8 @@ pub enum Kind {
     Frequency,
     /// A roughness index, m/km.
     Roughness,
+    /// A settlement rate, m/year.
+    SettlementRate,
     /// A plain number (no unit).
     Number,
 }
@@ -57,6 +59,7 @@ impl Kind {
             Kind::Acceleration => "m/s²",
             Kind::Frequency => "Hz",
             Kind::Roughness => "m/km",
+            Kind::SettlementRate => "m/year",
             Kind::Number => "",
         }
     }
@@ -112,6 +115,17 @@ impl Kind {
             Kind::Frequency => &[("kHz", 1e3), ("Hz", 1.0)],
             // 1 m/km = 1 mm/m; 1 in/mi = 0.0254 m / 1.609344 km.
             Kind::Roughness => &[("m/km", 1.0), ("mm/m", 1.0), ("in/mi", 0.0254 / 1.609_344)],
+            Kind::SettlementRate => &[
+                ("m/yr", 1.0),
+                ("m/year", 1.0),
+                ("m/a", 1.0),
+                ("mm/yr", 1e-3),
+                ("mm/year", 1e-3),
+                ("mm/a", 1e-3),
+                ("cm/yr", 1e-2),
+                ("in/yr", IN),
+                ("in/year", IN),
+            ],
             Kind::Number => &[],
         }
     }

@@ -93,8 +93,8 @@ fn predicted_sigma(x: &[f64], l: f64, gd: f64) -> (f64, f64) {
         [1.0, x[i], -h, -x[i].clamp(0.0, l)][j]
     });
     let ftf: Matrix4<f64> = (f.transpose() * &f).fixed_view::<4, 4>(0, 0).into();
-    let est = DMatrix::from_iterator(4, 4, ftf.try_inverse().unwrap().iter().copied())
-        * f.transpose();
+    let est =
+        DMatrix::from_iterator(4, 4, ftf.try_inverse().unwrap().iter().copied()) * f.transpose();
     let (lo, hi) = bridgebump::roughness::spectrum::BAND_CYCLES_M;
     let k = 3000;
     let (mut vu, mut vs) = (0.0, 0.0);
@@ -124,7 +124,7 @@ fn fit_recovers_the_shape_under_known_roughness() {
     // Roughness of Gd(n0) = 4e-6 m³ (class A's lower half): every seed's
     // step and settlement within 3σ of the truth and the mean of 20 seeds
     // within 3σ/√20, σ the linear estimator's standard deviation predicted
-    // from the roughness spectrum (about 2.3 mm and 4 mm here).
+    // from the roughness spectrum (3.0 mm and 4.1 mm here).
     let truth = shape(0.015, 0.040, 8.0);
     let gd = 4e-6;
     let j = JointSpec {
@@ -133,7 +133,10 @@ fn fit_recovers_the_shape_under_known_roughness() {
     };
     let x: Vec<f64> = (0..=3200).map(|k| -40.0 + k as f64 * 0.025).collect();
     let (su, ss) = predicted_sigma(&x, 8.0, gd);
-    assert!(su > 1e-3 && su < 5e-3 && ss > 1e-3 && ss < 8e-3, "{su} {ss}");
+    assert!(
+        su > 1e-3 && su < 5e-3 && ss > 1e-3 && ss < 8e-3,
+        "{su} {ss}"
+    );
     let (mut sum_u, mut sum_s) = (0.0, 0.0);
     let seeds = 20;
     for seed in 1..=seeds {
@@ -173,7 +176,10 @@ fn fit_recovers_a_smooth_shape_exactly_on_either_side() {
         let s = assess::stretch(&m, None, j, &[], 40.0).unwrap();
         let (f, _) = assess::equivalent(&s, (2.0, 30.0)).unwrap();
         assert!((f.step_m - 0.012).abs() < 1e-6, "{side:?} {f:?}");
-        assert!((f.slab_settlement_m() - 0.030).abs() < 1e-6, "{side:?} {f:?}");
+        assert!(
+            (f.slab_settlement_m() - 0.030).abs() < 1e-6,
+            "{side:?} {f:?}"
+        );
         assert!((f.slab_length_m - 10.0).abs() < 1e-6, "{side:?} {f:?}");
     }
 }
@@ -241,7 +247,9 @@ fn adding_the_remaining_settlement_brings_the_criterion_to_its_limit() {
         };
         let a = &assess::assess(&m, &[j], &template, &criteria, &o).unwrap()[0];
         assert_eq!(a.already_fails, fails, "{}", a.verdict);
-        let x = a.remaining_allowable_settlement_m.unwrap_or_else(|| panic!("{}\n{:#?}", a.verdict, a.response));
+        let x = a
+            .remaining_allowable_settlement_m
+            .unwrap_or_else(|| panic!("{}\n{:#?}", a.verdict, a.response));
         assert_eq!(x < 0.0, fails);
         let s = assess::stretch(&m, None, j, &[], o.window_m).unwrap();
         let (f, _) = assess::equivalent(&s, o.slab_length_range_m).unwrap();
@@ -252,6 +260,9 @@ fn adding_the_remaining_settlement_brings_the_criterion_to_its_limit() {
             .evaluate(&roads.drive(&template, speed, Direction::Down, x))
             .unwrap()
             .mtvv_m_s2;
-        assert!((mtvv - 1.0).abs() < 1e-3, "step {step}: MTVV {mtvv} at the limit");
+        assert!(
+            (mtvv - 1.0).abs() < 1e-3,
+            "step {step}: MTVV {mtvv} at the limit"
+        );
     }
 }

@@ -641,3 +641,296 @@ fn sweep_over_a_measured_profile() {
     run_err(&["sweep", "--profile", p, "--steps", "0.01"], "--steps");
     run_err(&["sweep", "--profile", p, "--allowable"], "--allowable");
 }
+
+/// A synthetic bridge end: 200 m of class A at 25 mm, the joint at 100 m.
+fn bridge_end(dir: &std::path::Path, name: &str, step: &str, seed: &str) -> String {
+    let p = dir.join(name);
+    let ps = p.to_str().unwrap();
+    run_ok(&[
+        "profile",
+        "synth",
+        "--class",
+        "A",
+        "--length",
+        "200m",
+        "--dx",
+        "0.025m",
+        "--tracks",
+        "2",
+        "--seed",
+        seed,
+        "--joint",
+        "100",
+        "--step",
+        step,
+        "--slab-settlement",
+        "30mm",
+        "--slab-length",
+        "8m",
+        "--output",
+        ps,
+    ]);
+    ps.to_string()
+}
+
+#[test]
+fn assess_contract() {
+    let dir = tmpdir("assess");
+    let be = bridge_end(&dir, "be.erd", "10mm", "3");
+    let v = json(&[
+        "assess",
+        "--input",
+        &be,
+        "--joint",
+        "100",
+        "--speeds-kmh",
+        "60,100",
+        "--settlement-rate",
+        "5mm/yr",
+        "--json",
+    ]);
+    let joints = v["joints"].as_array().unwrap();
+    // One object per joint and direction (both by default), down first.
+    assert_eq!(joints.len(), 2);
+    assert_eq!(joints[0]["direction"], "down");
+    assert_eq!(joints[1]["direction"], "up");
+    for j in joints {
+        assert_eq!(j["station_m"], 100.0);
+        for k in [
+            "step_m",
+            "slab_settlement_m",
+            "slab_length_m",
+            "residual_class",
+        ] {
+            assert!(!j["equivalent"][k].is_null(), "equivalent.{k}");
+        }
+        for k in [
+            "track",
+            "window_m",
+            "base_length_m",
+            "peak_continuous_iri_m_km",
+            "peak_at_m",
+            "localized_roughness",
+            "straightedge_max_m",
+            "straightedge_at_m",
+            "moving_average_deviation_max_m",
+        ] {
+            assert!(!j["indices"][k].is_null(), "indices.{k}");
+        }
+        let resp = j["response"].as_array().unwrap();
+        assert_eq!(resp.len(), 2);
+        for r in resp {
+            for k in [
+                "speed_m_s",
+                "vehicle",
+                "mtvv_m_s2",
+                "frequency_hz",
+                "max_tire_force_n",
+                "dynamic_load_factor",
+                "lift_off",
+                "airborne_time_s",
+            ] {
+                assert!(!r[k].is_null(), "response.{k}");
+            }
+        }
+        // The fit sees the 10 mm step and 30 mm slab within the roughness'
+        // few millimetres (see tests/assess.rs for the bound).
+        let e = &j["equivalent"];
+        assert!((e["step_m"].as_f64().unwrap() - 0.010).abs() < 0.008, "{e}");
+        assert!(
+            (e["slab_settlement_m"].as_f64().unwrap() - 0.030).abs() < 0.012,
+            "{e}"
+        );
+        let rem = j["remaining_allowable_settlement_m"].as_f64().unwrap();
+        assert_eq!(j["already_fails"], false);
+        assert!(rem > 0.0);
+        assert!(["superposition", "search"].contains(&j["method"].as_str().unwrap()));
+        assert_eq!(j["governing_criterion"], "mtvv");
+        assert!(!j["governing_speed_m_s"].is_null() && j["governing_vehicle"] == "five-dof");
+        // 5 mm/year: years = remaining / 0.005 m.
+        let years = j["years_to_limit"].as_f64().unwrap();
+        assert!((years - rem / 0.005).abs() < 1e-9 * years);
+    }
+    // Text: the verdict first; a failing end says what must be removed.
+    let bad = bridge_end(&dir, "bad.erd", "80mm", "4");
+    let t = run_ok(&[
+        "assess",
+        "--input",
+        &bad,
+        "--joint",
+        "100",
+        "--direction",
+        "down",
+        "--shape",
+        "step",
+    ]);
+    assert!(
+        t.starts_with("Joint at 100.000 m, leaving the bridge"),
+        "{t}"
+    );
+    assert!(
+        t.contains("FAILS the criteria;") && t.contains("must be removed"),
+        "{t}"
+    );
+    // The deck on the other side of the same joint: seen from there the
+    // road rises at the joint (a negative step).
+    let v2 = json(&[
+        "assess",
+        "--input",
+        &be,
+        "--joint",
+        "100:after",
+        "--speeds-kmh",
+        "100",
+        "--direction",
+        "down",
+        "--json",
+    ]);
+    assert!(
+        v2["joints"][0]["equivalent"]["step_m"].as_f64().unwrap() < -0.005,
+        "{v2}"
+    );
+    // Bad input: one line naming the flag.
+    run_err(
+        &["assess", "--input", &be, "--joint", "100:left"],
+        "--joint",
+    );
+    run_err(&["assess", "--input", &be, "--joint", "500"], "--joint");
+    run_err(&["assess", "--input", &be], "--joint");
+    run_err(
+        &[
+            "assess",
+            "--input",
+            &be,
+            "--joint",
+            "100",
+            "--settlement-rate",
+            "fast",
+        ],
+        "--settlement-rate",
+    );
+    run_err(
+        &[
+            "assess", "--input", &be, "--joint", "100", "--output", "x.txt",
+        ],
+        "--output",
+    );
+    run_err(
+        &[
+            "assess",
+            "--input",
+            &be,
+            "--joint",
+            "100",
+            "--tire-envelope",
+            "rolling-circle",
+        ],
+        "--tire-envelope",
+    );
+}
+
+#[test]
+fn assess_manifest_runs_every_row_and_reports_the_bad_ones() {
+    let dir = tmpdir("manifest");
+    bridge_end(&dir, "a.erd", "10mm", "5");
+    bridge_end(&dir, "b.erd", "20mm", "6");
+    let man = dir.join("bridges.csv");
+    std::fs::write(
+        &man,
+        "name,file,joint_m,bridge,mtvv_limit_m_s2\n\
+         A,a.erd,100,,\n\
+         missing,nope.erd,100,,\n\
+         B,b.erd,100,before,0.8\n\
+         badjoint,a.erd,abc,,\n",
+    )
+    .unwrap();
+    let out = dir.join("results.csv");
+    let o = bin()
+        .args([
+            "assess",
+            "--manifest",
+            man.to_str().unwrap(),
+            "--speeds-kmh",
+            "100",
+            "--direction",
+            "down",
+            "--output",
+            out.to_str().unwrap(),
+            "--threads",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("line 3:") && err.contains("line 5:"), "{err}");
+    assert!(err.contains("failed rows: line 3, 5"), "{err}");
+    let mut rd = csv::Reader::from_path(&out).unwrap();
+    let h: Vec<String> = rd.headers().unwrap().iter().map(str::to_string).collect();
+    assert_eq!(
+        &h[..5],
+        ["name", "file", "joint_m", "bridge", "mtvv_limit_m_s2"]
+    );
+    assert_eq!(h.last().unwrap(), "error");
+    let rows: Vec<csv::StringRecord> = rd.records().map(|r| r.unwrap()).collect();
+    let col = |n: &str| h.iter().position(|x| x == n).unwrap();
+    // In manifest order, one row per bridge end and direction.
+    let names: Vec<&str> = rows.iter().map(|r| &r[0]).collect();
+    assert_eq!(names, ["A", "missing", "B", "badjoint"]);
+    assert!(rows[0][col("error")].is_empty() && rows[2][col("error")].is_empty());
+    assert!(rows[1][col("error")].contains("nope.erd"));
+    assert!(rows[3][col("error")].contains("joint_m"));
+    // The per-row MTVV limit (0.8 on B) and a bigger step: less remains.
+    let rem = |r: &csv::StringRecord| {
+        r[col("remaining_allowable_settlement_m")]
+            .parse::<f64>()
+            .unwrap()
+    };
+    assert!(rem(&rows[2]) < rem(&rows[0]));
+    // The same through the library for row A with the command's defaults.
+    let single = json(&[
+        "assess",
+        "--input",
+        dir.join("a.erd").to_str().unwrap(),
+        "--joint",
+        "100",
+        "--speeds-kmh",
+        "100",
+        "--direction",
+        "down",
+        "--json",
+    ]);
+    let want = single["joints"][0]["remaining_allowable_settlement_m"]
+        .as_f64()
+        .unwrap();
+    assert_eq!(rem(&rows[0]), want);
+    // Pages: one per bridge end and an index, sorted worst first.
+    let pages = dir.join("pages/");
+    let o = bin()
+        .args([
+            "assess",
+            "--manifest",
+            man.to_str().unwrap(),
+            "--speeds-kmh",
+            "100",
+            "--direction",
+            "down",
+            "--output",
+            pages.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let index = std::fs::read_to_string(pages.join("index.html")).unwrap();
+    let (b_at, a_at) = (index.find("b.erd").unwrap(), index.find("a.erd").unwrap());
+    assert!(b_at < a_at, "sorted by remaining allowable settlement");
+    let page = std::fs::read_to_string(pages.join("00002_a.html")).unwrap();
+    assert!(page.contains("<svg") && page.contains("meets the criteria"));
+    let v = page.find("class=\"verdict\"").unwrap();
+    assert!(v < page.find("<svg").unwrap(), "verdict first");
+}

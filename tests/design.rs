@@ -263,7 +263,7 @@ fn superposition_equals_the_full_search() {
         let fast = solve(&case, &Criteria::default(), &mut ev).unwrap();
         let slow = allowable(&case, &Criteria::default(), &mut ev, full).unwrap();
         assert_eq!(fast.method, "superposition", "{name}");
-        assert_eq!(slow.method, "root_finder", "{name}");
+        assert_eq!(slow.method, "search", "{name}");
         assert_eq!(fast.simulations, 3, "{name}");
         let (a, b) = (
             fast.allowable_step_m.or(fast.allowable_slope).unwrap(),
@@ -276,7 +276,7 @@ fn superposition_equals_the_full_search() {
     let case = Scenario::default().resolve().unwrap();
     let mut ev = evaluator(&case);
     let a = solve(&case, &Criteria::default(), &mut ev).unwrap();
-    assert_eq!(a.method, "root_finder");
+    assert_eq!(a.method, "search");
     assert!(a.metrics.lift_off);
     // A frequency-dependent limit re-evaluates the combined response's frequency.
     let cr = Criteria {

@@ -283,7 +283,10 @@ mod tests {
         let z: Vec<f64> = x.iter().map(|&v| truth.height_m(v)).collect();
         let f = fit(&x, &z, (2.0, 20.0)).unwrap();
         assert!((f.slab_length_m - 6.3123).abs() < 1e-4, "{f:?}");
-        assert!((f.slab_settlement_m() - 0.006 * 6.3123).abs() < 1e-6, "{f:?}");
+        assert!(
+            (f.slab_settlement_m() - 0.006 * 6.3123).abs() < 1e-6,
+            "{f:?}"
+        );
         assert!(f.step_m.abs() < 1e-6);
     }
 

@@ -10,6 +10,7 @@
 //! joint the deck lies on in station order; `down` leaves the bridge.
 
 pub mod fit;
+pub mod manifest;
 
 use crate::design::allowable::{Family, Solution, dynamic_load_factor, solve};
 use crate::design::{Criteria, Governing, SearchOptions};
@@ -270,7 +271,7 @@ pub struct JointAssessment {
     pub remaining_allowable_settlement_m: Option<f64>,
     /// Whether the criteria fail on the profile as measured.
     pub already_fails: bool,
-    /// `superposition` when every speed's answer was, else `root_finder`.
+    /// `superposition` when every speed's answer was, else `search`.
     pub method: String,
     /// The binding criterion.
     pub governing_criterion: Option<Governing>,
@@ -462,13 +463,17 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
                     .zip(sr)
                     .map(|(p, q)| 0.5 * (p + q))
                     .filter(|v| v.is_finite())
-                    .fold(None, |acc: Option<f64>, v| Some(acc.map_or(v, |a| a.max(v))));
+                    .fold(None, |acc: Option<f64>, v| {
+                        Some(acc.map_or(v, |a| a.max(v)))
+                    });
             }
             hri = get("mean").and_then(|sm| {
                 sm.iter()
                     .copied()
                     .filter(|v| v.is_finite())
-                    .fold(None, |acc: Option<f64>, v| Some(acc.map_or(v, |a| a.max(v))))
+                    .fold(None, |acc: Option<f64>, v| {
+                        Some(acc.map_or(v, |a| a.max(v)))
+                    })
             });
         }
     }
@@ -612,13 +617,47 @@ pub fn assess(
         let roads = Roads::new(&s, &f, o.shape, case)?;
         let lower = -fitted_settlement_m(&f, o.shape).max(0.0);
         for &dir in &o.directions {
-            let mut response = Vec::new();
-            for (vi, &v) in o.vehicles.iter().enumerate() {
-                let ev = &mut evaluators[vi];
+            let mut answers = Vec::new();
+            for (vi, _) in o.vehicles.iter().enumerate() {
                 for &speed in &o.speeds_m_s {
-                    let r = respond(&roads, case, speed, dir, lower, criteria, ev, o.search)?;
-                    response.push(response_row(v, speed, r));
+                    let ev = &mut evaluators[vi];
+                    answers.push(respond(
+                        &roads, case, speed, dir, lower, criteria, ev, o.search,
+                    )?);
                 }
+            }
+            // The governing answer is checked by a simulation; one that does
+            // not check is solved again by the full search, until the
+            // smallest answer is a checked one.
+            while let Some(k) = governing_unverified(&answers) {
+                let (vi, si) = (k / o.speeds_m_s.len(), k % o.speeds_m_s.len());
+                let (speed, ev) = (o.speeds_m_s[si], &mut evaluators[vi]);
+                let Answer::Solved(s) = &mut answers[k] else {
+                    unreachable!()
+                };
+                let m = ev.evaluate(&roads.drive(case, speed, dir, s.x))?;
+                s.simulations += 1;
+                let (g, gov) = criteria.margin(&m);
+                if (g - s.predicted_margin).abs() <= 1e-9 && !m.lift_off_unilateral() {
+                    s.verified = true;
+                    s.governing = gov;
+                    s.metrics = m;
+                } else {
+                    let full = SearchOptions {
+                        superposition: false,
+                        ..o.search
+                    };
+                    let spent = s.simulations;
+                    answers[k] = respond(&roads, case, speed, dir, lower, criteria, ev, full)?;
+                    if let Answer::Solved(s) = &mut answers[k] {
+                        s.simulations += spent;
+                    }
+                }
+            }
+            let mut response = Vec::new();
+            for (k, a) in answers.into_iter().enumerate() {
+                let (vi, si) = (k / o.speeds_m_s.len(), k % o.speeds_m_s.len());
+                response.push(response_row(o.vehicles[vi], o.speeds_m_s[si], a));
             }
             out.push(combine(joint, dir, eq.clone(), ix.clone(), response, o));
         }
@@ -626,11 +665,25 @@ pub fn assess(
     Ok(out)
 }
 
+/// The index of the smallest answer when it is not yet checked.
+fn governing_unverified(answers: &[Answer]) -> Option<usize> {
+    let (k, s) = answers
+        .iter()
+        .enumerate()
+        .filter_map(|(k, a)| match a {
+            Answer::Solved(s) => Some((k, s)),
+            Answer::None(..) => None,
+        })
+        .min_by(|a, b| a.1.x.total_cmp(&b.1.x))?;
+    (!s.verified).then_some(k)
+}
+
 /// One speed's solve: its solution, or the metrics at Δ = 0 when no answer
-/// exists (with whether they fail).
+/// exists (with whether they fail). Superposed answers are not checked here
+/// (only the governing one is, by the caller).
 enum Answer {
-    Solved(Solution),
-    None(crate::ride::RunMetrics, bool),
+    Solved(Box<Solution>),
+    None(Box<crate::ride::RunMetrics>, bool),
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -651,13 +704,14 @@ fn respond(
         bound: 1.0,
         lower,
         what: "settlement",
+        verify: false,
     };
     match solve(&family, criteria, ev, search) {
-        Ok(s) => Ok(Answer::Solved(s)),
+        Ok(s) => Ok(Answer::Solved(Box::new(s))),
         Err(Error::NoSolution(_)) => {
             let m = ev.evaluate(&drive_at(0.0))?;
             let fails = criteria.margin(&m).0 >= 0.0;
-            Ok(Answer::None(m, fails))
+            Ok(Answer::None(Box::new(m), fails))
         }
         Err(e) => Err(e),
     }
@@ -666,14 +720,14 @@ fn respond(
 fn response_row(v: VehicleKind, speed: f64, a: Answer) -> (Response, bool) {
     let (m, x, gov, method, sims, fails) = match a {
         Answer::Solved(s) => (
-            s.at_zero,
+            s.at_zero.clone(),
             Some(s.x),
             Some(s.governing),
             s.method.to_string(),
             s.simulations,
             s.x < 0.0,
         ),
-        Answer::None(m, fails) => (m, None, None, "none".to_string(), 0, fails),
+        Answer::None(m, fails) => (*m, None, None, "none".to_string(), 0, fails),
     };
     (
         Response {
@@ -721,17 +775,27 @@ fn combine(
     {
         "superposition"
     } else {
-        "root_finder"
+        "search"
     };
-    let years = o.settlement_rate_m_yr.and_then(|rate| {
-        remaining.map(|x| if x <= 0.0 { 0.0 } else { x / rate })
-    });
+    let years = o
+        .settlement_rate_m_yr
+        .and_then(|rate| remaining.map(|x| if x <= 0.0 { 0.0 } else { x / rate }));
     let (gs, gv, gc) = match gov {
         Some((_, r)) if !unmet => (Some(r.speed_m_s), Some(r.vehicle.clone()), r.governing),
         _ => (None, None, None),
     };
     let verdict = verdict(
-        joint, dir, &eq, remaining, already_fails, unmet, gs, gv.as_deref(), gc, years, o,
+        joint,
+        dir,
+        &eq,
+        remaining,
+        already_fails,
+        unmet,
+        gs,
+        gv.as_deref(),
+        gc,
+        years,
+        o,
     );
     JointAssessment {
         station_m: joint.station_m,
@@ -790,9 +854,9 @@ fn verdict(
     };
     let head = format!("Joint at {:.3} m, {way} ({fitted})", joint.station_m);
     match remaining {
-        _ if unmet => format!(
-            "{head}: FAILS the criteria, and removing all the fitted {what} is not enough."
-        ),
+        _ if unmet => {
+            format!("{head}: FAILS the criteria, and removing all the fitted {what} is not enough.")
+        }
         Some(x) if already_fails => format!(
             "{head}: FAILS the criteria; {:.1} mm of the {what} must be removed to meet them{at}.",
             -x * 1e3
@@ -809,8 +873,6 @@ fn verdict(
                 x * 1e3
             )
         }
-        None => format!(
-            "{head}: meets the criteria; they do not bind up to 1 m more {what}."
-        ),
+        None => format!("{head}: meets the criteria; they do not bind up to 1 m more {what}."),
     }
 }

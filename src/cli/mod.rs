@@ -19,6 +19,8 @@ macro_rules! outln {
 
 mod allowable;
 mod args;
+mod assess;
+mod assess_manifest;
 mod comfort;
 mod iri;
 mod modes;
@@ -31,6 +33,7 @@ mod weighting;
 
 use allowable::*;
 use anyhow::Context;
+use assess::*;
 use bridgebump::scenario::Case;
 use clap::{Parser, Subcommand};
 use comfort::*;
@@ -82,6 +85,14 @@ pub(crate) enum Command {
         allow_negative_numbers = true
     )]
     Allowable(Box<AllowableCmd>),
+    /// Assess an existing bridge end from a measured profile: indices near the joint, vehicle response, equivalent step and slab, remaining allowable settlement.
+    #[command(
+        after_help = "Examples:\n  bridgebump assess --input examples/bridge_end.erd --joint 100\n  \
+                            bridgebump assess --input run.erd --joint 3+28.08:after --speeds-kmh 60,100 --settlement-rate 5mm/yr --json\n  \
+                            bridgebump assess --input run.erd --joint 120 --joint 152:before --shape step --output report.html\n  \
+                            bridgebump assess --manifest bridges.csv --output results.csv"
+    )]
+    Assess(Box<AssessCmd>),
     /// A grid of cases (speeds, steps or slopes, slab lengths, vehicles) to CSV, optionally solved and charted.
     #[command(
         after_help = "Examples:\n  bridgebump sweep --speeds-kmh 40:120:9 --steps 0.01,0.02,0.03 --output runs.csv\n  \
@@ -188,6 +199,7 @@ pub fn main() {
     let result = match cli.command {
         Command::Run(c) => cmd_run(*c),
         Command::Allowable(c) => cmd_allowable(*c),
+        Command::Assess(c) => cmd_assess(*c),
         Command::Sweep(c) => cmd_sweep(*c),
         Command::Paper(c) => cmd_paper(c),
         Command::Report(c) => cmd_report(*c),

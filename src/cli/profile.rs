@@ -26,7 +26,8 @@ pub(crate) enum ProfileAction {
     /// Synthesises a random profile of an ISO 8608 class (or a given Gd(n0)).
     #[command(
         after_help = "Examples:\n  bridgebump profile synth --class C --length 1000m --dx 0.05m --seed 1 --output c.csv\n  \
-                            bridgebump profile synth --gd 5e-6 --waviness 2.5 --length 0.5mi --dx 1in --tracks 2 --output r.erd"
+                            bridgebump profile synth --gd 5e-6 --waviness 2.5 --length 0.5mi --dx 1in --tracks 2 --output r.erd\n  \
+                            bridgebump profile synth --class A --length 200m --dx 0.025m --tracks 2 --joint 100 --step 15mm --slab-settlement 40mm --slab-length 8m --output bridge_end.erd"
     )]
     Synth(SynthArgs),
     /// The displacement PSD of a profile (Welch), its ISO 8608 fit and class.
@@ -77,6 +78,21 @@ pub(crate) struct SynthArgs {
     /// Write a binary ERD
     #[arg(long)]
     binary: bool,
+    /// Station of a bridge joint: add the idealised bridge end (--step, --slab-settlement over --slab-length) there
+    #[arg(long, value_name = "STATION", value_parser = units::station_parser)]
+    joint: Option<f64>,
+    /// Side of the deck at --joint, in station order: before or after [default: before]
+    #[arg(long, value_name = "SIDE")]
+    bridge: Option<String>,
+    /// Step at --joint, the approach lower (e.g. 15mm) [default: 0]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
+    step: Option<f64>,
+    /// Settlement of the approach slab's far end below the joint (e.g. 40mm) [default: 0]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
+    slab_settlement: Option<f64>,
+    /// Approach slab length [default: 10 m]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    slab_length: Option<f64>,
 }
 
 #[derive(Args)]
@@ -142,6 +158,54 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
                 2 => &["left", "right"],
                 k => bail!("--tracks: 1 or 2, got {k}"),
             };
+            // The idealised bridge end, added to every track.
+            let mut history = String::new();
+            let shape: Vec<f64> = match a.joint {
+                None => {
+                    if a.step.is_some() || a.slab_settlement.is_some() || a.bridge.is_some() {
+                        bail!(
+                            "--joint: --step, --slab-settlement and --bridge need the joint's station"
+                        );
+                    }
+                    vec![0.0; n]
+                }
+                Some(j) => {
+                    let side = match &a.bridge {
+                        Some(b) => bridgebump::assess::Side::parse("--bridge", b)?,
+                        None => bridgebump::assess::Side::Before,
+                    };
+                    let l = bridgebump::error::positive(
+                        "--slab-length",
+                        a.slab_length.unwrap_or(10.0),
+                    )?;
+                    let step = bridgebump::error::finite("--step", a.step.unwrap_or(0.0))?;
+                    let settle = bridgebump::error::finite(
+                        "--slab-settlement",
+                        a.slab_settlement.unwrap_or(0.0),
+                    )?;
+                    let f = bridgebump::assess::ShapeFit {
+                        a_m: 0.0,
+                        grade: 0.0,
+                        step_m: step,
+                        slab_slope: settle / l,
+                        slab_length_m: l,
+                        residual_rms_m: 0.0,
+                    };
+                    history = format!(
+                        "; bridge end at {j} m (deck {}): step {step} m, slab settlement {settle} m over {l} m",
+                        side.name()
+                    );
+                    (0..n)
+                        .map(|k| {
+                            let st = k as f64 * dx;
+                            f.height_m(match side {
+                                bridgebump::assess::Side::Before => st - j,
+                                bridgebump::assess::Side::After => j - st,
+                            })
+                        })
+                        .collect()
+                }
+            };
             let mut tracks = Vec::new();
             for (i, name) in names.iter().enumerate() {
                 // Independent phases for each track, reproducibly from the seed
@@ -151,9 +215,10 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
                 } else {
                     bridgebump::roughness::synth::SplitMix64::new(seed ^ (i as u64)).next_u64()
                 };
+                let z = synthesize(&r, n, dx, s)?;
                 tracks.push(Track {
                     name: name.to_string(),
-                    z_m: synthesize(&r, n, dx, s)?,
+                    z_m: z.iter().zip(&shape).map(|(a, b)| a + b).collect(),
                 });
             }
             let what = match &a.class {
@@ -171,7 +236,7 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
                 metadata: vec![(
                     "HISTORY".into(),
                     format!(
-                        "bridgebump profile synth: Gd(n0) {:e} m3, w {}, band {}-{} cycles/m, seed {seed}",
+                        "bridgebump profile synth: Gd(n0) {:e} m3, w {}, band {}-{} cycles/m, seed {seed}{history}",
                         r.gd_n0_m3, r.waviness, r.band_cycles_m.0, r.band_cycles_m.1
                     ),
                 )],

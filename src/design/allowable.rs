@@ -247,7 +247,7 @@ pub struct Allowable {
     /// Number of simulations run.
     pub simulations: usize,
     /// How it was found: `superposition` (two simulations and one check, the
-    /// response affine in the settlement) or `root_finder` (a wheel left the
+    /// response affine in the settlement) or `search` (a wheel left the
     /// road: a simulation per trial).
     pub method: String,
 }
@@ -439,6 +439,9 @@ pub struct Family<'a> {
     pub lower: f64,
     /// The unknown's name in messages ("step", "settlement").
     pub what: &'a str,
+    /// Check a superposed answer with a simulation at it (`false`: the
+    /// caller checks the answers that matter, see [`Solution::verified`]).
+    pub verify: bool,
 }
 
 /// The answer of [`solve`].
@@ -454,8 +457,14 @@ pub struct Solution {
     pub at_zero: RunMetrics,
     /// Full simulations run.
     pub simulations: usize,
-    /// `superposition` or `root_finder`.
+    /// `superposition` or `search`.
     pub method: &'static str,
+    /// Whether x was confirmed by a simulation (always, but for a
+    /// superposed answer of a family with `verify: false`).
+    pub verified: bool,
+    /// The margin the superposed signals predict at x (what a check
+    /// simulation must reproduce to 1e-9).
+    pub predicted_margin: f64,
 }
 
 /// The largest x of `family` for which every criterion holds (docs/model.md
@@ -477,6 +486,7 @@ pub fn solve(
         bound,
         lower,
         what,
+        verify,
     } = *family;
     let mut sims = 0usize;
     let (m0, k0) = ev.evaluate_kept(&drive_at(0.0))?;
@@ -513,7 +523,20 @@ pub fn solve(
         // Only an answer that checks is taken; any other outcome (no answer
         // on the superposed signals included) goes to the full search.
         if let Ok(x) = solved {
-            let predicted = cheap(x)?.0;
+            let (predicted, gov) = cheap(x)?;
+            if !verify {
+                let metrics = ev.combine(&k0, &k1, x / first)?;
+                return Ok(Solution {
+                    x,
+                    governing: gov,
+                    metrics,
+                    at_zero: m0,
+                    simulations: sims,
+                    method: "superposition",
+                    verified: false,
+                    predicted_margin: predicted,
+                });
+            }
             let m = ev.evaluate(&drive_at(x))?;
             sims += 1;
             let (g, governing) = criteria.margin(&m);
@@ -525,6 +548,8 @@ pub fn solve(
                     at_zero: m0,
                     simulations: sims,
                     method: "superposition",
+                    verified: true,
+                    predicted_margin: predicted,
                 });
             }
         }
@@ -557,13 +582,16 @@ pub fn solve(
         .find(|(mx, _, _)| *mx == x)
         .cloned()
         .expect("the answer was simulated");
+    let predicted_margin = criteria.margin(&metrics).0;
     Ok(Solution {
         x,
         governing,
         metrics,
         at_zero: m0,
         simulations: sims,
-        method: "root_finder",
+        method: "search",
+        verified: true,
+        predicted_margin,
     })
 }
 
@@ -594,6 +622,7 @@ pub fn allowable(
             bound,
             lower: 0.0,
             what,
+            verify: true,
         },
         criteria,
         ev,

@@ -26,7 +26,13 @@ pub struct RunRecord {
 
 /// Runs `case` and records it.
 pub fn record_run(case: &Case) -> Result<RunRecord> {
-    let drive = case.drive();
+    record_drive(case, &case.drive())
+}
+
+/// Runs `drive` with `case`'s vehicle, roadway, `dt` and comfort settings
+/// and records it (for roads a case does not describe: `assess`).
+pub fn record_drive(case: &Case, drive: &crate::solver::Drive) -> Result<RunRecord> {
+    let drive = drive.clone();
     let mut ev = Evaluator::build(
         crate::vehicle::Multibody::preset(case.vehicle, &case.params),
         case.roadway,

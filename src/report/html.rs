@@ -19,7 +19,7 @@ pub fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn table(rows: &[(String, String)]) -> String {
+pub(crate) fn table(rows: &[(String, String)]) -> String {
     let mut s = String::from("<table>\n");
     for (k, v) in rows {
         s += &format!("<tr><th>{}</th><td>{}</td></tr>\n", escape(k), escape(v));
@@ -545,7 +545,7 @@ pub fn render(
 /// The page's head, one stylesheet (screen and print) for every page, and
 /// its header: title, then project, date, author and version. `wide`: the
 /// paper's page, whose long table may break between rows.
-fn page_start(meta: &ReportMeta, wide: bool) -> String {
+pub(crate) fn page_start(meta: &ReportMeta, wide: bool) -> String {
     let mut byline = vec![format!("<span>{}</span>", escape(&meta.date))];
     if let Some(p) = &meta.project {
         byline.insert(0, format!("<span>project: {}</span>", escape(p)));

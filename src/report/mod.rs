@@ -1,5 +1,6 @@
 //! Reports: charts (SVG, PNG) and, later, HTML pages an engineer can hand on.
 
+pub mod assessment;
 pub mod figures;
 pub mod html;
 pub mod plot;

@@ -1,0 +1,237 @@
+//! Many bridge ends at once (docs/model.md §8.5): a manifest CSV with one
+//! row a bridge end — `file,joint_m` and optional `track`, `bridge` and
+//! criteria columns — assessed in parallel, results delivered in manifest
+//! order, a bad row reported with its line while the others run.
+
+use super::{JointAssessment, JointSpec, Options, Side};
+use crate::design::Criteria;
+use crate::error::{Error, Result};
+use crate::scenario::{Case, CriteriaSettings};
+use std::path::{Path, PathBuf};
+
+/// The criteria columns a manifest row may carry (each overrides the
+/// command's value for that row).
+pub const CRITERIA_COLUMNS: [&str; 5] = [
+    "mtvv_limit_m_s2",
+    "mtvv_limit_curve",
+    "max_tire_force_n",
+    "max_dynamic_load_factor",
+    "no_lift_off",
+];
+
+/// One row of a manifest, as read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// Line in the manifest file (1-based; the header is line 1).
+    pub line: u64,
+    /// Every cell, in the header's order.
+    pub cells: Vec<String>,
+}
+
+/// A manifest: its header, rows and folder (relative files are relative to it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Manifest {
+    /// Column names.
+    pub header: Vec<String>,
+    /// The rows.
+    pub rows: Vec<Row>,
+    /// The manifest's folder.
+    pub folder: PathBuf,
+}
+
+impl Manifest {
+    /// Reads a manifest; it needs the columns `file` and `joint_m`. Rows are
+    /// only split into cells here (a bad value fails its row, not the read).
+    pub fn read(path: &Path) -> Result<Manifest> {
+        let mut rd = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .flexible(true)
+            .comment(Some(b'#'))
+            .from_path(path)
+            .map_err(|e| Error::file(path, e))?;
+        let header: Vec<String> = rd
+            .headers()
+            .map_err(|e| Error::file(path, e))?
+            .iter()
+            .map(|h| h.trim_start_matches('\u{feff}').to_string())
+            .collect();
+        for need in ["file", "joint_m"] {
+            if !header.iter().any(|h| h == need) {
+                return Err(Error::file(
+                    path,
+                    format!(
+                        "line 1: no '{need}' column (the header needs file,joint_m; it has {})",
+                        header.join(",")
+                    ),
+                ));
+            }
+        }
+        let mut rows = Vec::new();
+        for rec in rd.records() {
+            let rec = rec.map_err(|e| Error::file(path, e))?;
+            let line = rec.position().map_or(0, |p| p.line());
+            rows.push(Row {
+                line,
+                cells: rec.iter().map(str::to_string).collect(),
+            });
+        }
+        Ok(Manifest {
+            header,
+            rows,
+            folder: path
+                .parent()
+                .filter(|p| !p.as_os_str().is_empty())
+                .unwrap_or(Path::new("."))
+                .to_path_buf(),
+        })
+    }
+
+    /// The cell of `row` in column `name`, if present and not empty.
+    pub fn cell<'a>(&self, row: &'a Row, name: &str) -> Option<&'a str> {
+        let i = self.header.iter().position(|h| h == name)?;
+        row.cells
+            .get(i)
+            .map(String::as_str)
+            .filter(|s| !s.is_empty())
+    }
+}
+
+/// A row's bridge end, resolved: its profile's path, joint, track and criteria.
+#[derive(Debug, Clone, PartialEq)]
+pub struct End {
+    /// The profile file.
+    pub file: PathBuf,
+    /// The joint.
+    pub joint: JointSpec,
+    /// The track (`None`: the default).
+    pub track: Option<String>,
+    /// The row's criteria over the command's.
+    pub criteria: Criteria,
+}
+
+/// Resolves `row` of `m`: `criteria` are the command's settings, `side` the
+/// default side of the deck. Errors say which column is wrong.
+pub fn resolve(m: &Manifest, row: &Row, criteria: &CriteriaSettings, side: Side) -> Result<End> {
+    if row.cells.len() != m.header.len() {
+        return Err(Error::invalid(
+            "manifest",
+            format!(
+                "{} cells, the header has {}",
+                row.cells.len(),
+                m.header.len()
+            ),
+        ));
+    }
+    let file = m
+        .cell(row, "file")
+        .ok_or_else(|| Error::invalid("file", "is empty"))?;
+    let joint = m
+        .cell(row, "joint_m")
+        .ok_or_else(|| Error::invalid("joint_m", "is empty"))?;
+    let station_m = crate::units::parse_station("joint_m", joint)?;
+    let bridge = match m.cell(row, "bridge") {
+        Some(s) => Side::parse("bridge", s)?,
+        None => side,
+    };
+    let num = |name: &str| -> Result<Option<f64>> {
+        m.cell(row, name)
+            .map(|s| {
+                s.parse::<f64>()
+                    .map_err(|_| Error::invalid(name, format!("'{s}' is not a number")))
+            })
+            .transpose()
+    };
+    let flag = |name: &str| -> Result<Option<bool>> {
+        m.cell(row, name)
+            .map(|s| match s.to_ascii_lowercase().as_str() {
+                "true" | "yes" | "1" => Ok(true),
+                "false" | "no" | "0" => Ok(false),
+                _ => Err(Error::invalid(name, format!("'{s}': write true or false"))),
+            })
+            .transpose()
+    };
+    let over = CriteriaSettings {
+        mtvv_limit_m_s2: num("mtvv_limit_m_s2")?,
+        mtvv_limit_curve: m.cell(row, "mtvv_limit_curve").map(str::to_string),
+        max_tire_force_n: num("max_tire_force_n")?,
+        max_dynamic_load_factor: num("max_dynamic_load_factor")?,
+        no_lift_off: flag("no_lift_off")?,
+    };
+    let mut base = criteria.clone();
+    // A row's MTVV limit of either kind replaces the command's.
+    if over.mtvv_limit_m_s2.is_some() || over.mtvv_limit_curve.is_some() {
+        base.mtvv_limit_m_s2 = None;
+        base.mtvv_limit_curve = None;
+    }
+    let criteria = Criteria::from_settings(&base.merged(&over))?;
+    let p = Path::new(file);
+    Ok(End {
+        file: if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            m.folder.join(p)
+        },
+        joint: JointSpec { station_m, bridge },
+        track: m.cell(row, "track").map(str::to_string),
+        criteria,
+    })
+}
+
+/// Assesses one resolved bridge end (its profile read here, so memory
+/// holds only the rows in progress).
+pub fn assess_end(
+    end: &End,
+    wheel_paths: (Option<&str>, Option<&str>),
+    case: &Case,
+    o: &Options,
+) -> Result<Vec<JointAssessment>> {
+    let mut m = crate::measured::MeasuredProfile::read(&end.file)?;
+    m.name_wheel_paths(wheel_paths.0, wheel_paths.1)?;
+    let o = Options {
+        track: end.track.clone().or_else(|| o.track.clone()),
+        ..o.clone()
+    };
+    super::assess(&m, &[end.joint], case, &end.criteria, &o)
+}
+
+/// Runs every row of `m` on `threads` workers (blocks of rows in parallel,
+/// delivered in manifest order to `deliver` with the row's outcome; an
+/// error is the row's, the others go on). `done` is called with the count
+/// of rows finished.
+#[allow(clippy::too_many_arguments)]
+pub fn run(
+    m: &Manifest,
+    criteria: &CriteriaSettings,
+    side: Side,
+    wheel_paths: (Option<&str>, Option<&str>),
+    case: &Case,
+    o: &Options,
+    threads: usize,
+    mut deliver: impl FnMut(&Row, std::result::Result<Vec<JointAssessment>, String>) -> Result<()>,
+    mut done: impl FnMut(usize),
+) -> Result<()> {
+    use rayon::prelude::*;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| Error::invalid("--threads", e.to_string()))?;
+    let block = 16 * threads.max(1);
+    let mut finished = 0;
+    for rows in m.rows.chunks(block) {
+        let outcomes: Vec<std::result::Result<Vec<JointAssessment>, String>> = pool.install(|| {
+            rows.par_iter()
+                .map(|row| {
+                    resolve(m, row, criteria, side)
+                        .and_then(|end| assess_end(&end, wheel_paths, case, o))
+                        .map_err(|e| e.to_string())
+                })
+                .collect()
+        });
+        for (row, out) in rows.iter().zip(outcomes) {
+            deliver(row, out)?;
+        }
+        finished += rows.len();
+        done(finished);
+    }
+    Ok(())
+}

@@ -1,0 +1,322 @@
+//! `bridgebump assess` output: the CSV columns of a joint and direction,
+//! the report pages, and `--manifest` (many bridge ends, in parallel).
+
+use anyhow::{Context, Result};
+use bridgebump::assess::JointAssessment;
+use bridgebump::assess::manifest::{self, Manifest};
+use bridgebump::design::Criteria;
+use bridgebump::measured::MeasuredProfile;
+use bridgebump::report::html::ReportMeta;
+use std::io::Write;
+use std::path::Path;
+
+use super::assess::{AssessCmd, Output, Plan};
+
+/// The result columns of a joint and direction (SI, names with units).
+pub(crate) const RESULT_COLUMNS: [&str; 24] = [
+    "station_m",
+    "bridge",
+    "direction",
+    "track",
+    "step_m",
+    "slab_settlement_m",
+    "slab_length_m",
+    "residual_class",
+    "peak_continuous_iri_m_km",
+    "peak_at_m",
+    "localized_roughness_areas",
+    "straightedge_max_m",
+    "moving_average_deviation_max_m",
+    "max_mtvv_m_s2",
+    "max_tire_force_n",
+    "lift_off",
+    "remaining_allowable_settlement_m",
+    "already_fails",
+    "method",
+    "governing_criterion",
+    "governing_speed_m_s",
+    "governing_vehicle",
+    "years_to_limit",
+    "verdict",
+];
+
+/// The cells of [`RESULT_COLUMNS`] for `a`.
+pub(crate) fn result_cells(a: &JointAssessment) -> Vec<String> {
+    let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
+    let e = &a.equivalent;
+    let ix = &a.indices;
+    let max = |f: &dyn Fn(&bridgebump::assess::Response) -> f64| {
+        a.response.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
+    };
+    vec![
+        format!("{}", a.station_m),
+        a.bridge.name().into(),
+        a.direction.clone(),
+        ix.track.clone(),
+        format!("{}", e.step_m),
+        format!("{}", e.slab_settlement_m),
+        format!("{}", e.slab_length_m),
+        e.residual_class.clone(),
+        o(ix.peak_continuous_iri_m_km),
+        o(ix.peak_at_m),
+        if ix.alr_threshold_m_km.is_some() {
+            ix.localized_roughness.len().to_string()
+        } else {
+            String::new()
+        },
+        format!("{}", ix.straightedge_max_m),
+        format!("{}", ix.moving_average_deviation_max_m),
+        format!("{}", max(&|r| r.mtvv_m_s2)),
+        format!("{}", max(&|r| r.max_tire_force_n)),
+        a.response.iter().any(|r| r.lift_off).to_string(),
+        o(a.remaining_allowable_settlement_m),
+        a.already_fails.to_string(),
+        a.method.clone(),
+        a.governing_criterion
+            .map_or(String::new(), |g| g.name().to_string()),
+        o(a.governing_speed_m_s),
+        a.governing_vehicle.clone().unwrap_or_default(),
+        o(a.years_to_limit),
+        a.verdict.clone(),
+    ]
+}
+
+fn meta(title: String) -> ReportMeta {
+    ReportMeta {
+        title,
+        project: None,
+        author: None,
+        date: bridgebump::report::html::today(),
+    }
+}
+
+/// The assessment page of the joints of one profile.
+pub(crate) fn page(
+    m: &MeasuredProfile,
+    input: &Path,
+    joints: &[bridgebump::assess::JointSpec],
+    p: &Plan,
+    cr: &Criteria,
+    results: &[JointAssessment],
+) -> Result<String> {
+    Ok(bridgebump::report::assessment::page(
+        m,
+        joints,
+        &p.template,
+        cr,
+        &p.options,
+        results,
+        &meta(format!("Bridge-end assessment: {}", input.display())),
+    )?)
+}
+
+/// The page's file name for the profile of manifest line `line`.
+pub(crate) fn page_name(input: &Path, line: u64) -> String {
+    let stem = input
+        .file_stem()
+        .map_or("profile".into(), |s| s.to_string_lossy().to_string());
+    let safe: String = stem
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    format!("{line:05}_{safe}.html")
+}
+
+/// The summary page.
+pub(crate) fn index(entries: &[bridgebump::report::assessment::SummaryEntry]) -> Result<String> {
+    Ok(bridgebump::report::assessment::index(
+        entries,
+        &meta("Bridge-end assessments".into()),
+    )?)
+}
+
+/// `assess --manifest`: every row, in parallel, results in manifest order.
+pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<()> {
+    use std::io::IsTerminal;
+    let man = Manifest::read(path)?;
+    let file_criteria = p.criteria_file.clone().merged(&c.criteria.settings());
+    let threads = c.threads.unwrap_or_else(rayon::current_num_threads).max(1);
+    let bar = if std::io::stderr().is_terminal() {
+        let b = indicatif::ProgressBar::new(man.rows.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} bridge ends, {elapsed} elapsed, ETA {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    // The CSV: the manifest's columns, the results, the error.
+    let mut header: Vec<String> = man.header.clone();
+    header.extend(RESULT_COLUMNS.iter().map(|s| s.to_string()));
+    header.push("error".into());
+    let csv_path = match &out {
+        Output::Csv(f) => Some(f.clone()),
+        _ => None,
+    };
+    let dir = match &out {
+        Output::Dir(d) => {
+            std::fs::create_dir_all(d)
+                .with_context(|| format!("--output: cannot create {}", d.display()))?;
+            Some(d.clone())
+        }
+        _ => None,
+    };
+    let html = match &out {
+        Output::Html(f) => Some(f.clone()),
+        _ => None,
+    };
+    let mut failed: Vec<(u64, String)> = Vec::new();
+    let mut summary: Vec<bridgebump::report::assessment::SummaryEntry> = Vec::new();
+    let ndir = p.options.directions.len();
+    let mut write_rows = |wr: &mut dyn FnMut(Vec<String>) -> Result<()>| -> Result<()> {
+        manifest::run(
+            &man,
+            &file_criteria,
+            p.default_side,
+            (c.left.as_deref(), c.right.as_deref()),
+            &p.template,
+            &p.options,
+            threads,
+            |row, outcome| {
+                let mut cells = row.cells.clone();
+                cells.resize(man.header.len(), String::new());
+                match outcome {
+                    Ok(results) => {
+                        for a in &results {
+                            let mut r = cells.clone();
+                            r.extend(result_cells(a));
+                            r.push(String::new());
+                            wr(r).map_err(|e| {
+                                bridgebump::Error::invalid("--output", e.to_string())
+                            })?;
+                        }
+                        if dir.is_some() || html.is_some() {
+                            let file = man.cell(row, "file").unwrap_or("").to_string();
+                            let name = page_name(Path::new(&file), row.line);
+                            if let Some(d) = &dir
+                                && let Err(e) = write_page(
+                                    &man,
+                                    row,
+                                    c,
+                                    p,
+                                    &file_criteria,
+                                    &results,
+                                    &d.join(&name),
+                                )
+                            {
+                                eprintln!("line {}: the page was not written: {e:#}", row.line);
+                            }
+                            summary.push((name, file, results));
+                        }
+                    }
+                    Err(e) => {
+                        eprintln!("line {}: {e}", row.line);
+                        failed.push((row.line, e.clone()));
+                        for _ in 0..ndir {
+                            let mut r = cells.clone();
+                            r.extend(std::iter::repeat_n(String::new(), RESULT_COLUMNS.len()));
+                            r.push(e.clone());
+                            wr(r).map_err(|e| {
+                                bridgebump::Error::invalid("--output", e.to_string())
+                            })?;
+                        }
+                    }
+                }
+                Ok(())
+            },
+            |done| {
+                if let Some(b) = &bar {
+                    b.set_position(done as u64);
+                }
+            },
+        )?;
+        Ok(())
+    };
+    match &csv_path {
+        Some(f) => {
+            let mut result = Ok(());
+            bridgebump::io::write_atomic(f, |w| {
+                let mut wr = csv::Writer::from_writer(w);
+                wr.write_record(&header)?;
+                result = write_rows(&mut |r| Ok(wr.write_record(&r)?));
+                wr.flush()
+            })?;
+            result?;
+        }
+        None => {
+            // Without a CSV file the rows go to stdout as CSV.
+            let stdout = std::io::stdout();
+            let mut wr = csv::Writer::from_writer(stdout.lock());
+            wr.write_record(&header)?;
+            write_rows(&mut |r| Ok(wr.write_record(&r)?))?;
+            wr.flush()?;
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    if let Some(d) = &dir {
+        let page = index(&summary)?;
+        bridgebump::io::write_atomic(&d.join("index.html"), |w| w.write_all(page.as_bytes()))?;
+    }
+    if let Some(f) = &html {
+        let page = index(&summary)?;
+        bridgebump::io::write_atomic(f, |w| w.write_all(page.as_bytes()))?;
+    }
+    eprintln!(
+        "{} bridge end(s) assessed, {} failed",
+        man.rows.len() - failed.len(),
+        failed.len()
+    );
+    if !failed.is_empty() {
+        let lines: Vec<String> = failed.iter().map(|(l, _)| l.to_string()).collect();
+        eprintln!("failed rows: line {}", lines.join(", "));
+        let _ = std::io::stdout().flush();
+        std::process::exit(1);
+    }
+    Ok(())
+}
+
+/// One bridge end's page (its profile read again: pages are written as
+/// rows finish, so memory holds no profile beyond its row).
+fn write_page(
+    man: &Manifest,
+    row: &manifest::Row,
+    c: &AssessCmd,
+    p: &Plan,
+    criteria: &bridgebump::scenario::CriteriaSettings,
+    results: &[JointAssessment],
+    path: &Path,
+) -> Result<()> {
+    let end = manifest::resolve(man, row, criteria, p.default_side)?;
+    let mut m = MeasuredProfile::read(&end.file)?;
+    m.name_wheel_paths(c.left.as_deref(), c.right.as_deref())?;
+    let o = bridgebump::assess::Options {
+        track: end.track.clone().or_else(|| p.options.track.clone()),
+        ..p.options.clone()
+    };
+    let page = bridgebump::report::assessment::page(
+        &m,
+        &[end.joint],
+        &p.template,
+        &end.criteria,
+        &o,
+        results,
+        &meta(format!(
+            "Bridge-end assessment: {} at {:.3} m",
+            end.file.display(),
+            end.joint.station_m
+        )),
+    )?;
+    bridgebump::io::write_atomic(path, |w| w.write_all(page.as_bytes()))?;
+    Ok(())
+}

@@ -1,0 +1,404 @@
+//! The assessment report (docs/model.md §8.6): one page per bridge end —
+//! the verdict first, the profile around the joint with the fitted
+//! idealised shape, the continuous IRI with its threshold, the rider
+//! acceleration and tire forces at the governing speed, the tables — and a
+//! summary page of many bridge ends sorted by remaining allowable settlement.
+
+use super::figures::{acceleration_chart, record_drive, tire_force_chart};
+use super::html::{ReportMeta, escape, page_start, table};
+use super::plot::{Chart, Series, svg_string};
+use crate::assess::{self, JointAssessment, JointSpec, Options};
+use crate::design::Criteria;
+use crate::error::Result;
+use crate::measured::MeasuredProfile;
+use crate::profile::Direction;
+use crate::scenario::Case;
+
+const SIZE: (u32, u32) = (860, 420);
+
+fn figure(c: &Chart, caption: &str) -> Result<String> {
+    Ok(format!(
+        "<figure>{}<figcaption>{}</figcaption></figure>\n",
+        svg_string(c, SIZE)?,
+        escape(caption)
+    ))
+}
+
+fn mm(v: f64) -> String {
+    format!("{:.1}", v * 1e3)
+}
+
+fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    v.map_or("—".into(), f)
+}
+
+/// The profile around the joint against station, the fitted shape over it.
+fn profile_chart(s: &assess::Stretch, f: &assess::ShapeFit, joint: JointSpec) -> Chart {
+    let station = |x: f64| match joint.bridge {
+        assess::Side::Before => joint.station_m + x,
+        assess::Side::After => joint.station_m - x,
+    };
+    let measured: Vec<(f64, f64)> = s
+        .x_m
+        .iter()
+        .zip(&s.z_m)
+        .map(|(&x, &z)| (station(x), z * 1e3))
+        .collect();
+    // The fitted shape at its corners (the step as a vertical line).
+    let (x0, x1) = (s.x_m[0], s.x_m[s.x_m.len() - 1]);
+    let mut xs = vec![x0, 0.0, 0.0, f.slab_length_m, x1];
+    xs.retain(|x| *x >= x0 && *x <= x1);
+    let fitted: Vec<(f64, f64)> = xs
+        .iter()
+        .enumerate()
+        .map(|(k, &x)| {
+            // The first 0 is the deck side of the step.
+            let z = if k == 1 && x == 0.0 {
+                f.a_m
+            } else {
+                f.height_m(x)
+            };
+            (station(x), z * 1e3)
+        })
+        .collect();
+    let mut fitted = fitted;
+    if joint.bridge == assess::Side::After {
+        fitted.reverse();
+    }
+    let mut measured = measured;
+    measured.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Chart {
+        title: format!(
+            "Profile around the joint at {:.2} m ({})",
+            joint.station_m, s.track
+        ),
+        x_label: "station (m)".into(),
+        y_label: "height (mm)".into(),
+        series: vec![
+            Series {
+                label: "measured".into(),
+                points: super::figures::decimate(
+                    &measured.iter().map(|p| p.0).collect::<Vec<_>>(),
+                    &measured.iter().map(|p| p.1).collect::<Vec<_>>(),
+                    3000,
+                ),
+                markers: false,
+            },
+            Series {
+                label: format!(
+                    "fitted: step {} mm, slab {} mm over {:.1} m",
+                    mm(f.step_m),
+                    mm(f.slab_settlement_m()),
+                    f.slab_length_m
+                ),
+                points: fitted,
+                markers: false,
+            },
+        ],
+        h_lines: Vec::new(),
+        v_lines: vec![("joint".into(), joint.station_m)],
+    }
+}
+
+/// The continuous IRI of the driven track in the window, with the threshold.
+fn iri_chart(m: &MeasuredProfile, s: &assess::Stretch, o: &Options, joint: f64) -> Result<Chart> {
+    let (a, b) = s.samples;
+    let (_, z) = crate::measured::track_heights(m, o.track.as_deref())?;
+    let sub = MeasuredProfile {
+        start_m: m.start_m + a as f64 * m.dx_m,
+        dx_m: m.dx_m,
+        tracks: vec![crate::measured::Track {
+            name: s.track.clone(),
+            z_m: z[a..=b].to_vec(),
+        }],
+        title: String::new(),
+        metadata: Vec::new(),
+    };
+    let ix = crate::roughness::indices::indices(&sub, None, Some(o.base_length_m), None)?;
+    let mut series = Vec::new();
+    for (name, c, v) in ix.continuous_series.unwrap_or_default() {
+        series.push(Series {
+            label: format!("continuous IRI, {name}"),
+            points: c.iter().copied().zip(v.iter().copied()).collect(),
+            markers: false,
+        });
+    }
+    Ok(Chart {
+        title: format!("Continuous IRI over {:.2} m", o.base_length_m),
+        x_label: "station (m)".into(),
+        y_label: "IRI (m/km)".into(),
+        series,
+        h_lines: o
+            .alr_threshold_m_km
+            .map(|t| vec![(format!("threshold {t:.2} m/km"), t)])
+            .unwrap_or_default(),
+        v_lines: vec![("joint".into(), joint)],
+    })
+}
+
+/// The verdict box of a bridge end's directions.
+fn verdicts(results: &[&JointAssessment]) -> String {
+    let mut s = String::from("<div class=\"verdict\">\n");
+    for a in results {
+        s += &format!("<p class=\"answer\">{}</p>\n", escape(&a.verdict));
+    }
+    s + "</div>\n"
+}
+
+/// The tables of one direction.
+fn tables(a: &JointAssessment) -> String {
+    let e = &a.equivalent;
+    let ix = &a.indices;
+    let mut s = format!(
+        "<h3>{} — {}</h3>\n",
+        escape(&a.direction),
+        if a.direction == "down" {
+            "leaving the bridge"
+        } else {
+            "onto the bridge"
+        }
+    );
+    s += "<table class=\"numbers\"><tr><th>speed (km/h)</th><th>vehicle</th><th>MTVV (m/s²)</th><th>frequency (Hz)</th><th>F_max (kN)</th><th>DLF</th><th>lift-off</th><th>airborne (ms)</th><th>allowable additional (mm)</th><th>governs</th><th>method</th></tr>\n";
+    for r in &a.response {
+        s += &format!(
+            "<tr><td>{:.0}</td><td>{}</td><td>{:.3}</td><td>{:.2}</td><td>{:.1}</td><td>{:.3}</td><td>{}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            r.speed_m_s * 3.6,
+            escape(&r.vehicle),
+            r.mtvv_m_s2,
+            r.frequency_hz,
+            r.max_tire_force_n / 1e3,
+            r.dynamic_load_factor,
+            if r.lift_off { "yes" } else { "no" },
+            r.airborne_time_s * 1e3,
+            opt(r.allowable_additional_m, mm),
+            r.governing.map_or("—", |g| g.name()),
+            escape(&r.method)
+        );
+    }
+    s += "</table>\n";
+    if a.direction == "down" || a.response.is_empty() {
+        s += &table(&[
+            ("step at the joint (mm)".into(), mm(e.step_m)),
+            (
+                "slab settlement θ·L′ (mm) over L′ (m)".into(),
+                format!("{} over {:.2}", mm(e.slab_settlement_m), e.slab_length_m),
+            ),
+            ("grade".into(), format!("{:.3} %", e.grade * 100.0)),
+            (
+                "residual (measured − fitted)".into(),
+                format!(
+                    "{} mm RMS, ISO 8608 class {} (Gd(n0) {:.2e} m³)",
+                    mm(e.residual_rms_m),
+                    e.residual_class,
+                    e.residual_gd_n0_m3
+                ),
+            ),
+            (
+                "fitted stations (m); slab lengths searched (m)".into(),
+                format!(
+                    "{:.2} to {:.2}; {:.1} to {:.1}",
+                    e.window_m.0, e.window_m.1, e.slab_length_range_m.0, e.slab_length_range_m.1
+                ),
+            ),
+            (
+                format!("peak continuous IRI over {:.2} m (m/km)", ix.base_length_m),
+                format!(
+                    "{} at {} m",
+                    opt(ix.peak_continuous_iri_m_km, |v| format!("{v:.2}")),
+                    opt(ix.peak_at_m, |v| format!("{v:.2}"))
+                ),
+            ),
+            (
+                "peak continuous MRI / HRI (m/km)".into(),
+                format!(
+                    "{} / {}",
+                    opt(ix.peak_continuous_mri_m_km, |v| format!("{v:.2}")),
+                    opt(ix.peak_continuous_hri_m_km, |v| format!("{v:.2}"))
+                ),
+            ),
+            (
+                "areas of localized roughness".into(),
+                match ix.alr_threshold_m_km {
+                    None => "no threshold given".into(),
+                    Some(t) => format!(
+                        "{} above {t:.2} m/km{}",
+                        ix.localized_roughness.len(),
+                        ix.localized_roughness
+                            .iter()
+                            .map(|r| format!(
+                                "; {:.2}–{:.2} m (peak {:.2})",
+                                r.start_m, r.end_m, r.peak_m_km
+                            ))
+                            .collect::<String>()
+                    ),
+                },
+            ),
+            (
+                format!(
+                    "straightedge {:.3} m: largest deviation (mm)",
+                    ix.straightedge_m
+                ),
+                format!(
+                    "{} at {:.2} m",
+                    mm(ix.straightedge_max_m),
+                    ix.straightedge_at_m
+                ),
+            ),
+            (
+                format!(
+                    "moving average {:.2} m: largest deviation (mm), limit {} mm",
+                    ix.moving_average_m,
+                    mm(ix.moving_average_limit_m)
+                ),
+                format!(
+                    "{} at {:.2} m",
+                    mm(ix.moving_average_deviation_max_m),
+                    ix.moving_average_at_m
+                ),
+            ),
+        ]);
+    }
+    s
+}
+
+/// The page of the bridge ends `joints` of `m` (with their `results`, as
+/// [`assess::assess`] returned them).
+#[allow(clippy::too_many_arguments)]
+pub fn page(
+    m: &MeasuredProfile,
+    joints: &[JointSpec],
+    case: &Case,
+    criteria: &Criteria,
+    o: &Options,
+    results: &[JointAssessment],
+    meta: &ReportMeta,
+) -> Result<String> {
+    let mut body = String::new();
+    for (i, &joint) in joints.iter().enumerate() {
+        let mine: Vec<&JointAssessment> = results
+            .iter()
+            .filter(|a| a.station_m == joint.station_m)
+            .collect();
+        body += &format!(
+            "<h2>Joint at station {:.3} m (deck {} it)</h2>\n",
+            joint.station_m,
+            joint.bridge.name()
+        );
+        body += &verdicts(&mine);
+        let others: Vec<f64> = joints
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k != i)
+            .map(|(_, j)| j.station_m)
+            .collect();
+        let s = assess::stretch(m, o.track.as_deref(), joint, &others, o.window_m)?;
+        let (f, _) = assess::equivalent(&s, o.slab_length_range_m)?;
+        body += &figure(
+            &profile_chart(&s, &f, joint),
+            "The measured profile around the joint (the track driven) and the fitted idealised approach: grade line, step at the joint, approach slab.",
+        )?;
+        body += &figure(
+            &iri_chart(m, &s, o, joint.station_m)?,
+            "The continuous IRI against station (window centres), the localized-roughness threshold when one is given.",
+        )?;
+        let roads = assess::Roads::new(&s, &f, o.shape, case)?;
+        for a in &mine {
+            // The governing speed, else the speed of the largest MTVV.
+            let speed = a.governing_speed_m_s.unwrap_or_else(|| {
+                a.response
+                    .iter()
+                    .max_by(|p, q| p.mtvv_m_s2.total_cmp(&q.mtvv_m_s2))
+                    .map_or(case.speed_m_s, |r| r.speed_m_s)
+            });
+            let vehicle = a
+                .response
+                .iter()
+                .find(|r| Some(&r.vehicle) == a.governing_vehicle.as_ref())
+                .or(a.response.first())
+                .map(|r| r.vehicle.clone())
+                .unwrap_or_default();
+            let kind =
+                crate::vehicle::VehicleKind::parse("vehicle", &vehicle).unwrap_or(case.vehicle);
+            let dir = Direction::parse("direction", &a.direction)?;
+            let c = Case {
+                vehicle: kind,
+                speed_m_s: speed,
+                direction: dir,
+                ..case.clone()
+            };
+            let rec = record_drive(&c, &roads.drive(&c, speed, dir, 0.0))?;
+            let at = format!(
+                " — {} at {:.0} km/h ({vehicle}), as measured",
+                a.direction,
+                speed * 3.6
+            );
+            body += &figure(
+                &acceleration_chart(&rec, &format!("Rider acceleration{at}")),
+                "Rider acceleration on the measured profile: unweighted, weighted, running RMS; the MTVV marked.",
+            )?;
+            body += &figure(
+                &tire_force_chart(&rec, &format!("Tire forces{at}")),
+                "Tire forces on the measured profile (compression positive, static loads marked).",
+            )?;
+        }
+        body += "<h2>Tables</h2>\n";
+        for a in &mine {
+            body += &tables(a);
+        }
+    }
+    Ok(format!(
+        "{head}{body}<h2>Method</h2>\n<p>Criteria: {crit}. Vehicle response with {contact} tire contact and the {env}; the grade fitted over the window is removed before driving (a constant grade does not excite the vehicle). The remaining allowable settlement adds settlement of the chosen shape ({shape}) to the measured road until a criterion binds at some speed, found by the allowable solver (superposition where the response is affine in it). Definitions: docs/model.md §8 in the bridgebump repository.</p>\n</body>\n</html>\n",
+        head = page_start(meta, false),
+        crit = escape(&super::html::criteria_summary(criteria)),
+        contact = case.tire_contact.name(),
+        env = escape(&case.tire_envelope.describe(|v| format!("{v} m"))),
+        shape = o.shape.name(),
+    ))
+}
+
+/// One line of the summary page: the page's file name, the profile and the
+/// results of its bridge end.
+pub type SummaryEntry = (String, String, Vec<JointAssessment>);
+
+/// The summary page of many bridge ends, sorted by remaining allowable
+/// settlement (the worst first: failing ends, then the smallest margin).
+pub fn index(entries: &[SummaryEntry], meta: &ReportMeta) -> Result<String> {
+    let mut rows: Vec<(f64, String)> = Vec::new();
+    for (page, file, results) in entries {
+        for a in results {
+            let key = match a.remaining_allowable_settlement_m {
+                None if a.already_fails => f64::NEG_INFINITY,
+                None => f64::INFINITY,
+                Some(x) => x,
+            };
+            rows.push((
+                key,
+                format!(
+                    "<tr><td><a href=\"{}\">{}</a></td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                    escape(page),
+                    escape(file),
+                    a.station_m,
+                    escape(&a.direction),
+                    opt(a.remaining_allowable_settlement_m, mm),
+                    if a.already_fails { "yes" } else { "no" },
+                    a.governing_criterion.map_or("—", |g| g.name()),
+                    opt(a.governing_speed_m_s, |v| format!("{:.0}", v * 3.6)),
+                    escape(&a.verdict)
+                ),
+            ));
+        }
+    }
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut t = String::from(
+        "<table class=\"numbers\"><tr><th>profile</th><th>joint (m)</th><th>direction</th><th>remaining allowable settlement (mm)</th><th>already fails</th><th>governs</th><th>at (km/h)</th><th>verdict</th></tr>\n",
+    );
+    for (_, r) in rows {
+        t += &r;
+    }
+    t += "</table>\n";
+    Ok(format!(
+        "{head}<p>{n} bridge end(s), sorted by remaining allowable settlement (failing ends first). Negative values: settlement to remove.</p>\n{t}</body>\n</html>\n",
+        head = page_start(meta, true),
+        n = entries.len(),
+    ))
+}
