@@ -465,9 +465,26 @@ impl Evaluator {
         }
         let (wa, wb) = (pick(a, self.weighted_at), pick(b, self.weighted_at));
         let d: Vec<f64> = wb.iter().zip(wa).map(|(y, x)| y - x).collect();
+        self.quadratic_of(wa, &d)
+    }
+
+    /// The signal of the last run whose running RMS the MTVV is (the
+    /// weighted rider acceleration, or the unweighted one without a
+    /// weighting), m/s².
+    pub fn mtvv_signal(&self) -> &[f64] {
+        // The metrics hand the weighted samples to the analyser.
+        match self.weighted_at {
+            Some(_) => self.analyser.weighted(),
+            None => &self.collector.rider,
+        }
+    }
+
+    /// The MTVV of `a + w·d` for every w, `a` and `d` signals of
+    /// [`Evaluator::mtvv_signal`] (docs/model.md §5.1).
+    pub fn quadratic_of(&self, a: &[f64], d: &[f64]) -> crate::comfort::metrics::QuadraticRms {
         crate::comfort::metrics::QuadraticRms::new(
-            wa,
-            &d,
+            a,
+            d,
             self.comfort.averaging,
             self.comfort.tau_s,
             self.model.dt_s,

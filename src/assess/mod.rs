@@ -523,6 +523,9 @@ pub struct Roads {
     pub measured: Profile,
     /// The tires' road of one metre of additional settlement, m.
     pub unit: Profile,
+    /// `unit` with level breakpoints at the ends of `measured` (so that a
+    /// drive over it has the same samples as one over `measured`).
+    pub unit_alone: Profile,
 }
 
 impl Roads {
@@ -549,16 +552,38 @@ impl Roads {
             Shape::Slab => Profile::slab(1.0 / f.slab_length_m, f.slab_length_m, 0.0),
             Shape::Step => Profile::step(1.0, 0.0),
         };
+        let unit = case.tire_envelope.apply(&unit_raw);
+        let ends = |b: Option<&crate::profile::Break>| b.map_or(0.0, |b| b.x_m);
+        let frame = Profile::from_points(
+            &[
+                (ends(measured.breaks.first()), 0.0),
+                (ends(measured.breaks.last()), 0.0),
+            ],
+            "--window",
+        )?;
+        let mut unit_alone = frame.plus(&unit, 1.0);
+        unit_alone.pavement_from_x_m = measured.pavement_from_x_m;
         Ok(Roads {
             measured,
-            unit: case.tire_envelope.apply(&unit_raw),
+            unit,
+            unit_alone,
         })
     }
 
     /// The drive of `case` (speed, direction replaced) with `delta_m` more settlement.
     pub fn drive(&self, case: &Case, speed_m_s: f64, dir: Direction, delta_m: f64) -> Drive {
+        self.drive_on(
+            &self.measured.plus(&self.unit, delta_m),
+            case,
+            speed_m_s,
+            dir,
+        )
+    }
+
+    /// The drive over `road` (one of these roads) with `case`'s timing and contact.
+    pub fn drive_on(&self, road: &Profile, case: &Case, speed_m_s: f64, dir: Direction) -> Drive {
         Drive {
-            travel: self.measured.plus(&self.unit, delta_m).travel(dir),
+            travel: road.travel(dir),
             speed_m_s,
             lead_in_m: case.lead_in_m,
             duration_s: case.duration_s,
@@ -697,6 +722,9 @@ fn respond(
     ev: &mut crate::ride::Evaluator,
     search: SearchOptions,
 ) -> Result<Answer> {
+    if let Some(a) = respond_mtvv(roads, case, speed, dir, lower, criteria, ev, search)? {
+        return Ok(a);
+    }
     let drive_at = |d: f64| roads.drive(case, speed, dir, d);
     let family = Family {
         drive_at: &drive_at,
@@ -712,6 +740,77 @@ fn respond(
             let m = ev.evaluate(&drive_at(0.0))?;
             let fails = criteria.margin(&m).0 >= 0.0;
             Ok(Answer::None(Box::new(m), fails))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// The usual criterion alone (a constant MTVV limit): superposition on the
+/// samples of two runs, the measured road and the unit settlement alone
+/// (its few breakpoints make it cheap), their MTVV a quadratic in Δ per
+/// sample (docs/model.md §8.4). `None` when it does not apply (other
+/// criteria, or a wheel leaves the road in either run).
+#[allow(clippy::too_many_arguments)]
+fn respond_mtvv(
+    roads: &Roads,
+    case: &Case,
+    speed: f64,
+    dir: Direction,
+    lower: f64,
+    criteria: &Criteria,
+    ev: &mut crate::ride::Evaluator,
+    search: SearchOptions,
+) -> Result<Option<Answer>> {
+    use crate::design::MtvvLimit;
+    let MtvvLimit::Constant(limit) = criteria.mtvv else {
+        return Ok(None);
+    };
+    if criteria.max_tire_force_n.is_some()
+        || criteria.max_dynamic_load_factor.is_some()
+        || criteria.no_lift_off
+        || !search.superposition
+    {
+        return Ok(None);
+    }
+    const FIRST_M: f64 = 0.01;
+    let m0 = ev.evaluate(&roads.drive_on(&roads.measured, case, speed, dir))?;
+    let w0 = ev.mtvv_signal().to_vec();
+    let unit = roads.unit_alone.plus(&roads.unit_alone, FIRST_M - 1.0);
+    let m1 = ev.evaluate(&roads.drive_on(&unit, case, speed, dir))?;
+    let w1 = ev.mtvv_signal();
+    if m0.lift_off_unilateral() || m1.lift_off_unilateral() || w1.len() != w0.len() {
+        return Ok(None);
+    }
+    let q = ev.quadratic_of(&w0, w1);
+    let mut g = |x: f64| -> Result<(f64, Governing)> {
+        Ok((q.mtvv(x / FIRST_M) / limit - 1.0, Governing::Mtvv))
+    };
+    let solved = crate::design::allowable::bracket_and_solve(
+        &mut g,
+        FIRST_M,
+        1.0,
+        lower,
+        "settlement",
+        criteria,
+        search.rel_tol,
+    );
+    match solved {
+        Ok(x) => {
+            let predicted_margin = g(x)?.0;
+            Ok(Some(Answer::Solved(Box::new(Solution {
+                x,
+                governing: Governing::Mtvv,
+                metrics: m0.clone(),
+                at_zero: m0,
+                simulations: 2,
+                method: "superposition",
+                verified: false,
+                predicted_margin,
+            }))))
+        }
+        Err(Error::NoSolution(_)) => {
+            let fails = g(0.0)?.0 >= 0.0;
+            Ok(Some(Answer::None(Box::new(m0), fails)))
         }
         Err(e) => Err(e),
     }

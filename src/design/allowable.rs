@@ -374,7 +374,7 @@ fn brent(
 /// With `g(0) ≥ 0` and a `lower` bound below 0, the largest x in
 /// `[lower, 0]` with g ≤ 0 instead: eight equal trials down from 0 find the
 /// first satisfied one, then [`brent`] between it and the trial above.
-fn bracket_and_solve(
+pub fn bracket_and_solve(
     g: &mut dyn FnMut(f64) -> Result<(f64, Governing)>,
     first: f64,
     bound: f64,
@@ -451,7 +451,9 @@ pub struct Solution {
     pub x: f64,
     /// The binding criterion at x.
     pub governing: Governing,
-    /// The metrics at x (a simulation).
+    /// The metrics at x (a simulation; for a superposed answer not yet
+    /// checked, the superposed metrics, or those at 0 where only the MTVV
+    /// was superposed).
     pub metrics: RunMetrics,
     /// The metrics at x = 0 (a simulation).
     pub at_zero: RunMetrics,
