@@ -266,3 +266,33 @@ fn adding_the_remaining_settlement_brings_the_criterion_to_its_limit() {
         );
     }
 }
+
+#[test]
+fn windows_stop_at_the_other_joint_and_gaps_are_named() {
+    // A bridge from 70 m to 100 m: the window of the joint at 100 m (deck
+    // before it) stops at the other joint on the deck side.
+    let mut m = bridge_end(&shape(0.0, 0.0, 10.0), 0.05, 0.0, 1, Side::Before);
+    let j = JointSpec {
+        station_m: 100.0,
+        bridge: Side::Before,
+    };
+    let s = assess::stretch(&m, None, j, &[70.0], 40.0).unwrap();
+    assert_eq!(s.stations_m, (70.0, 140.0));
+    assert!((s.x_m[0] + 30.0).abs() < 1e-9 && (s.x_m[s.x_m.len() - 1] - 40.0).abs() < 1e-9);
+    // With the deck after the joint, x runs the other way.
+    let j2 = JointSpec {
+        station_m: 100.0,
+        bridge: Side::After,
+    };
+    let s2 = assess::stretch(&m, None, j2, &[], 40.0).unwrap();
+    assert!(s2.x_m.windows(2).all(|w| w[1] > w[0]));
+    assert!(
+        (s2.z_m[0] - m.tracks[0].z_m[2800]).abs() < 1e-15,
+        "x = −40 m is station 140 m"
+    );
+    m.tracks[0].z_m[2100] = f64::NAN;
+    let e = assess::stretch(&m, None, j, &[], 40.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("105 m") && e.contains("--window"), "{e}");
+}

@@ -42,7 +42,12 @@ fn workdir() -> tempfile::TempDir {
     let d = tempfile::tempdir().unwrap();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     std::fs::create_dir_all(d.path().join("examples")).unwrap();
-    for f in ["scenario.toml", "sample_profile.erd"] {
+    for f in [
+        "scenario.toml",
+        "sample_profile.erd",
+        "bridge_end.erd",
+        "bridges.csv",
+    ] {
         std::fs::copy(
             root.join("examples").join(f),
             d.path().join("examples").join(f),
@@ -145,6 +150,7 @@ fn help_examples_run() {
         "modes",
         "comfort",
         "weighting",
+        "assess",
     ];
     let dir = workdir();
     let mut ran = 0;

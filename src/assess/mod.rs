@@ -945,8 +945,13 @@ fn verdict(
     };
     let at = match (speed, vehicle, gov) {
         (Some(s), Some(v), Some(g)) => format!(
-            "; the {} criterion governs at {:.0} km/h ({v})",
-            g.name(),
+            "; {} governs at {:.0} km/h ({v})",
+            match g {
+                Governing::Mtvv => "the MTVV limit",
+                Governing::MaxTireForce => "the tire-force limit",
+                Governing::DynamicLoadFactor => "the dynamic-load-factor limit",
+                Governing::LiftOff => "wheel lift-off",
+            },
             s * 3.6
         ),
         _ => String::new(),

@@ -406,7 +406,7 @@ fn print_text(a: &JointAssessment, u: units::System) {
         }
     );
     outln!(
-        "  {:>14}  {:<11} {:>11} {:>8} {:>14} {:>7} {:>9} {:>22}",
+        "  {:>24}  {:<11} {:>11} {:>8} {:>10} {:>7} {:>9} {:>22}",
         "speed",
         "vehicle",
         "MTVV (m/s²)",
@@ -418,7 +418,7 @@ fn print_text(a: &JointAssessment, u: units::System) {
     );
     for r in &a.response {
         outln!(
-            "  {:>14}  {:<11} {:>11.3} {:>8.2} {:>14} {:>7.3} {:>9} {:>22}",
+            "  {:>24}  {:<11} {:>11.3} {:>8.2} {:>10} {:>7.3} {:>9} {:>22}",
             u.speed(r.speed_m_s),
             r.vehicle,
             r.mtvv_m_s2,

@@ -15,9 +15,9 @@ use super::assess::{AssessCmd, Output, Plan};
 /// The result columns of a joint and direction (SI, names with units).
 pub(crate) const RESULT_COLUMNS: [&str; 24] = [
     "station_m",
-    "bridge",
+    "deck_side",
     "direction",
-    "track",
+    "track_driven",
     "step_m",
     "slab_settlement_m",
     "slab_length_m",

@@ -88,9 +88,9 @@ pub(crate) enum Command {
     /// Assess an existing bridge end from a measured profile: indices near the joint, vehicle response, equivalent step and slab, remaining allowable settlement.
     #[command(
         after_help = "Examples:\n  bridgebump assess --input examples/bridge_end.erd --joint 100\n  \
-                            bridgebump assess --input run.erd --joint 3+28.08:after --speeds-kmh 60,100 --settlement-rate 5mm/yr --json\n  \
-                            bridgebump assess --input run.erd --joint 120 --joint 152:before --shape step --output report.html\n  \
-                            bridgebump assess --manifest bridges.csv --output results.csv"
+                            bridgebump assess --input examples/bridge_end.erd --joint 100:before --speeds-kmh 60,100 --settlement-rate 5mm/yr --json\n  \
+                            bridgebump assess --input examples/bridge_end.erd --joint 328.08ft --shape step --alr 2.5m/km --output assessment.html\n  \
+                            bridgebump assess --manifest examples/bridges.csv --direction down --output results.csv"
     )]
     Assess(Box<AssessCmd>),
     /// A grid of cases (speeds, steps or slopes, slab lengths, vehicles) to CSV, optionally solved and charted.

@@ -86,10 +86,9 @@ fn profile_chart(s: &assess::Stretch, f: &assess::ShapeFit, joint: JointSpec) ->
             },
             Series {
                 label: format!(
-                    "fitted: step {} mm, slab {} mm over {:.1} m",
+                    "fitted ({} + {} mm)",
                     mm(f.step_m),
-                    mm(f.slab_settlement_m()),
-                    f.slab_length_m
+                    mm(f.slab_settlement_m())
                 ),
                 points: fitted,
                 markers: false,
