@@ -1,5 +1,6 @@
 //! Benchmarks of measured profiles: the ride indices of a 500 m two-track
-//! profile at 25 mm, and the five-dof truck driving 1 km of one at 100 km/h.
+//! profile at 25 mm, the five-dof truck driving 1 km of one at 100 km/h,
+//! and the assessment of one bridge end.
 
 use bridgebump::measured::{MeasuredProfile, Track};
 use bridgebump::roughness::synth::{Roughness, synthesize};
@@ -61,4 +62,43 @@ fn run_measured_1km(bencher: divan::Bencher) {
     let drive = case.drive();
     let mut ev = case.evaluator(true).unwrap();
     bencher.bench_local(|| divan::black_box(ev.evaluate(&drive).unwrap().mtvv_m_s2));
+}
+
+/// `assess` of one bridge end: 200 m of class B at 25 mm with a 15 mm step
+/// and 40 mm of slab settlement over 8 m at station 100 m; the fit, the
+/// indices, and the remaining allowable settlement at the default 5 speeds
+/// in both directions (five-dof, unilateral, footprint).
+#[divan::bench]
+fn assess_bridge_end(bencher: divan::Bencher) {
+    use bridgebump::assess::{JointSpec, Options, ShapeFit, Side};
+    let mut p = road(200.0);
+    let f = ShapeFit {
+        a_m: 0.0,
+        grade: 0.0,
+        step_m: 0.015,
+        slab_slope: 0.005,
+        slab_length_m: 8.0,
+        residual_rms_m: 0.0,
+    };
+    for t in &mut p.tracks {
+        for (k, z) in t.z_m.iter_mut().enumerate() {
+            *z += f.height_m(k as f64 * p.dx_m - 100.0);
+        }
+    }
+    let case = bridgebump::scenario::Scenario {
+        tire_envelope: Some("footprint".into()),
+        ..Default::default()
+    }
+    .resolve()
+    .unwrap();
+    let j = [JointSpec {
+        station_m: 100.0,
+        bridge: Side::Before,
+    }];
+    let cr = bridgebump::design::Criteria::default();
+    let o = Options::default();
+    bencher.bench_local(|| {
+        let a = bridgebump::assess::assess(&p, &j, &case, &cr, &o).unwrap();
+        divan::black_box(a[0].remaining_allowable_settlement_m)
+    });
 }

@@ -107,6 +107,8 @@ pub struct Options {
     pub alr_threshold_m_km: Option<f64>,
     /// Straightedge length, m.
     pub straightedge_m: f64,
+    /// The straightedge's deviation limit, m.
+    pub straightedge_limit_m: f64,
     /// Moving-average base of the deviation check, m.
     pub moving_average_m: f64,
     /// Deviation limit of the moving-average check, m.
@@ -139,6 +141,7 @@ impl Default for Options {
             base_length_m: FEET_25_M,
             alr_threshold_m_km: None,
             straightedge_m: 3.048,
+            straightedge_limit_m: 0.25 * 0.0254,
             moving_average_m: FEET_25_M,
             moving_average_limit_m: 150.0 * 0.0254e-3,
             shape: Shape::Slab,
@@ -207,6 +210,8 @@ pub struct JointIndices {
     pub straightedge_max_m: f64,
     /// Its station, m.
     pub straightedge_at_m: f64,
+    /// The straightedge's deviation limit, m.
+    pub straightedge_limit_m: f64,
     /// Moving-average base, m.
     pub moving_average_m: f64,
     /// Largest |profile − moving average|, m.
@@ -215,6 +220,8 @@ pub struct JointIndices {
     pub moving_average_at_m: f64,
     /// The deviation limit, m.
     pub moving_average_limit_m: f64,
+    /// The indices against their thresholds, in one sentence.
+    pub summary: String,
 }
 
 /// The vehicle response at one speed (JSON `response`).
@@ -482,6 +489,33 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
     let (_, ma_max, ma_at) =
         indices::moving_average_defects(&driven, o.moving_average_m, o.moving_average_limit_m)
             .map_err(|e| rename(e, "--txdot-base", "--moving-average"))?;
+    let mut parts = Vec::new();
+    if let Some(p) = peak {
+        parts.push(match o.alr_threshold_m_km {
+            Some(t) if p > t => format!(
+                "peak continuous IRI {p:.2} m/km over {base:.2} m, above the {t:.2} m/km threshold ({} area(s) of localized roughness)",
+                ix.localized.len()
+            ),
+            Some(t) => format!("peak continuous IRI {p:.2} m/km over {base:.2} m, within the {t:.2} m/km threshold"),
+            None => format!("peak continuous IRI {p:.2} m/km over {base:.2} m (no threshold given)"),
+        });
+    }
+    let judge = |v: f64, lim: f64| if v > lim { "exceeds" } else { "within" };
+    parts.push(format!(
+        "{:.1} mm from a {:.2} m straightedge ({} {:.1} mm)",
+        se_max * 1e3,
+        o.straightedge_m,
+        judge(se_max, o.straightedge_limit_m),
+        o.straightedge_limit_m * 1e3
+    ));
+    parts.push(format!(
+        "{:.1} mm from the {:.2} m moving average ({} {:.1} mm)",
+        ma_max * 1e3,
+        o.moving_average_m,
+        judge(ma_max, o.moving_average_limit_m),
+        o.moving_average_limit_m * 1e3
+    ));
+    let summary = format!("Roughness near the joint: {}.", parts.join("; "));
     Ok(JointIndices {
         track: s.track.clone(),
         window_m: s.stations_m,
@@ -495,10 +529,12 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
         straightedge_m: o.straightedge_m,
         straightedge_max_m: se_max,
         straightedge_at_m: se_at,
+        straightedge_limit_m: o.straightedge_limit_m,
         moving_average_m: o.moving_average_m,
         moving_average_deviation_max_m: ma_max,
         moving_average_at_m: ma_at,
         moving_average_limit_m: o.moving_average_limit_m,
+        summary,
     })
 }
 

@@ -80,10 +80,13 @@ pub(crate) struct AssessCmd {
     /// Rolling straightedge length [default: 10ft = 3.048 m]
     #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
     pub(crate) straightedge: Option<f64>,
+    /// Deviation limit of the straightedge [default: 1/4 in = 6.35 mm, the common 10 ft straightedge rule]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    pub(crate) straightedge_limit: Option<f64>,
     /// Moving-average base of the deviation check [default: 25ft]
     #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
     pub(crate) moving_average: Option<f64>,
-    /// Deviation limit of the moving-average check [default: 150 mils = 3.81 mm]
+    /// Deviation limit of the moving-average check [default: 150 mils = 3.81 mm, TxDOT Tex-1001-S]
     #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
     pub(crate) moving_average_limit: Option<f64>,
     #[command(flatten)]
@@ -255,6 +258,9 @@ fn plan(c: &AssessCmd) -> Result<Plan> {
     if let Some(s) = c.straightedge {
         o.straightedge_m = s;
     }
+    if let Some(s) = c.straightedge_limit {
+        o.straightedge_limit_m = s;
+    }
     if let Some(s) = c.moving_average {
         o.moving_average_m = s;
     }
@@ -360,6 +366,7 @@ fn print_text(a: &JointAssessment, u: units::System) {
     let e = &a.equivalent;
     let ix = &a.indices;
     outln!("{}", a.verdict);
+    outln!("{}", a.indices.summary);
     outln!(
         "  equivalent approach: step {}, slab settlement {} over {} (slope {:.5}), grade {:.2} %; residual {} RMS, ISO 8608 class {}",
         u.small_length(e.step_m),

@@ -141,6 +141,9 @@ fn verdicts(results: &[&JointAssessment]) -> String {
     for a in results {
         s += &format!("<p class=\"answer\">{}</p>\n", escape(&a.verdict));
     }
+    if let Some(a) = results.first() {
+        s += &format!("<p>{}</p>\n", escape(&a.indices.summary));
+    }
     s + "</div>\n"
 }
 
