@@ -629,6 +629,49 @@ impl Roads {
     }
 }
 
+/// What one joint's assessment starts from: its stretch, the fit, the
+/// indices and the roads (docs/model.md §8.1–8.3).
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The stretch about the joint.
+    pub stretch: Stretch,
+    /// The fitted shape.
+    pub fit: ShapeFit,
+    /// The fit as reported.
+    pub equivalent: Equivalent,
+    /// The indices of the stretch.
+    pub indices: JointIndices,
+    /// The roads driven.
+    pub roads: Roads,
+}
+
+/// Prepares joint `i` of `joints` (the others bound its window).
+pub fn prepare(
+    m: &MeasuredProfile,
+    joints: &[JointSpec],
+    i: usize,
+    case: &Case,
+    o: &Options,
+) -> Result<Prepared> {
+    let others: Vec<f64> = joints
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k != i)
+        .map(|(_, j)| j.station_m)
+        .collect();
+    let stretch = stretch(m, o.track.as_deref(), joints[i], &others, o.window_m)?;
+    let (fit, equivalent) = equivalent(&stretch, o.slab_length_range_m)?;
+    let indices = joint_indices(m, &stretch, o)?;
+    let roads = Roads::new(&stretch, &fit, o.shape, case)?;
+    Ok(Prepared {
+        stretch,
+        fit,
+        equivalent,
+        indices,
+        roads,
+    })
+}
+
 /// The fitted settlement of `shape`, m (what removing it all takes back).
 fn fitted_settlement_m(f: &ShapeFit, shape: Shape) -> f64 {
     match shape {
@@ -665,17 +708,15 @@ pub fn assess(
         evaluators.push(c.evaluator(false)?);
     }
     let mut out = Vec::new();
-    for (i, &joint) in joints.iter().enumerate() {
-        let others: Vec<f64> = joints
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| *k != i)
-            .map(|(_, j)| j.station_m)
-            .collect();
-        let s = stretch(m, o.track.as_deref(), joint, &others, o.window_m)?;
-        let (f, eq) = equivalent(&s, o.slab_length_range_m)?;
-        let ix = joint_indices(m, &s, o)?;
-        let roads = Roads::new(&s, &f, o.shape, case)?;
+    for i in 0..joints.len() {
+        let joint = joints[i];
+        let Prepared {
+            fit: f,
+            equivalent: eq,
+            indices: ix,
+            roads,
+            ..
+        } = prepare(m, joints, i, case, o)?;
         let lower = -fitted_settlement_m(&f, o.shape).max(0.0);
         for &dir in &o.directions {
             let mut answers = Vec::new();

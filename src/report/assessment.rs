@@ -287,14 +287,12 @@ pub fn page(
             joint.bridge.name()
         );
         body += &verdicts(&mine);
-        let others: Vec<f64> = joints
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| *k != i)
-            .map(|(_, j)| j.station_m)
-            .collect();
-        let s = assess::stretch(m, o.track.as_deref(), joint, &others, o.window_m)?;
-        let (f, _) = assess::equivalent(&s, o.slab_length_range_m)?;
+        let assess::Prepared {
+            stretch: s,
+            fit: f,
+            roads,
+            ..
+        } = assess::prepare(m, joints, i, case, o)?;
         body += &figure(
             &profile_chart(&s, &f, joint),
             "The measured profile around the joint (the track driven) and the fitted idealised approach: grade line, step at the joint, approach slab.",
@@ -303,7 +301,6 @@ pub fn page(
             &iri_chart(m, &s, o, joint.station_m)?,
             "The continuous IRI against station (window centres), the localized-roughness threshold when one is given.",
         )?;
-        let roads = assess::Roads::new(&s, &f, o.shape, case)?;
         for a in &mine {
             // The governing speed, else the speed of the largest MTVV.
             let speed = a.governing_speed_m_s.unwrap_or_else(|| {
