@@ -927,8 +927,12 @@ fn assess_manifest_runs_every_row_and_reports_the_bad_ones() {
         .unwrap();
     assert_eq!(o.status.code(), Some(1));
     let index = std::fs::read_to_string(pages.join("index.html")).unwrap();
-    let (b_at, a_at) = (index.find("b.erd").unwrap(), index.find("a.erd").unwrap());
+    let (b_at, a_at) = (index.find(">B</a>").unwrap(), index.find(">A</a>").unwrap());
     assert!(b_at < a_at, "sorted by remaining allowable settlement");
+    // The rows that failed are listed last, with why; the CSV is beside.
+    let missing = index.find("not assessed: line 3").unwrap();
+    assert!(missing > a_at, "{index}");
+    assert!(pages.join("results.csv").is_file());
     let page = std::fs::read_to_string(pages.join("00002_a.html")).unwrap();
     assert!(page.contains("<svg") && page.contains("meets the criteria"));
     let v = page.find("class=\"verdict\"").unwrap();

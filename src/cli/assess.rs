@@ -348,11 +348,13 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
             let page = super::assess_manifest::page(&m, input, &joints, &p, &cr, &results)?;
             let name = super::assess_manifest::page_name(input, 1);
             bridgebump::io::write_atomic(&dir.join(&name), |w| w.write_all(page.as_bytes()))?;
-            let index = super::assess_manifest::index(&[(
-                name,
-                input.display().to_string(),
-                results.clone(),
-            )])?;
+            let index =
+                super::assess_manifest::index(&[bridgebump::report::assessment::SummaryEntry {
+                    page: Some(name),
+                    label: input.display().to_string(),
+                    results: results.clone(),
+                    error: None,
+                }])?;
             bridgebump::io::write_atomic(&dir.join("index.html"), |w| {
                 w.write_all(index.as_bytes())
             })?;

@@ -6,6 +6,7 @@ use bridgebump::assess::JointAssessment;
 use bridgebump::assess::manifest::{self, Manifest};
 use bridgebump::design::Criteria;
 use bridgebump::measured::MeasuredProfile;
+use bridgebump::report::assessment::SummaryEntry;
 use bridgebump::report::html::ReportMeta;
 use std::io::Write;
 use std::path::Path;
@@ -128,8 +129,16 @@ pub(crate) fn page_name(input: &Path, line: u64) -> String {
     format!("{line:05}_{safe}.html")
 }
 
+/// What names a manifest row in the summary: its `name` column, else its file.
+fn label(man: &Manifest, row: &manifest::Row) -> String {
+    man.cell(row, "name")
+        .or_else(|| man.cell(row, "file"))
+        .unwrap_or("?")
+        .to_string()
+}
+
 /// The summary page.
-pub(crate) fn index(entries: &[bridgebump::report::assessment::SummaryEntry]) -> Result<String> {
+pub(crate) fn index(entries: &[SummaryEntry]) -> Result<String> {
     Ok(bridgebump::report::assessment::index(
         entries,
         &meta("Bridge-end assessments".into()),
@@ -158,8 +167,10 @@ pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<(
     let mut header: Vec<String> = man.header.clone();
     header.extend(RESULT_COLUMNS.iter().map(|s| s.to_string()));
     header.push("error".into());
+    // With a folder the CSV goes beside the pages.
     let csv_path = match &out {
         Output::Csv(f) => Some(f.clone()),
+        Output::Dir(d) => Some(d.join("results.csv")),
         _ => None,
     };
     let dir = match &out {
@@ -175,7 +186,7 @@ pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<(
         _ => None,
     };
     let mut failed: Vec<(u64, String)> = Vec::new();
-    let mut summary: Vec<bridgebump::report::assessment::SummaryEntry> = Vec::new();
+    let mut summary: Vec<SummaryEntry> = Vec::new();
     let ndir = p.options.directions.len();
     let mut write_rows = |wr: &mut dyn FnMut(Vec<String>) -> Result<()>| -> Result<()> {
         manifest::run(
@@ -202,8 +213,9 @@ pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<(
                         if dir.is_some() || html.is_some() {
                             let file = man.cell(row, "file").unwrap_or("").to_string();
                             let name = page_name(Path::new(&file), row.line);
-                            if let Some(d) = &dir
-                                && let Err(e) = write_page(
+                            let mut page = None;
+                            if let Some(d) = &dir {
+                                match write_page(
                                     &man,
                                     row,
                                     c,
@@ -211,15 +223,32 @@ pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<(
                                     &file_criteria,
                                     &results,
                                     &d.join(&name),
-                                )
-                            {
-                                eprintln!("line {}: the page was not written: {e:#}", row.line);
+                                ) {
+                                    Ok(()) => page = Some(name),
+                                    Err(e) => eprintln!(
+                                        "line {}: the page was not written: {e:#}",
+                                        row.line
+                                    ),
+                                }
                             }
-                            summary.push((name, file, results));
+                            summary.push(SummaryEntry {
+                                page,
+                                label: label(&man, row),
+                                results,
+                                error: None,
+                            });
                         }
                     }
                     Err(e) => {
                         eprintln!("line {}: {e}", row.line);
+                        if dir.is_some() || html.is_some() {
+                            summary.push(SummaryEntry {
+                                page: None,
+                                label: label(&man, row),
+                                results: Vec::new(),
+                                error: Some(format!("line {}: {e}", row.line)),
+                            });
+                        }
                         failed.push((row.line, e.clone()));
                         for _ in 0..ndir {
                             let mut r = cells.clone();

@@ -355,16 +355,39 @@ pub fn page(
     ))
 }
 
-/// One line of the summary page: the page's file name, the profile and the
-/// results of its bridge end.
-pub type SummaryEntry = (String, String, Vec<JointAssessment>);
+/// One bridge end of the summary page.
+#[derive(Debug, Clone)]
+pub struct SummaryEntry {
+    /// Its page's file name (none when it failed).
+    pub page: Option<String>,
+    /// What names it (the manifest's `name` column, else the profile).
+    pub label: String,
+    /// Its results, one a direction.
+    pub results: Vec<JointAssessment>,
+    /// Why it failed.
+    pub error: Option<String>,
+}
 
 /// The summary page of many bridge ends, sorted by remaining allowable
-/// settlement (the worst first: failing ends, then the smallest margin).
+/// settlement (the worst first: failing ends, then the smallest margin;
+/// ends that could not be assessed last, with the reason).
 pub fn index(entries: &[SummaryEntry], meta: &ReportMeta) -> Result<String> {
     let mut rows: Vec<(f64, String)> = Vec::new();
-    for (page, file, results) in entries {
-        for a in results {
+    for e in entries {
+        let name = match &e.page {
+            Some(p) => format!("<a href=\"{}\">{}</a>", escape(p), escape(&e.label)),
+            None => escape(&e.label),
+        };
+        if let Some(err) = &e.error {
+            rows.push((
+                f64::NAN,
+                format!(
+                    "<tr><td>{name}</td><td colspan=\"7\">not assessed: {}</td></tr>\n",
+                    escape(err)
+                ),
+            ));
+        }
+        for a in &e.results {
             let key = match a.remaining_allowable_settlement_m {
                 None if a.already_fails => f64::NEG_INFINITY,
                 None => f64::INFINITY,
@@ -373,9 +396,7 @@ pub fn index(entries: &[SummaryEntry], meta: &ReportMeta) -> Result<String> {
             rows.push((
                 key,
                 format!(
-                    "<tr><td><a href=\"{}\">{}</a></td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                    escape(page),
-                    escape(file),
+                    "<tr><td>{name}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
                     a.station_m,
                     escape(&a.direction),
                     opt(a.remaining_allowable_settlement_m, mm),
@@ -387,9 +408,10 @@ pub fn index(entries: &[SummaryEntry], meta: &ReportMeta) -> Result<String> {
             ));
         }
     }
+    // NaN (not assessed) sorts last.
     rows.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut t = String::from(
-        "<table class=\"numbers\"><tr><th>profile</th><th>joint (m)</th><th>direction</th><th>remaining allowable settlement (mm)</th><th>already fails</th><th>governs</th><th>at (km/h)</th><th>verdict</th></tr>\n",
+        "<table class=\"numbers\"><tr><th>bridge end</th><th>joint (m)</th><th>direction</th><th>remaining allowable settlement (mm)</th><th>already fails</th><th>governs</th><th>at (km/h)</th><th>verdict</th></tr>\n",
     );
     for (_, r) in rows {
         t += &r;
