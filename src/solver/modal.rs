@@ -224,7 +224,7 @@ pub fn from_modal(m: &Modal, zeta: &[f64], z: &mut [f64]) {
 #[inline]
 fn phis(z: Complex<f64>) -> (Complex<f64>, Complex<f64>, Complex<f64>) {
     if z.norm_sqr() < 0.25 {
-        // |z| < 0.5: φ2 = Σ z^k/(k+2)! by Horner to z^14 (remainder below
+        // |z| < 0.5: φ2 = Σ z^k/(k+2)! to z^14 (remainder below
         // |z|^15/17! < 1e-19), then φ1 = 1 + z·φ2 and e^z = 1 + z·φ1 — no
         // transcendental calls (most partial steps of most modes).
         // INV_FACT[k] = 1/(k + 2)!.
@@ -245,10 +245,25 @@ fn phis(z: Complex<f64>) -> (Complex<f64>, Complex<f64>, Complex<f64>) {
             1.0 / 1_307_674_368_000.0,
             1.0 / 20_922_789_888_000.0,
         ];
-        let mut p2 = Complex::new(INV_FACT[14], 0.0);
-        for c in INV_FACT[..14].iter().rev() {
-            p2 = p2 * z + c;
+        // Even and odd terms as two Horner chains in z² (half the serial
+        // dependency of one chain in z); to z^9 where |z| < 1/8 (the vehicle's
+        // modes over most partial steps: remainder below |z|^10/12! < 2e-18).
+        let z2 = z * z;
+        let top = if z.norm_sqr() < 1.0 / 64.0 { 9 } else { 14 };
+        let (mut even, mut odd) = (Complex::new(0.0, 0.0), Complex::new(0.0, 0.0));
+        let mut k = top;
+        loop {
+            if k % 2 == 0 {
+                even = even * z2 + INV_FACT[k];
+            } else {
+                odd = odd * z2 + INV_FACT[k];
+            }
+            if k == 0 {
+                break;
+            }
+            k -= 1;
         }
+        let p2 = even + z * odd;
         let p1 = p2 * z + 1.0;
         let ez = p1 * z + 1.0;
         return (ez, p1, p2);
@@ -753,6 +768,31 @@ mod tests {
     use super::*;
 
     /// Stepping in modal form equals the dense exact step.
+    #[test]
+    fn phi_series_match_the_summed_series_and_exp() {
+        // On both sides of the |z| = 1/8 switch of the series' length and up
+        // to the 0.5 of the exp branch: φ2 against Σ z^k/(k+2)! summed
+        // forward to z^30, e^z against the library's (rounding: 1e-15).
+        for &r in &[1e-6, 1e-3, 0.05, 0.1249, 0.1251, 0.3, 0.4999] {
+            for q in 0..12 {
+                let th = q as f64 * std::f64::consts::PI / 6.0;
+                let z = Complex::new(r * th.cos(), r * th.sin());
+                let (ez, p1, p2) = phis(z);
+                let (mut sum, mut term) = (Complex::new(0.0, 0.0), Complex::new(0.5, 0.0));
+                for k in 0..=30 {
+                    sum += term;
+                    term = term * z / (k as f64 + 3.0);
+                }
+                assert!(
+                    (p2 - sum).norm() <= 1e-15 * sum.norm(),
+                    "φ2({z}) = {p2} vs {sum}"
+                );
+                assert!((p1 - (sum * z + 1.0)).norm() <= 1e-15, "φ1({z})");
+                assert!((ez - z.exp()).norm() <= 1e-15 * z.exp().norm(), "e^{z}");
+            }
+        }
+    }
+
     #[test]
     fn modal_step_equals_dense_step() {
         let a = DMatrix::from_row_slice(3, 3, &[-0.5, 4.0, 0.0, -4.0, -0.5, 1.0, 0.2, 0.0, -2.0]);
