@@ -318,7 +318,7 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
             "input": input.display().to_string(),
             "joints": results,
             "criteria": bridgebump::report::html::criteria_summary(&cr),
-            "inputs": p.template.inputs_json(),
+            "inputs": inputs_json(&p),
         });
         outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
@@ -361,6 +361,55 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The resolved inputs for JSON: the vehicle, contact, timing and comfort
+/// of the template (not its idealised approach, speed or direction, which
+/// the assessment replaces) and the assessment's own settings.
+fn inputs_json(p: &Plan) -> serde_json::Value {
+    let mut v = p.template.inputs_json();
+    if let Some(o) = v.as_object_mut() {
+        for k in [
+            "approach",
+            "step_m",
+            "slab_slope",
+            "slab_length_m",
+            "settlement_m",
+            "speed_m_s",
+            "direction",
+            "joint_m",
+            "track",
+            "deck_slope",
+            "roughness_class",
+            "roughness_gd_m3",
+            "seed",
+            "profile",
+        ] {
+            o.remove(k);
+        }
+        let a = &p.options;
+        o.insert("speeds_m_s".into(), serde_json::json!(a.speeds_m_s));
+        o.insert(
+            "vehicles".into(),
+            serde_json::json!(a.vehicles.iter().map(|v| v.name()).collect::<Vec<_>>()),
+        );
+        o.insert(
+            "directions".into(),
+            serde_json::json!(a.directions.iter().map(|d| d.name()).collect::<Vec<_>>()),
+        );
+        o.insert("shape".into(), a.shape.name().into());
+        o.insert("window_m".into(), a.window_m.into());
+        o.insert(
+            "slab_length_range_m".into(),
+            serde_json::json!(a.slab_length_range_m),
+        );
+        o.insert(
+            "settlement_rate_m_yr".into(),
+            serde_json::json!(a.settlement_rate_m_yr),
+        );
+        o.insert("track".into(), serde_json::json!(a.track));
+    }
+    v
 }
 
 /// The text of one joint and direction.
