@@ -352,7 +352,10 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
                 super::assess_manifest::index(&[bridgebump::report::assessment::SummaryEntry {
                     page: Some(name),
                     label: input.display().to_string(),
-                    results: results.clone(),
+                    results: results
+                        .iter()
+                        .map(bridgebump::report::assessment::SummaryLine::of)
+                        .collect(),
                     error: None,
                 }])?;
             bridgebump::io::write_atomic(&dir.join("index.html"), |w| {

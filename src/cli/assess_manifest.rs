@@ -6,7 +6,7 @@ use bridgebump::assess::JointAssessment;
 use bridgebump::assess::manifest::{self, Manifest};
 use bridgebump::design::Criteria;
 use bridgebump::measured::MeasuredProfile;
-use bridgebump::report::assessment::SummaryEntry;
+use bridgebump::report::assessment::{SummaryEntry, SummaryLine};
 use bridgebump::report::html::ReportMeta;
 use std::io::Write;
 use std::path::Path;
@@ -234,7 +234,7 @@ pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<(
                             summary.push(SummaryEntry {
                                 page,
                                 label: label(&man, row),
-                                results,
+                                results: results.iter().map(SummaryLine::of).collect(),
                                 error: None,
                             });
                         }

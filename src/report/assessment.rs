@@ -355,6 +355,41 @@ pub fn page(
     ))
 }
 
+/// What the summary keeps of one joint and direction (a few numbers and
+/// the verdict, so that a manifest's summary stays small).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SummaryLine {
+    /// Station of the joint, m.
+    pub station_m: f64,
+    /// `down` or `up`.
+    pub direction: String,
+    /// The remaining allowable settlement, m.
+    pub remaining_allowable_settlement_m: Option<f64>,
+    /// Whether the criteria fail as measured.
+    pub already_fails: bool,
+    /// The binding criterion.
+    pub governing_criterion: Option<crate::design::Governing>,
+    /// The governing speed, m/s.
+    pub governing_speed_m_s: Option<f64>,
+    /// The verdict.
+    pub verdict: String,
+}
+
+impl SummaryLine {
+    /// The summary of `a`.
+    pub fn of(a: &JointAssessment) -> SummaryLine {
+        SummaryLine {
+            station_m: a.station_m,
+            direction: a.direction.clone(),
+            remaining_allowable_settlement_m: a.remaining_allowable_settlement_m,
+            already_fails: a.already_fails,
+            governing_criterion: a.governing_criterion,
+            governing_speed_m_s: a.governing_speed_m_s,
+            verdict: a.verdict.clone(),
+        }
+    }
+}
+
 /// One bridge end of the summary page.
 #[derive(Debug, Clone)]
 pub struct SummaryEntry {
@@ -363,7 +398,7 @@ pub struct SummaryEntry {
     /// What names it (the manifest's `name` column, else the profile).
     pub label: String,
     /// Its results, one a direction.
-    pub results: Vec<JointAssessment>,
+    pub results: Vec<SummaryLine>,
     /// Why it failed.
     pub error: Option<String>,
 }
