@@ -39,14 +39,18 @@ Cout = (np.block([-Mi @ K, -Mi @ C]))[0:1, :]   # rider acceleration
 Dout = (np.hstack([Mi @ Bk, Mi @ Bc]))[0:1, :]
 truck = signal.StateSpace(A, B, Cout, Dout)
 
-def wk():
+def wk_num_den():
+    """The analog Wk weighting (ISO 2631-1 Annex A) as numerator and denominator."""
     w = lambda f: 2 * np.pi * f
     w1, w2, w3, w4, q4, w5, q5, w6, q6 = w(0.4), w(100), w(12.5), w(12.5), 0.63, w(2.37), 0.91, w(3.35), 0.91
     num = np.polymul([1, 0, 0], [w2 ** 2])
     den = np.polymul([1, np.sqrt(2) * w1, w1 ** 2], [1, np.sqrt(2) * w2, w2 ** 2])
     num = np.polymul(num, [w4 ** 2 / w3, w4 ** 2]); den = np.polymul(den, [1, w4 / q4, w4 ** 2])
     num = np.polymul(num, [1, w5 / q5, w5 ** 2]); den = np.polymul(den, [1, w6 / q6, w6 ** 2])
-    return signal.StateSpace(*signal.tf2ss(num, den))
+    return num, den
+
+def wk():
+    return signal.StateSpace(*signal.tf2ss(*wk_num_den()))
 WK = wk()
 
 def road(x):  # Case II height, level deck

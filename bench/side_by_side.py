@@ -40,28 +40,10 @@ import numba
 ROOT = Path(__file__).resolve().parent.parent
 DT, T_END, SLAB_M = 1e-3, 8.0, 10.0
 
-# The five-dof truck (the paper's eqs. 1-5; the same matrices as scipy_pipeline.py).
-m1, m2, m3, m, J = 46.0, 480.0, 945.0, 7885.0, 37432.0
-k1, k2, k3, k4, k5 = 2100.0, 95e4, 48e4, 17e4, 190e4
-c1, c2, c3, c4, c5 = 1.8e3, 7e3, 2e3, 14e3, 3e3
-a, b, d = 0.5, 1.5, 2.0
-L = b + d
+# The five-dof truck and Wk of the scipy pipeline (the paper's eqs. 1-5).
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from scipy_pipeline import M, K, C, Bk, Bc, L, k3, k5, c3, c5, wk_num_den  # noqa: E402
 
-
-def stiff(s1, s2, s3, s4, s5):
-    return np.array([
-        [s1, 0, 0, -s1, s1 * a],
-        [0, s2 + s3, 0, -s2, s2 * d],
-        [0, 0, s4 + s5, -s4, -s4 * b],
-        [-s1, -s2, -s4, s1 + s2 + s4, -(a * s1 + d * s2 - b * s4)],
-        [a * s1, d * s2, -b * s4, -(a * s1 + d * s2 - b * s4), a * a * s1 + d * d * s2 + b * b * s4],
-    ])
-
-
-M = np.diag([m1, m2, m3, m, J])
-K, C = stiff(k1, k2, k3, k4, k5), stiff(c1, c2, c3, c4, c5)
-Bk = np.zeros((5, 2)); Bk[1, 0] = k3; Bk[2, 1] = k5
-Bc = np.zeros((5, 2)); Bc[1, 0] = c3; Bc[2, 1] = c5
 Mi = np.linalg.inv(M)
 A = np.block([[np.zeros((5, 5)), np.eye(5)], [-Mi @ K, -Mi @ C]])
 B = np.block([[np.zeros((5, 4))], [Mi @ Bk, Mi @ Bc]])  # inputs [xf, xr, xf', xr']
@@ -94,13 +76,7 @@ def modal_drive(u):
 
 
 def wk_sos():
-    w = lambda f: 2 * np.pi * f
-    w1, w2, w3, w4, q4, w5, q5, w6, q6 = w(0.4), w(100), w(12.5), w(12.5), 0.63, w(2.37), 0.91, w(3.35), 0.91
-    num = np.polymul([1, 0, 0], [w2 ** 2])
-    den = np.polymul([1, np.sqrt(2) * w1, w1 ** 2], [1, np.sqrt(2) * w2, w2 ** 2])
-    num = np.polymul(num, [w4 ** 2 / w3, w4 ** 2]); den = np.polymul(den, [1, w4 / q4, w4 ** 2])
-    num = np.polymul(num, [1, w5 / q5, w5 ** 2]); den = np.polymul(den, [1, w6 / q6, w6 ** 2])
-    z, p, k = signal.tf2zpk(num, den)
+    z, p, k = signal.tf2zpk(*wk_num_den())
     zd, pd, kd = signal.bilinear_zpk(z, p, k, 1.0 / DT)
     return signal.zpk2sos(zd, pd, kd)
 
