@@ -772,6 +772,35 @@ fn assess_contract() {
         t.contains("FAILS the criteria;") && t.contains("must be removed"),
         "{t}"
     );
+    // US units: the verdict and the roughness sentence in inches, feet, mph.
+    let t = run_ok(&[
+        "assess",
+        "--input",
+        &be,
+        "--joint",
+        "328.084ft",
+        "--direction",
+        "down",
+        "--speeds-kmh",
+        "100",
+        "--settlement-rate",
+        "0.2in/yr",
+        "--units",
+        "us",
+    ]);
+    let first: Vec<&str> = t.lines().take(2).collect();
+    assert!(
+        first[0].starts_with("Joint at 328.084 ft,") && first[0].contains("at 62 mph"),
+        "{t}"
+    );
+    assert!(
+        first[0].contains(" in more slab settlement") && first[0].contains("in/year"),
+        "{t}"
+    );
+    assert!(
+        first[1].contains("in/mi") && first[1].contains("10.0 ft straightedge"),
+        "{t}"
+    );
     // The deck on the other side of the same joint: seen from there the
     // road rises at the joint (a negative step).
     let v2 = json(&[

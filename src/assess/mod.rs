@@ -489,33 +489,6 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
     let (_, ma_max, ma_at) =
         indices::moving_average_defects(&driven, o.moving_average_m, o.moving_average_limit_m)
             .map_err(|e| rename(e, "--txdot-base", "--moving-average"))?;
-    let mut parts = Vec::new();
-    if let Some(p) = peak {
-        parts.push(match o.alr_threshold_m_km {
-            Some(t) if p > t => format!(
-                "peak continuous IRI {p:.2} m/km over {base:.2} m, above the {t:.2} m/km threshold ({} area(s) of localized roughness)",
-                ix.localized.len()
-            ),
-            Some(t) => format!("peak continuous IRI {p:.2} m/km over {base:.2} m, within the {t:.2} m/km threshold"),
-            None => format!("peak continuous IRI {p:.2} m/km over {base:.2} m (no threshold given)"),
-        });
-    }
-    let judge = |v: f64, lim: f64| if v > lim { "exceeds" } else { "within" };
-    parts.push(format!(
-        "{:.1} mm from a {:.2} m straightedge ({} {:.1} mm)",
-        se_max * 1e3,
-        o.straightedge_m,
-        judge(se_max, o.straightedge_limit_m),
-        o.straightedge_limit_m * 1e3
-    ));
-    parts.push(format!(
-        "{:.1} mm from the {:.2} m moving average ({} {:.1} mm)",
-        ma_max * 1e3,
-        o.moving_average_m,
-        judge(ma_max, o.moving_average_limit_m),
-        o.moving_average_limit_m * 1e3
-    ));
-    let summary = format!("Roughness near the joint: {}.", parts.join("; "));
     Ok(JointIndices {
         track: s.track.clone(),
         window_m: s.stations_m,
@@ -534,8 +507,69 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
         moving_average_deviation_max_m: ma_max,
         moving_average_at_m: ma_at,
         moving_average_limit_m: o.moving_average_limit_m,
-        summary,
-    })
+        summary: String::new(),
+    }
+    .with_summary())
+}
+
+impl JointIndices {
+    fn with_summary(mut self) -> JointIndices {
+        self.summary = roughness_sentence(&self, crate::units::System::Si);
+        self
+    }
+}
+
+/// The indices of `ix` against their thresholds in one sentence, in `u`'s units.
+pub fn roughness_sentence(ix: &JointIndices, u: crate::units::System) -> String {
+    let us = u == crate::units::System::Us;
+    let rough = |v: f64| {
+        if us {
+            format!("{:.0} in/mi", v * 63.36)
+        } else {
+            format!("{v:.2} m/km")
+        }
+    };
+    let long = |m: f64| {
+        if us {
+            format!("{:.1} ft", m / 0.3048)
+        } else {
+            format!("{m:.2} m")
+        }
+    };
+    let mut parts = Vec::new();
+    if let Some(p) = ix.peak_continuous_iri_m_km {
+        let base = long(ix.base_length_m);
+        parts.push(match ix.alr_threshold_m_km {
+            Some(t) if p > t => format!(
+                "peak continuous IRI {} over {base}, above the {} threshold ({} area(s) of localized roughness)",
+                rough(p),
+                rough(t),
+                ix.localized_roughness.len()
+            ),
+            Some(t) => format!(
+                "peak continuous IRI {} over {base}, within the {} threshold",
+                rough(p),
+                rough(t)
+            ),
+            None => format!("peak continuous IRI {} over {base} (no threshold given)", rough(p)),
+        });
+    }
+    let judge = |v: f64, lim: f64| if v > lim { "exceeds" } else { "within" };
+    parts.push(format!(
+        "{} from a {} straightedge ({} {})",
+        u.small_length(ix.straightedge_max_m),
+        long(ix.straightedge_m),
+        judge(ix.straightedge_max_m, ix.straightedge_limit_m),
+        u.small_length(ix.straightedge_limit_m)
+    ));
+    parts.push(format!(
+        "{} from the {} moving average ({} {})",
+        u.small_length(ix.moving_average_deviation_max_m),
+        long(ix.moving_average_m),
+        judge(ix.moving_average_deviation_max_m, ix.moving_average_limit_m),
+        u.small_length(ix.moving_average_limit_m)
+    ));
+    format!("Roughness near the joint: {}.", parts.join("; "))
 }
 
 /// An error of a shared routine renamed to the flag of this command.
@@ -960,20 +994,8 @@ fn combine(
         Some((_, r)) if !unmet => (Some(r.speed_m_s), Some(r.vehicle.clone()), r.governing),
         _ => (None, None, None),
     };
-    let verdict = verdict(
-        joint,
-        dir,
-        &eq,
-        remaining,
-        already_fails,
-        unmet,
-        gs,
-        gv.as_deref(),
-        gc,
-        years,
-        o,
-    );
-    JointAssessment {
+
+    let mut a = JointAssessment {
         station_m: joint.station_m,
         bridge: joint.bridge,
         direction: dir.name().to_string(),
@@ -988,72 +1010,100 @@ fn combine(
         governing_speed_m_s: gs,
         governing_vehicle: gv,
         years_to_limit: years,
-        verdict,
-    }
+        verdict: String::new(),
+    };
+    a.verdict = verdict_in(&a, o.settlement_rate_m_yr, crate::units::System::Si);
+    a
 }
 
-#[allow(clippy::too_many_arguments)]
-fn verdict(
-    joint: JointSpec,
-    dir: Direction,
-    eq: &Equivalent,
-    remaining: Option<f64>,
-    already_fails: bool,
-    unmet: bool,
-    speed: Option<f64>,
-    vehicle: Option<&str>,
-    gov: Option<Governing>,
-    years: Option<f64>,
-    o: &Options,
+/// The verdict of `a` in one sentence, lengths and speeds in `u`'s units
+/// (`settlement_rate_m_yr` as given, for the years).
+pub fn verdict_in(
+    a: &JointAssessment,
+    settlement_rate_m_yr: Option<f64>,
+    u: crate::units::System,
 ) -> String {
-    let way = match dir {
-        Direction::Down => "leaving the bridge",
-        Direction::Up => "onto the bridge",
+    use crate::units::System;
+    let us = u == System::Us;
+    let small = |m: f64| u.small_length(m);
+    let long = |m: f64| -> String {
+        if us {
+            format!("{:.1} ft", m / 0.3048)
+        } else {
+            format!("{m:.1} m")
+        }
     };
+    let way = match a.direction.as_str() {
+        "down" => "leaving the bridge",
+        _ => "onto the bridge",
+    };
+    let eq = &a.equivalent;
     let fitted = format!(
-        "fitted: a {:.1} mm step and {:.1} mm of settlement over a {:.1} m slab",
-        eq.step_m * 1e3,
-        eq.slab_settlement_m * 1e3,
-        eq.slab_length_m
+        "fitted: a {} step and {} of settlement over a {} slab",
+        small(eq.step_m),
+        small(eq.slab_settlement_m),
+        long(eq.slab_length_m)
     );
-    let what = match o.shape {
-        Shape::Slab => "slab settlement",
-        Shape::Step => "step",
+    let what = if a.shape == "step" {
+        "step"
+    } else {
+        "slab settlement"
     };
-    let at = match (speed, vehicle, gov) {
+    let at = match (
+        a.governing_speed_m_s,
+        &a.governing_vehicle,
+        a.governing_criterion,
+    ) {
         (Some(s), Some(v), Some(g)) => format!(
-            "; {} governs at {:.0} km/h ({v})",
+            "; {} governs at {} ({v})",
             match g {
                 Governing::Mtvv => "the MTVV limit",
                 Governing::MaxTireForce => "the tire-force limit",
                 Governing::DynamicLoadFactor => "the dynamic-load-factor limit",
                 Governing::LiftOff => "wheel lift-off",
             },
-            s * 3.6
+            if us {
+                format!("{:.0} mph", s / 0.44704)
+            } else {
+                format!("{:.0} km/h", s * 3.6)
+            }
         ),
         _ => String::new(),
     };
-    let head = format!("Joint at {:.3} m, {way} ({fitted})", joint.station_m);
-    match remaining {
-        _ if unmet => {
+    let station = if us {
+        format!("{:.3} ft", a.station_m / 0.3048)
+    } else {
+        format!("{:.3} m", a.station_m)
+    };
+    let head = format!("Joint at {station}, {way} ({fitted})");
+    match a.remaining_allowable_settlement_m {
+        None if a.already_fails => {
             format!("{head}: FAILS the criteria, and removing all the fitted {what} is not enough.")
         }
-        Some(x) if already_fails => format!(
-            "{head}: FAILS the criteria; {:.1} mm of the {what} must be removed to meet them{at}.",
-            -x * 1e3
+        Some(x) if a.already_fails => format!(
+            "{head}: FAILS the criteria; {} of the {what} must be removed to meet them{at}.",
+            small(-x)
         ),
         Some(x) => {
-            let yrs = years.map_or(String::new(), |y| {
-                format!(
-                    "; at {:.1} mm/year that is {y:.1} years",
-                    o.settlement_rate_m_yr.unwrap_or(0.0) * 1e3
-                )
-            });
+            let yrs = match (a.years_to_limit, settlement_rate_m_yr) {
+                (Some(y), Some(r)) => format!(
+                    "; at {} that is {y:.1} years",
+                    if us {
+                        format!("{:.2} in/year", r / 0.0254)
+                    } else {
+                        format!("{:.1} mm/year", r * 1e3)
+                    }
+                ),
+                _ => String::new(),
+            };
             format!(
-                "{head}: meets the criteria; it can take {:.1} mm more {what}{at}{yrs}.",
-                x * 1e3
+                "{head}: meets the criteria; it can take {} more {what}{at}{yrs}.",
+                small(x)
             )
         }
-        None => format!("{head}: meets the criteria; they do not bind up to 1 m more {what}."),
+        None => format!(
+            "{head}: meets the criteria; they do not bind up to {} more {what}.",
+            if us { "39 in" } else { "1 m" }
+        ),
     }
 }

@@ -323,7 +323,7 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
         outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         for a in &results {
-            print_text(a, u);
+            print_text(a, p.options.settlement_rate_m_yr, u);
         }
     }
     match out {
@@ -416,11 +416,11 @@ fn inputs_json(p: &Plan) -> serde_json::Value {
 }
 
 /// The text of one joint and direction.
-fn print_text(a: &JointAssessment, u: units::System) {
+fn print_text(a: &JointAssessment, rate_m_yr: Option<f64>, u: units::System) {
     let e = &a.equivalent;
     let ix = &a.indices;
-    outln!("{}", a.verdict);
-    outln!("{}", a.indices.summary);
+    outln!("{}", assess::verdict_in(a, rate_m_yr, u));
+    outln!("{}", assess::roughness_sentence(&a.indices, u));
     outln!(
         "  equivalent approach: step {}, slab settlement {} over {} (slope {:.5}), grade {:.2} %; residual {} RMS, ISO 8608 class {}",
         u.small_length(e.step_m),
