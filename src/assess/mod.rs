@@ -390,6 +390,17 @@ pub fn equivalent(s: &Stretch, range_m: (f64, f64)) -> Result<(ShapeFit, Equival
             ),
         ));
     }
+    // The grade line needs road on the bridge side too.
+    const DECK_SIDE_M: f64 = 5.0;
+    if s.x_m[0] > -DECK_SIDE_M {
+        return Err(Error::invalid(
+            "--joint",
+            format!(
+                "the profile reaches only {:.1} m onto the bridge side of the joint; the fit needs {DECK_SIDE_M} m (is the side of the deck right? see :before|:after)",
+                -s.x_m[0]
+            ),
+        ));
+    }
     let f = fit::fit(&s.x_m, &s.z_m, (range_m.0, hi))?;
     let r: Vec<f64> = s
         .x_m
@@ -433,28 +444,68 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
         name: s.track.clone(),
         z_m: z[a..=b].to_vec(),
     }]);
-    let ix = indices::indices(&driven, None, Some(o.base_length_m), o.alr_threshold_m_km)
-        .map_err(|e| rename(e, "--continuous", "--base-length"))?;
-    let cont = ix.continuous.as_ref();
-    let peak = cont.and_then(|c| c.peak_m_km.get(&s.track).copied());
-    let peak_at = cont.and_then(|c| c.peak_at_m.get(&s.track).copied());
-    let base = cont.map_or(o.base_length_m, |c| c.base_length_m);
+    // The continuous indices of the whole profile (the IRI's 11 m start-up
+    // and every base length then see the road before the window), then
+    // their largest values at window centres inside the stretch.
+    let whole = |tracks: Vec<Track>| MeasuredProfile {
+        start_m: m.start_m,
+        dx_m: m.dx_m,
+        tracks,
+        title: String::new(),
+        metadata: Vec::new(),
+    };
+    let (lo, hi) = s.stations_m;
+    let inside = |x: f64| x >= lo - 1e-9 && x <= hi + 1e-9;
+    let peak_in = |c: &[f64], v: &[f64]| -> Option<(f64, f64)> {
+        c.iter()
+            .zip(v)
+            .filter(|(x, y)| inside(**x) && y.is_finite())
+            .fold(None, |acc: Option<(f64, f64)>, (&x, &y)| match acc {
+                Some((_, best)) if best >= y => acc,
+                _ => Some((x, y)),
+            })
+    };
+    let ix = indices::indices(
+        &whole(vec![Track {
+            name: s.track.clone(),
+            z_m: z.clone(),
+        }]),
+        None,
+        Some(o.base_length_m),
+        o.alr_threshold_m_km,
+    )
+    .map_err(|e| rename(e, "--continuous", "--base-length"))?;
+    let base = ix
+        .continuous
+        .as_ref()
+        .map_or(o.base_length_m, |c| c.base_length_m);
+    let series = ix.continuous_series.clone().unwrap_or_default();
+    let (peak_at, peak) = series
+        .first()
+        .and_then(|(_, c, v)| peak_in(c, v))
+        .map_or((None, None), |(x, y)| (Some(x), Some(y)));
+    let localized: Vec<indices::RoughArea> = ix
+        .localized
+        .into_iter()
+        .filter(|r| r.end_m >= lo && r.start_m <= hi)
+        .collect();
     // MRI and HRI when the profile has both wheel paths.
     let (mut mri, mut hri) = (None, None);
     if let (Ok(l), Ok(r)) = (m.track("left"), m.track("right")) {
-        let mean: Vec<f64> = l.z_m[a..=b]
+        let mean: Vec<f64> = l
+            .z_m
             .iter()
-            .zip(&r.z_m[a..=b])
+            .zip(&r.z_m)
             .map(|(p, q)| 0.5 * (p + q))
             .collect();
-        let lr = sub(vec![
+        let lr = whole(vec![
             Track {
                 name: "left".into(),
-                z_m: l.z_m[a..=b].to_vec(),
+                z_m: l.z_m.clone(),
             },
             Track {
                 name: "right".into(),
-                z_m: r.z_m[a..=b].to_vec(),
+                z_m: r.z_m.clone(),
             },
             Track {
                 name: "mean".into(),
@@ -463,25 +514,12 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
         ]);
         let i2 = indices::indices(&lr, None, Some(o.base_length_m), None)?;
         if let Some(series) = &i2.continuous_series {
-            let get = |n: &str| series.iter().find(|t| t.0 == n).map(|t| &t.2);
+            let get = |n: &str| series.iter().find(|t| t.0 == n);
             if let (Some(sl), Some(sr)) = (get("left"), get("right")) {
-                mri = sl
-                    .iter()
-                    .zip(sr)
-                    .map(|(p, q)| 0.5 * (p + q))
-                    .filter(|v| v.is_finite())
-                    .fold(None, |acc: Option<f64>, v| {
-                        Some(acc.map_or(v, |a| a.max(v)))
-                    });
+                let v: Vec<f64> = sl.2.iter().zip(&sr.2).map(|(p, q)| 0.5 * (p + q)).collect();
+                mri = peak_in(&sl.1, &v).map(|p| p.1);
             }
-            hri = get("mean").and_then(|sm| {
-                sm.iter()
-                    .copied()
-                    .filter(|v| v.is_finite())
-                    .fold(None, |acc: Option<f64>, v| {
-                        Some(acc.map_or(v, |a| a.max(v)))
-                    })
-            });
+            hri = get("mean").and_then(|t| peak_in(&t.1, &t.2)).map(|p| p.1);
         }
     }
     let se = indices::straightedge(&driven, o.straightedge_m)?;
@@ -498,7 +536,7 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
         peak_continuous_mri_m_km: mri,
         peak_continuous_hri_m_km: hri,
         alr_threshold_m_km: o.alr_threshold_m_km,
-        localized_roughness: ix.localized,
+        localized_roughness: localized,
         straightedge_m: o.straightedge_m,
         straightedge_max_m: se_max,
         straightedge_at_m: se_at,

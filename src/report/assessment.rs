@@ -101,24 +101,31 @@ fn profile_chart(s: &assess::Stretch, f: &assess::ShapeFit, joint: JointSpec) ->
 
 /// The continuous IRI of the driven track in the window, with the threshold.
 fn iri_chart(m: &MeasuredProfile, s: &assess::Stretch, o: &Options, joint: f64) -> Result<Chart> {
-    let (a, b) = s.samples;
+    // The whole track's continuous index (as the assessment takes it), shown
+    // over the stretch.
     let (_, z) = crate::measured::track_heights(m, o.track.as_deref())?;
-    let sub = MeasuredProfile {
-        start_m: m.start_m + a as f64 * m.dx_m,
+    let whole = MeasuredProfile {
+        start_m: m.start_m,
         dx_m: m.dx_m,
         tracks: vec![crate::measured::Track {
             name: s.track.clone(),
-            z_m: z[a..=b].to_vec(),
+            z_m: z,
         }],
         title: String::new(),
         metadata: Vec::new(),
     };
-    let ix = crate::roughness::indices::indices(&sub, None, Some(o.base_length_m), None)?;
+    let ix = crate::roughness::indices::indices(&whole, None, Some(o.base_length_m), None)?;
+    let (lo, hi) = s.stations_m;
     let mut series = Vec::new();
     for (name, c, v) in ix.continuous_series.unwrap_or_default() {
         series.push(Series {
             label: format!("continuous IRI, {name}"),
-            points: c.iter().copied().zip(v.iter().copied()).collect(),
+            points: c
+                .iter()
+                .copied()
+                .zip(v.iter().copied())
+                .filter(|(x, _)| *x >= lo && *x <= hi)
+                .collect(),
             markers: false,
         });
     }
