@@ -825,7 +825,10 @@ fn assess_contract() {
         "--joint",
     );
     run_err(&["assess", "--input", &be, "--joint", "500"], "--joint");
-    run_err(&["assess", "--input", &be, "--joint", "2"], "bridge side of the joint");
+    run_err(
+        &["assess", "--input", &be, "--joint", "2"],
+        "bridge side of the joint",
+    );
     run_err(&["assess", "--input", &be], "--joint");
     run_err(
         &[
