@@ -296,3 +296,43 @@ fn windows_stop_at_the_other_joint_and_gaps_are_named() {
         .to_string();
     assert!(e.contains("105 m") && e.contains("--window"), "{e}");
 }
+
+#[test]
+fn both_superpositions_give_the_same_answer() {
+    // A tire-force limit that cannot bind sends the solve through the two
+    // full runs on the union breakpoints; the MTVV-only path superposes the
+    // unit shape driven alone. Same road, same answer to the root finder's
+    // tolerance (1e-4 relative on Δ).
+    let template = template();
+    let m = bridge_end(&shape(0.012, 0.03, 8.0), 0.025, 8e-6, 9, Side::Before);
+    let j = [JointSpec {
+        station_m: 100.0,
+        bridge: Side::Before,
+    }];
+    let o = Options {
+        speeds_m_s: vec![80.0 / 3.6, 120.0 / 3.6],
+        ..Options::default()
+    };
+    let fast = assess::assess(&m, &j, &template, &Criteria::default(), &o).unwrap();
+    let general = Criteria {
+        max_tire_force_n: Some(1e9),
+        ..Criteria::default()
+    };
+    let slow = assess::assess(&m, &j, &template, &general, &o).unwrap();
+    for (a, b) in fast.iter().zip(&slow) {
+        let (x, y) = (
+            a.remaining_allowable_settlement_m.unwrap(),
+            b.remaining_allowable_settlement_m.unwrap(),
+        );
+        assert!(
+            (x - y).abs() <= 2e-4 * x.abs(),
+            "{}: {x} vs {y}",
+            a.direction
+        );
+        // At Δ = 0 the two roads are the same (the union adds breakpoints
+        // without a kink): the same response to rounding.
+        for (r, s) in a.response.iter().zip(&b.response) {
+            assert!((r.mtvv_m_s2 - s.mtvv_m_s2).abs() <= 1e-9 * r.mtvv_m_s2);
+        }
+    }
+}
