@@ -385,7 +385,8 @@ impl Evaluator {
         &self.collector.rider
     }
 
-    /// The weighted rider acceleration of the last run, m/s².
+    /// The weighted rider acceleration of the last run (the unweighted one
+    /// without a weighting): the signal whose running RMS is the MTVV, m/s².
     pub fn weighted_acceleration(&self) -> &[f64] {
         self.analyser.weighted()
     }
@@ -468,19 +469,8 @@ impl Evaluator {
         self.quadratic_of(wa, &d)
     }
 
-    /// The signal of the last run whose running RMS the MTVV is (the
-    /// weighted rider acceleration, or the unweighted one without a
-    /// weighting), m/s².
-    pub fn mtvv_signal(&self) -> &[f64] {
-        // The metrics hand the weighted samples to the analyser.
-        match self.weighted_at {
-            Some(_) => self.analyser.weighted(),
-            None => &self.collector.rider,
-        }
-    }
-
     /// The MTVV of `a + w·d` for every w, `a` and `d` signals of
-    /// [`Evaluator::mtvv_signal`] (docs/model.md §5.1).
+    /// [`Evaluator::weighted_acceleration`] (docs/model.md §5.1).
     pub fn quadratic_of(&self, a: &[f64], d: &[f64]) -> crate::comfort::metrics::QuadraticRms {
         crate::comfort::metrics::QuadraticRms::new(
             a,

@@ -306,6 +306,9 @@ pub struct Stretch {
     pub x_m: Vec<f64>,
     /// Heights at `x_m`, m.
     pub z_m: Vec<f64>,
+    /// The driven track's heights over the whole profile (by sample, from
+    /// its first station), m: what the continuous indices are taken of.
+    pub track_z_m: Vec<f64>,
 }
 
 /// The stretch of `m` about `joint`: within `window_m` of it, clipped at the
@@ -372,6 +375,7 @@ pub fn stretch(
         samples: (a, b),
         x_m: x,
         z_m: zz,
+        track_z_m: z,
     })
 }
 
@@ -432,7 +436,7 @@ pub fn equivalent(s: &Stretch, range_m: (f64, f64)) -> Result<(ShapeFit, Equival
 pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<JointIndices> {
     use crate::roughness::indices;
     let (a, b) = s.samples;
-    let (_, z) = crate::measured::track_heights(m, o.track.as_deref())?;
+    let z = &s.track_z_m;
     let sub = |tracks: Vec<Track>| MeasuredProfile {
         start_m: m.start_m + a as f64 * m.dx_m,
         dx_m: m.dx_m,
@@ -468,7 +472,7 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
     let ix = indices::indices(
         &whole(vec![Track {
             name: s.track.clone(),
-            z_m: z.clone(),
+            z_m: z.to_vec(),
         }]),
         None,
         Some(o.base_length_m),
@@ -631,10 +635,14 @@ pub struct Roads {
     pub measured: Profile,
     /// The tires' road of one metre of additional settlement, m.
     pub unit: Profile,
-    /// `unit` with level breakpoints at the ends of `measured` (so that a
-    /// drive over it has the same samples as one over `measured`).
-    pub unit_alone: Profile,
+    /// `unit` at the first trial's [`TRIAL_M`], alone, with level
+    /// breakpoints at the ends of `measured` (so that a drive over it has the
+    /// same samples as one over `measured`).
+    pub trial_alone: Profile,
 }
+
+/// The first trial of additional settlement, m (its doubling brackets the answer).
+pub const TRIAL_M: f64 = 0.01;
 
 impl Roads {
     /// Builds the roads of a stretch with its fit.
@@ -669,12 +677,12 @@ impl Roads {
             ],
             "--window",
         )?;
-        let mut unit_alone = frame.plus(&unit, 1.0);
-        unit_alone.pavement_from_x_m = measured.pavement_from_x_m;
+        let mut trial_alone = frame.plus(&unit, TRIAL_M);
+        trial_alone.pavement_from_x_m = measured.pavement_from_x_m;
         Ok(Roads {
             measured,
             unit,
-            unit_alone,
+            trial_alone,
         })
     }
 
@@ -813,9 +821,8 @@ pub fn assess(
                 s.simulations += 1;
                 let (g, gov) = criteria.margin(&m);
                 if (g - s.predicted_margin).abs() <= 1e-9 && !m.lift_off_unilateral() {
-                    s.verified = true;
                     s.governing = gov;
-                    s.metrics = m;
+                    s.metrics = Some(m);
                 } else {
                     let full = SearchOptions {
                         superposition: false,
@@ -849,7 +856,7 @@ fn governing_unverified(answers: &[Answer]) -> Option<usize> {
             Answer::None(..) => None,
         })
         .min_by(|a, b| a.1.x.total_cmp(&b.1.x))?;
-    (!s.verified).then_some(k)
+    s.metrics.is_none().then_some(k)
 }
 
 /// One speed's solve: its solution, or the metrics at Δ = 0 when no answer
@@ -877,7 +884,7 @@ fn respond(
     let drive_at = |d: f64| roads.drive(case, speed, dir, d);
     let family = Family {
         drive_at: &drive_at,
-        first: 0.01,
+        first: TRIAL_M,
         bound: 1.0,
         lower,
         what: "settlement",
@@ -921,22 +928,20 @@ fn respond_mtvv(
     {
         return Ok(None);
     }
-    const FIRST_M: f64 = 0.01;
     let m0 = ev.evaluate(&roads.drive_on(&roads.measured, case, speed, dir))?;
-    let w0 = ev.mtvv_signal().to_vec();
-    let unit = roads.unit_alone.plus(&roads.unit_alone, FIRST_M - 1.0);
-    let m1 = ev.evaluate(&roads.drive_on(&unit, case, speed, dir))?;
-    let w1 = ev.mtvv_signal();
+    let w0 = ev.weighted_acceleration().to_vec();
+    let m1 = ev.evaluate(&roads.drive_on(&roads.trial_alone, case, speed, dir))?;
+    let w1 = ev.weighted_acceleration();
     if m0.lift_off_unilateral() || m1.lift_off_unilateral() || w1.len() != w0.len() {
         return Ok(None);
     }
     let q = ev.quadratic_of(&w0, w1);
     let mut g = |x: f64| -> Result<(f64, Governing)> {
-        Ok((q.mtvv(x / FIRST_M) / limit - 1.0, Governing::Mtvv))
+        Ok((q.mtvv(x / TRIAL_M) / limit - 1.0, Governing::Mtvv))
     };
     let solved = crate::design::allowable::bracket_and_solve(
         &mut g,
-        FIRST_M,
+        TRIAL_M,
         1.0,
         lower,
         "settlement",
@@ -949,11 +954,10 @@ fn respond_mtvv(
             Ok(Some(Answer::Solved(Box::new(Solution {
                 x,
                 governing: Governing::Mtvv,
-                metrics: m0.clone(),
+                metrics: None,
                 at_zero: m0,
                 simulations: 2,
                 method: "superposition",
-                verified: false,
                 predicted_margin,
             }))))
         }

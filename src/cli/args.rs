@@ -56,6 +56,25 @@ impl CaseArgs {
     }
 }
 
+/// The wheel paths of a measured profile, when its file names them
+/// otherwise (`run`, `iri`, `assess`).
+#[derive(Args, Clone, Default)]
+pub(crate) struct WheelPathArgs {
+    /// The track of a measured profile that is the left wheel path (when the file names it otherwise)
+    #[arg(long, value_name = "NAME")]
+    pub(crate) left: Option<String>,
+    /// The track that is the right wheel path
+    #[arg(long, value_name = "NAME")]
+    pub(crate) right: Option<String>,
+}
+
+impl WheelPathArgs {
+    /// The names given, for `MeasuredProfile::name_wheel_paths`.
+    pub(crate) fn names(&self) -> (Option<&str>, Option<&str>) {
+        (self.left.as_deref(), self.right.as_deref())
+    }
+}
+
 /// Vehicle flags shared by every command that builds a vehicle.
 #[derive(Args, Clone, Default)]
 pub(crate) struct VehicleArgs {
@@ -94,12 +113,8 @@ pub(crate) struct RoadArgs {
     /// Track of a measured profile: a name, left, right or mean [default: mean of left and right, else the first]
     #[arg(long, value_name = "NAME")]
     pub(crate) track: Option<String>,
-    /// The track of a measured profile that is the left wheel path (when the file names it otherwise)
-    #[arg(long, value_name = "NAME")]
-    pub(crate) left: Option<String>,
-    /// The track that is the right wheel path
-    #[arg(long, value_name = "NAME")]
-    pub(crate) right: Option<String>,
+    #[command(flatten)]
+    pub(crate) wheel_paths: WheelPathArgs,
     /// Station of the bridge joint on the profile (x = 0): metres, 1234ft or 12+34.50 [default: 0]
     #[arg(long, value_name = "STATION", value_parser = units::station_parser, allow_hyphen_values = true)]
     pub(crate) joint: Option<f64>,
@@ -224,8 +239,8 @@ pub(crate) fn scenario(v: &VehicleArgs, r: &RoadArgs, c: &ComfortArgs) -> Result
         deck_slope: r.deck_slope,
         profile: r.profile.clone(),
         track: r.track.clone(),
-        left_track: r.left.clone(),
-        right_track: r.right.clone(),
+        left_track: r.wheel_paths.left.clone(),
+        right_track: r.wheel_paths.right.clone(),
         joint_m: r.joint,
         from_m: r.from,
         to_m: r.to,

@@ -44,12 +44,8 @@ pub(crate) struct AssessCmd {
     /// Track driven and indexed: a name, left, right or mean [default: mean of left and right, else the first]
     #[arg(long, value_name = "NAME")]
     pub(crate) track: Option<String>,
-    /// The track that is the left wheel path, when the file names it otherwise
-    #[arg(long, value_name = "NAME")]
-    pub(crate) left: Option<String>,
-    /// The track that is the right wheel path
-    #[arg(long, value_name = "NAME")]
-    pub(crate) right: Option<String>,
+    #[command(flatten)]
+    pub(crate) wheel_paths: WheelPathArgs,
     /// Speeds, m/s: START:STOP:COUNT or a,b,c
     #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
     pub(crate) speeds: Option<String>,
@@ -309,7 +305,8 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
         .iter()
         .map(|s| parse_joint("--joint", s, p.default_side))
         .collect::<Result<Vec<_>>>()?;
-    let m = read_profile(input, c.left.as_deref(), c.right.as_deref())?;
+    let (l, r) = c.wheel_paths.names();
+    let m = read_profile(input, l, r)?;
     let cr = criteria(&c.criteria, &p.criteria_file)?;
     let results = assess::assess(&m, &joints, &p.template, &cr, &p.options)?;
     let u = c.units.system()?;

@@ -193,7 +193,7 @@ pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<(
             &man,
             &file_criteria,
             p.default_side,
-            (c.left.as_deref(), c.right.as_deref()),
+            c.wheel_paths.names(),
             &p.template,
             &p.options,
             threads,
@@ -328,7 +328,8 @@ fn write_page(
 ) -> Result<()> {
     let end = manifest::resolve(man, row, criteria, p.default_side)?;
     let mut m = MeasuredProfile::read(&end.file)?;
-    m.name_wheel_paths(c.left.as_deref(), c.right.as_deref())?;
+    let (l, r) = c.wheel_paths.names();
+    m.name_wheel_paths(l, r)?;
     let o = bridgebump::assess::Options {
         track: end.track.clone().or_else(|| p.options.track.clone()),
         ..p.options.clone()

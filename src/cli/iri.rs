@@ -27,12 +27,8 @@ pub(crate) struct IriCmd {
     /// Rolling straightedge length (e.g. 10ft): the largest midpoint deviation from the chord
     #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
     pub(crate) straightedge: Option<f64>,
-    /// The track that is the left wheel path, when the file names it otherwise
-    #[arg(long, value_name = "NAME")]
-    pub(crate) left: Option<String>,
-    /// The track that is the right wheel path
-    #[arg(long, value_name = "NAME")]
-    pub(crate) right: Option<String>,
+    #[command(flatten)]
+    pub(crate) wheel_paths: WheelPathArgs,
     /// TxDOT-style check: the mean of the wheel paths minus its moving average over --txdot-base, defects above --txdot-limit
     #[arg(long)]
     pub(crate) txdot: bool,
@@ -165,7 +161,8 @@ pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
     }
     let u = c.units.system()?;
     let mut p = MeasuredProfile::read(&c.input)?;
-    p.name_wheel_paths(c.left.as_deref(), c.right.as_deref())?;
+    let (l, r) = c.wheel_paths.names();
+    p.name_wheel_paths(l, r)?;
     let ix = indices(&p, c.segment, c.continuous, c.alr)?;
     let se = match c.straightedge {
         Some(l) => Some(bridgebump::roughness::indices::straightedge(&p, l)?),

@@ -440,7 +440,7 @@ pub struct Family<'a> {
     /// The unknown's name in messages ("step", "settlement").
     pub what: &'a str,
     /// Check a superposed answer with a simulation at it (`false`: the
-    /// caller checks the answers that matter, see [`Solution::verified`]).
+    /// caller checks the answers that matter: [`Solution::metrics`] is then `None`).
     pub verify: bool,
 }
 
@@ -451,19 +451,15 @@ pub struct Solution {
     pub x: f64,
     /// The binding criterion at x.
     pub governing: Governing,
-    /// The metrics at x (a simulation; for a superposed answer not yet
-    /// checked, the superposed metrics, or those at 0 where only the MTVV
-    /// was superposed).
-    pub metrics: RunMetrics,
+    /// The metrics of the simulation at x; `None` for a superposed answer
+    /// not yet checked by one (a family with `verify: false`).
+    pub metrics: Option<RunMetrics>,
     /// The metrics at x = 0 (a simulation).
     pub at_zero: RunMetrics,
     /// Full simulations run.
     pub simulations: usize,
     /// `superposition` or `search`.
     pub method: &'static str,
-    /// Whether x was confirmed by a simulation (always, but for a
-    /// superposed answer of a family with `verify: false`).
-    pub verified: bool,
     /// The margin the superposed signals predict at x (what a check
     /// simulation must reproduce to 1e-9).
     pub predicted_margin: f64,
@@ -527,15 +523,13 @@ pub fn solve(
         if let Ok(x) = solved {
             let (predicted, gov) = cheap(x)?;
             if !verify {
-                let metrics = ev.combine(&k0, &k1, x / first)?;
                 return Ok(Solution {
                     x,
                     governing: gov,
-                    metrics,
+                    metrics: None,
                     at_zero: m0,
                     simulations: sims,
                     method: "superposition",
-                    verified: false,
                     predicted_margin: predicted,
                 });
             }
@@ -546,11 +540,10 @@ pub fn solve(
                 return Ok(Solution {
                     x,
                     governing,
-                    metrics: m,
+                    metrics: Some(m),
                     at_zero: m0,
                     simulations: sims,
                     method: "superposition",
-                    verified: true,
                     predicted_margin: predicted,
                 });
             }
@@ -588,11 +581,10 @@ pub fn solve(
     Ok(Solution {
         x,
         governing,
-        metrics,
+        metrics: Some(metrics),
         at_zero: m0,
         simulations: sims,
         method: "search",
-        verified: true,
         predicted_margin,
     })
 }
@@ -642,7 +634,7 @@ pub fn allowable(
         allowable_slope: slope,
         allowable_settlement_m: settlement,
         governing: s.governing,
-        metrics: s.metrics,
+        metrics: s.metrics.expect("a verified family's answer is simulated"),
         simulations: s.simulations,
         method: s.method.to_string(),
     })

@@ -103,13 +103,12 @@ fn profile_chart(s: &assess::Stretch, f: &assess::ShapeFit, joint: JointSpec) ->
 fn iri_chart(m: &MeasuredProfile, s: &assess::Stretch, o: &Options, joint: f64) -> Result<Chart> {
     // The whole track's continuous index (as the assessment takes it), shown
     // over the stretch.
-    let (_, z) = crate::measured::track_heights(m, o.track.as_deref())?;
     let whole = MeasuredProfile {
         start_m: m.start_m,
         dx_m: m.dx_m,
         tracks: vec![crate::measured::Track {
             name: s.track.clone(),
-            z_m: z,
+            z_m: s.track_z_m.clone(),
         }],
         title: String::new(),
         metadata: Vec::new(),
