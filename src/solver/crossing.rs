@@ -718,16 +718,15 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                         &mut zeta,
                         &mut sj[..np],
                         &ds,
+                        modal::AffineOutputs {
+                            a: &o_a,
+                            d: &d_o,
+                            j0: (done + 1) as f64,
+                        },
                         n_out,
                         m,
                         &mut ybuf,
                     );
-                    for (j, y) in ybuf.chunks_exact_mut(n_out).take(m).enumerate() {
-                        let jj = (done + j + 1) as f64;
-                        for r in 0..n_out {
-                            y[r] += o_a[r] + jj * d_o[r];
-                        }
-                    }
                     let jj = (done + 1) as f64;
                     for i in 0..nt {
                         xi_k[i] = road_a[i] + jj * dt * rate[i];

@@ -460,10 +460,24 @@ impl ModalStep {
 /// acceleration, two tire forces, up to three filtered accelerations).
 const MAX_AVX_OUTPUTS: usize = 6;
 
+/// The part of the outputs that the inputs give directly (their feedthrough),
+/// affine in the step index: step j (0-based) of a [`run`] adds
+/// `a + (j0 + j)·d` to its outputs (`a`, `d` have n_out entries; `j0` is a
+/// whole number, so the index is exact).
+#[derive(Debug, Clone, Copy)]
+pub struct AffineOutputs<'a> {
+    /// Offset, in the outputs' units.
+    pub a: &'a [f64],
+    /// Increment per step, in the outputs' units.
+    pub d: &'a [f64],
+    /// Index of the run's first step.
+    pub j0: f64,
+}
+
 /// `n_steps` steps `ζ ← α⊙ζ + β⊙swap(ζ) + s`, `s ← s + ds` (the input term
 /// of the next step), with the state held in registers (AVX2), the
-/// outputs of step j (0-based) written to `y[j·n_out .. (j+1)·n_out]`.
-/// `zeta` and `s` are updated in place.
+/// outputs of step j (0-based) — the modal outputs plus `affine` — written
+/// to `y[j·n_out .. (j+1)·n_out]`. `zeta` and `s` are updated in place.
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     st: &ModalStep,
@@ -471,11 +485,13 @@ pub fn run(
     zeta: &mut [f64],
     s: &mut [f64],
     ds: &[f64],
+    affine: AffineOutputs<'_>,
     n_out: usize,
     n_steps: usize,
     y: &mut [f64],
 ) {
     assert!(y.len() >= n_steps * n_out);
+    assert!(affine.a.len() >= n_out && affine.d.len() >= n_out);
     let _ftz = super::discrete::FlushSubnormals::new();
     let np = zeta.len();
     #[cfg(target_arch = "x86_64")]
@@ -491,28 +507,28 @@ pub fn run(
                 // SAFETY: the features were detected; sizes are checked inside.
                 match np / 4 {
                     1 => unsafe {
-                        avx_run::<1, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                        avx_run::<1, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
                     },
                     2 => unsafe {
-                        avx_run::<2, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                        avx_run::<2, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
                     },
                     3 => unsafe {
-                        avx_run::<3, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                        avx_run::<3, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
                     },
                     4 => unsafe {
-                        avx_run::<4, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                        avx_run::<4, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
                     },
                     5 => unsafe {
-                        avx_run::<5, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                        avx_run::<5, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
                     },
                     6 => unsafe {
-                        avx_run::<6, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                        avx_run::<6, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
                     },
                     7 => unsafe {
-                        avx_run::<7, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                        avx_run::<7, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
                     },
                     _ => unsafe {
-                        avx_run::<8, $og>(st, &outs.rows, zeta, s, ds, n_out, n_steps, y)
+                        avx_run::<8, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
                     },
                 }
             };
@@ -529,7 +545,12 @@ pub fn run(
         for (x, d) in s.iter_mut().zip(ds) {
             *x += *d;
         }
-        outs.apply(zeta, &mut y[j * n_out..(j + 1) * n_out]);
+        let yj = &mut y[j * n_out..(j + 1) * n_out];
+        outs.apply(zeta, yj);
+        let jj = affine.j0 + j as f64;
+        for (r, v) in yj.iter_mut().enumerate() {
+            *v += affine.a[r] + jj * affine.d[r];
+        }
     }
 }
 
@@ -545,6 +566,7 @@ fn avx_run<const G: usize, const OG: usize>(
     zeta: &mut [f64],
     s: &mut [f64],
     ds: &[f64],
+    affine: AffineOutputs<'_>,
     n_out: usize,
     n_steps: usize,
     y: &mut [f64],
@@ -578,6 +600,17 @@ fn avx_run<const G: usize, const OG: usize>(
             })
         })
     });
+    // The affine part, padded with zeros to 4·OG outputs.
+    let pad = |v: &[f64], og: usize| -> __m256d {
+        let lane = |r: usize| v.get(og * 4 + r).copied().filter(|_| og * 4 + r < n_out);
+        let l: [f64; 4] = std::array::from_fn(|r| lane(r).unwrap_or(0.0));
+        // SAFETY: l has 4 entries.
+        unsafe { _mm256_loadu_pd(l.as_ptr()) }
+    };
+    let oa: [__m256d; OG] = std::array::from_fn(|og| pad(affine.a, og));
+    let od: [__m256d; OG] = std::array::from_fn(|og| pad(affine.d, og));
+    let one = _mm256_set1_pd(1.0);
+    let mut jv = _mm256_set1_pd(affine.j0);
     for j in 0..n_steps {
         for g in 0..G {
             let zs = _mm256_permute_pd(z[g], 0b0101);
@@ -597,7 +630,7 @@ fn avx_run<const G: usize, const OG: usize>(
             let t1 = _mm256_hadd_pd(p2, p3);
             let lo = _mm256_permute2f128_pd(t0, t1, 0x20);
             let hi = _mm256_permute2f128_pd(t0, t1, 0x31);
-            let sum = _mm256_add_pd(lo, hi);
+            let sum = _mm256_add_pd(_mm256_add_pd(lo, hi), _mm256_fmadd_pd(jv, od[og], oa[og]));
             // A full 4-lane store: lanes past this step's outputs land in
             // the next step's slots, which its own stores overwrite (y has
             // 4·OG doubles of slack past the last step, asserted).
@@ -605,6 +638,7 @@ fn avx_run<const G: usize, const OG: usize>(
             // SAFETY: at + 4 <= n_steps·n_out + 4·OG <= y.len() (asserted).
             unsafe { _mm256_storeu_pd(y.as_mut_ptr().add(at), sum) };
         }
+        jv = _mm256_add_pd(jv, one);
     }
     for g in 0..G {
         // SAFETY: 4g + 3 < n <= zeta.len(), s.len() (asserted).
