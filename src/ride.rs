@@ -253,12 +253,12 @@ impl Observer for Collector {
         // Column by column: exact-size extends.
         let n = b.n_out;
         let nt = self.forces.len();
-        self.rider.extend(b.outs.chunks_exact(n).map(|o| o[0]));
+        extend_column(&mut self.rider, b.outs, n, 0);
         for (j, f) in self.filtered.iter_mut().enumerate() {
-            f.extend(b.outs.chunks_exact(n).map(|o| o[1 + nt + j]));
+            extend_column(f, b.outs, n, 1 + nt + j);
         }
         for (i, f) in self.forces.iter_mut().enumerate() {
-            f.extend(b.outs.chunks_exact(n).map(|o| o[1 + i]));
+            extend_column(f, b.outs, n, 1 + i);
         }
     }
 
@@ -284,6 +284,24 @@ impl Observer for Collector {
         let nt = self.forces.len();
         self.events_s.push(t_s);
         self.event_outs.extend_from_slice(&out[..1 + nt]);
+    }
+}
+
+/// Appends column `c` of the rows of `n` values in `outs` to `dst`.
+#[inline]
+fn extend_column(dst: &mut Vec<f64>, outs: &[f64], n: usize, c: usize) {
+    fn rows<const N: usize>(dst: &mut Vec<f64>, outs: &[f64], c: usize) {
+        let (rows, _) = outs.as_chunks::<N>();
+        dst.extend(rows.iter().map(|r| r[c]));
+    }
+    match n {
+        2 => rows::<2>(dst, outs, c),
+        3 => rows::<3>(dst, outs, c),
+        4 => rows::<4>(dst, outs, c),
+        5 => rows::<5>(dst, outs, c),
+        6 => rows::<6>(dst, outs, c),
+        7 => rows::<7>(dst, outs, c),
+        _ => dst.extend(outs.chunks_exact(n).map(|r| r[c])),
     }
 }
 

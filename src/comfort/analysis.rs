@@ -136,12 +136,8 @@ impl Analyser {
     /// Running RMS, MTVV, RMS, VDV of `self.weighted`, the frequency of
     /// `record`, the MSDV of `wf`.
     fn finish(&mut self, record: &[f64], wf: Option<&[f64]>) -> RecordMetrics {
-        self.acc.reset();
-        for &a in &self.weighted {
-            self.acc.push(a);
-        }
         RecordMetrics {
-            weighted: self.acc.metrics(),
+            weighted: self.acc.record(&self.weighted),
             frequency_hz: vibration_frequency_hz(record, self.dt_s, &mut self.spectrum),
             msdv_m_s1_5: wf.map(|w| msdv_m_s1_5(w, self.dt_s)),
         }

@@ -179,6 +179,8 @@ pub struct MetricsAccumulator {
     peak: f64,
     mtvv_ms: f64,
     mtvv_time_s: f64,
+    /// Scratch of [`MetricsAccumulator::record`] (squares of the record).
+    scratch: Vec<f64>,
 }
 
 impl MetricsAccumulator {
@@ -193,6 +195,7 @@ impl MetricsAccumulator {
             peak: 0.0,
             mtvv_ms: 0.0,
             mtvv_time_s: 0.0,
+            scratch: Vec::new(),
         }
     }
 
@@ -223,6 +226,62 @@ impl MetricsAccumulator {
         ms
     }
 
+    /// The metrics of a whole record `x` at once (the accumulator is reset
+    /// first and holds the record afterwards): the same numbers as pushing
+    /// every sample, to rounding, computed in independent chains — sums of
+    /// squares and fourth powers and the peak in four lanes; the linear
+    /// running mean square as window sums sliding over segments of at most
+    /// 8τ/dt samples, four at a time, each started by a direct sum (so the
+    /// rounding of the sliding sum never spans more than eight windows).
+    pub fn record(&mut self, x: &[f64]) -> WeightedMetrics {
+        self.reset();
+        let mut s2 = [0.0f64; 4];
+        let mut s4 = [0.0f64; 4];
+        let mut pk = [0.0f64; 4];
+        let mut quads = x.chunks_exact(4);
+        for c in &mut quads {
+            for l in 0..4 {
+                let q = c[l] * c[l];
+                s2[l] += q;
+                s4[l] += q * q;
+                pk[l] = pk[l].max(c[l].abs());
+            }
+        }
+        for (l, &v) in quads.remainder().iter().enumerate() {
+            let q = v * v;
+            s2[l] += q;
+            s4[l] += q * q;
+            pk[l] = pk[l].max(v.abs());
+        }
+        self.sum_sq = (s2[0] + s2[1]) + (s2[2] + s2[3]);
+        self.sum_4 = (s4[0] + s4[1]) + (s4[2] + s4[3]);
+        self.peak = pk.iter().copied().fold(0.0, f64::max);
+        self.n = x.len();
+        let (ms, at) = match self.running.averaging {
+            Averaging::Linear => {
+                let (sum, at) = largest_window_sum(x, self.running.ring.len(), &mut self.scratch);
+                (sum * self.running.dt_over_tau, at)
+            }
+            Averaging::Exponential => {
+                let (f, decay) = (self.running.dt_over_tau, self.running.decay);
+                let (mut e, mut best, mut at) = (0.0f64, 0.0f64, 0usize);
+                for (k, &v) in x.iter().enumerate() {
+                    e = e * decay + v * v * f;
+                    if e > best {
+                        best = e;
+                        at = k;
+                    }
+                }
+                (best, at)
+            }
+        };
+        if ms > 0.0 {
+            self.mtvv_ms = ms;
+            self.mtvv_time_s = at as f64 * self.dt_s;
+        }
+        self.metrics()
+    }
+
     /// The metrics so far.
     pub fn metrics(&self) -> WeightedMetrics {
         let dur = self.n as f64 * self.dt_s;
@@ -240,6 +299,59 @@ impl MetricsAccumulator {
             crest_factor: if rms > 0.0 { self.peak / rms } else { 0.0 },
         }
     }
+}
+
+/// The largest sum of `n` consecutive squares of `x` (zeros before the
+/// record: the window at sample k holds `x[k+1−n ..= k]`) and the first k
+/// where it occurs. `sq` is scratch (the squares, with n leading zeros).
+fn largest_window_sum(x: &[f64], n: usize, sq: &mut Vec<f64>) -> (f64, usize) {
+    let len = x.len();
+    if len == 0 {
+        return (0.0, 0);
+    }
+    sq.clear();
+    sq.resize(n, 0.0);
+    sq.extend(x.iter().map(|v| v * v));
+    // Segments of at most 8n samples, a multiple of four of them.
+    let segments = len.div_ceil(8 * n).next_multiple_of(4);
+    let seg = len.div_ceil(segments);
+    let (mut best, mut at) = (f64::NEG_INFINITY, 0usize);
+    for group in (0..segments).step_by(4) {
+        let start: [usize; 4] = std::array::from_fn(|l| ((group + l) * seg).min(len));
+        let end: [usize; 4] = std::array::from_fn(|l| ((group + l + 1) * seg).min(len));
+        // The window ending just before each segment: sq[c0 .. c0 + n].
+        let mut sum: [f64; 4] = std::array::from_fn(|l| sq[start[l]..start[l] + n].iter().sum());
+        let mut top = [f64::NEG_INFINITY; 4];
+        let mut top_at = [0usize; 4];
+        let common = (0..4).map(|l| end[l] - start[l]).min().unwrap_or(0);
+        // Exact-length slices: the added and the removed square of each lane.
+        let add: [&[f64]; 4] = std::array::from_fn(|l| &sq[start[l] + n..start[l] + n + common]);
+        let sub: [&[f64]; 4] = std::array::from_fn(|l| &sq[start[l]..start[l] + common]);
+        for i in 0..common {
+            for l in 0..4 {
+                sum[l] += add[l][i] - sub[l][i];
+                if sum[l] > top[l] {
+                    top[l] = sum[l];
+                    top_at[l] = start[l] + i;
+                }
+            }
+        }
+        for l in 0..4 {
+            for k in start[l] + common..end[l] {
+                sum[l] += sq[k + n] - sq[k];
+                if sum[l] > top[l] {
+                    top[l] = sum[l];
+                    top_at[l] = k;
+                }
+            }
+            // Segments in order: a tie keeps the earlier sample.
+            if top[l] > best {
+                best = top[l];
+                at = top_at[l];
+            }
+        }
+    }
+    (best.max(0.0), at)
 }
 
 /// Metrics of a weighted acceleration record.
@@ -453,6 +565,42 @@ mod tests {
         }
         // Exponential averaging ripples at 2f by about 1/(4πfτ) of the mean square.
         assert!((last - 3.0 / 2f64.sqrt()).abs() < 0.04, "{last}");
+    }
+
+    #[test]
+    fn whole_record_equals_sample_by_sample() {
+        // A pseudo-random record with a burst (so the window sum rises and
+        // falls by orders of magnitude), lengths around the window and the
+        // segment sizes, both averagings: the chains in lanes give the
+        // streaming accumulator's numbers to rounding, and the same sample.
+        let mut seed = 7u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for (len, tau) in [(1, 1.0), (7, 1.0), (999, 1.0), (8000, 1.0), (8003, 0.3), (60_001, 0.05)] {
+            let x: Vec<f64> = (0..len)
+                .map(|k| {
+                    let burst = if k % 5000 > 4000 { 1e3 } else { 1e-3 };
+                    burst * rnd()
+                })
+                .collect();
+            for avg in [Averaging::Linear, Averaging::Exponential] {
+                let dt = 1e-3;
+                let mut a = MetricsAccumulator::new(avg, tau, dt);
+                for &v in &x {
+                    a.push(v);
+                }
+                let want = a.metrics();
+                let got = MetricsAccumulator::new(avg, tau, dt).record(&x);
+                let close = |g: f64, w: f64| (g - w).abs() <= 1e-12 * w.abs();
+                assert!(close(got.mtvv_m_s2, want.mtvv_m_s2), "{len} {avg:?}: {got:?} vs {want:?}");
+                assert!(close(got.rms_m_s2, want.rms_m_s2), "{len} {avg:?}");
+                assert!(close(got.vdv_m_s1_75, want.vdv_m_s1_75), "{len} {avg:?}");
+                assert_eq!(got.peak_m_s2, want.peak_m_s2);
+                assert_eq!(got.mtvv_time_s, want.mtvv_time_s, "{len} {avg:?}");
+            }
+        }
     }
 
     #[test]
