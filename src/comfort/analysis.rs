@@ -2,10 +2,8 @@
 //! simulated run and a measured record (`bridgebump comfort`): weighting,
 //! running RMS and MTVV, RMS, VDV, crest factor, MSDV, vibration frequency.
 
-use super::metrics::{
-    Averaging, MetricsAccumulator, RunningRms, SpectrumWorkspace, WeightedMetrics, msdv_m_s1_5,
-    vibration_frequency_hz,
-};
+use super::frequency::{SpectrumWorkspace, vibration_frequency_hz};
+use super::metrics::{Averaging, MetricsAccumulator, RunningRms, WeightedMetrics, msdv_m_s1_5};
 use super::weighting::{DiscreteWeighting, Weighting};
 use crate::error::{Result, positive};
 

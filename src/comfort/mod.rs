@@ -3,13 +3,14 @@
 //! accelerations.
 
 pub mod analysis;
+pub mod frequency;
 pub mod metrics;
 pub mod record;
 pub mod weighting;
 
 pub use analysis::{Analyser, ComfortOptions, RecordMetrics};
+pub use frequency::{SpectrumWorkspace, vibration_frequency_hz};
 pub use metrics::{
-    Averaging, MetricsAccumulator, RunningRms, SpectrumWorkspace, WeightedMetrics, comfort_band,
-    msdv_m_s1_5, vibration_frequency_hz,
+    Averaging, MetricsAccumulator, RunningRms, WeightedMetrics, comfort_band, msdv_m_s1_5,
 };
 pub use weighting::{DiscreteWeighting, Weighting, WeightingFilter};
