@@ -11,49 +11,100 @@ pub struct SpectrumWorkspace {
     input: Vec<f64>,
     output: Vec<Complex<f64>>,
     scratch: Vec<Complex<f64>>,
+    /// The record minus its mean in [`SEGMENTS`] interleaved segments.
+    lanes: Vec<f64>,
 }
 
-/// |DTFT| of `x − mean` at `N` frequencies in one pass (interleaved
-/// Goertzel recurrences, so that their latency chains overlap).
-fn dtft_mag<const N: usize>(x: &[f64], mean: f64, f_hz: [f64; N], dt_s: f64) -> [f64; N] {
-    let c: [f64; N] = f_hz.map(|f| 2.0 * (2.0 * std::f64::consts::PI * f * dt_s).cos());
-    #[cfg(target_arch = "x86_64")]
-    let (s1, s2) = if crate::solver::discrete::has_avx2_fma() {
-        // SAFETY: the features were detected.
-        unsafe { goertzel_avx(x, mean, &c) }
-    } else {
-        goertzel(x, mean, &c)
-    };
-    #[cfg(not(target_arch = "x86_64"))]
-    let (s1, s2) = goertzel(x, mean, &c);
-    std::array::from_fn(|i| {
-        (s1[i] * s1[i] + s2[i] * s2[i] - c[i] * s1[i] * s2[i])
-            .max(0.0)
-            .sqrt()
-    })
+/// Consecutive segments of the record whose DTFTs are summed in parallel
+/// chains (one SIMD lane each), then combined with their phase shifts.
+const SEGMENTS: usize = 4;
+
+/// `x − mean` cut into [`SEGMENTS`] consecutive segments of L samples (zeros
+/// past the end), interleaved: `lanes[i·S + s] = x[s·L + i] − mean`.
+/// Returns L.
+fn interleave(x: &[f64], mean: f64, lanes: &mut Vec<f64>) -> usize {
+    let seg = x.len().div_ceil(SEGMENTS);
+    lanes.clear();
+    lanes.resize(seg * SEGMENTS, 0.0);
+    for (s, part) in x.chunks(seg).enumerate() {
+        for (i, v) in part.iter().enumerate() {
+            lanes[i * SEGMENTS + s] = v - mean;
+        }
+    }
+    seg
 }
 
-/// The Goertzel recurrences `s_n = u_n + c·s_{n−1} − s_{n−2}` for N
-/// coefficients at once; returns the last two states.
+/// |DTFT| `|Σ_k u_k e^{−iωk}|` of the interleaved record at `N` frequencies
+/// (Hz; ω = 2πf·dt): Goertzel recurrences over the segments in parallel, four
+/// frequencies a pass, each segment's sum `e^{−iω(L−1)}(s_{L−1} − e^{−iω}s_{L−2})`
+/// shifted by `e^{−iω·sL}` and the segments added.
+fn dtft_mag<const N: usize>(lanes: &[f64], seg: usize, f_hz: [f64; N], dt_s: f64) -> [f64; N] {
+    let w: [f64; N] = f_hz.map(|f| 2.0 * std::f64::consts::PI * f * dt_s);
+    let mut out = [0.0; N];
+    for start in (0..N).step_by(4) {
+        // Four at a time (a partial last pass repeats its last frequency).
+        let wq: [f64; 4] = std::array::from_fn(|j| w[(start + j).min(N - 1)]);
+        let c = wq.map(|w| 2.0 * w.cos());
+        #[cfg(target_arch = "x86_64")]
+        let (s1, s2) = if crate::solver::discrete::has_avx2_fma() {
+            // SAFETY: the features were detected.
+            unsafe { goertzel_fma(lanes, &c) }
+        } else {
+            goertzel(lanes, &c)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let (s1, s2) = goertzel(lanes, &c);
+        for j in 0..4.min(N - start) {
+            let back = Complex::from_polar(1.0, -wq[j]);
+            let sum: Complex<f64> = (0..SEGMENTS)
+                .map(|s| {
+                    let y = Complex::new(s1[j][s], 0.0) - back * s2[j][s];
+                    y * Complex::from_polar(1.0, -wq[j] * (s * seg) as f64)
+                })
+                .sum();
+            out[start + j] = sum.norm();
+        }
+    }
+    out
+}
+
+/// The Goertzel recurrences `s_n = u_n + c·s_{n−1} − s_{n−2}` of four
+/// coefficients over the interleaved segments (a chain per coefficient and
+/// segment); returns the last two states of each.
 #[inline(always)]
-fn goertzel<const N: usize>(x: &[f64], mean: f64, c: &[f64; N]) -> ([f64; N], [f64; N]) {
-    let (mut s1, mut s2) = ([0.0_f64; N], [0.0_f64; N]);
-    for &v in x {
-        let u = v - mean;
-        for i in 0..N {
-            let s0 = u + c[i] * s1[i] - s2[i];
-            s2[i] = s1[i];
-            s1[i] = s0;
+fn goertzel(lanes: &[f64], c: &[f64; 4]) -> ([[f64; SEGMENTS]; 4], [[f64; SEGMENTS]; 4]) {
+    let (mut s1, mut s2) = ([[0.0_f64; SEGMENTS]; 4], [[0.0_f64; SEGMENTS]; 4]);
+    let (rows, _) = lanes.as_chunks::<SEGMENTS>();
+    for u in rows {
+        for j in 0..4 {
+            for s in 0..SEGMENTS {
+                // u − s_{n−2} is off the recurrence's critical path.
+                let s0 = c[j] * s1[j][s] + (u[s] - s2[j][s]);
+                s2[j][s] = s1[j][s];
+                s1[j][s] = s0;
+            }
         }
     }
     (s1, s2)
 }
 
-/// [`goertzel`] compiled for AVX2/FMA (the N chains vectorize).
+/// [`goertzel`] with fused multiply-adds (AVX2/FMA: a chain's step is one
+/// FMA latency, the segments fill a register).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn goertzel_avx<const N: usize>(x: &[f64], mean: f64, c: &[f64; N]) -> ([f64; N], [f64; N]) {
-    goertzel(x, mean, c)
+fn goertzel_fma(lanes: &[f64], c: &[f64; 4]) -> ([[f64; SEGMENTS]; 4], [[f64; SEGMENTS]; 4]) {
+    let (mut s1, mut s2) = ([[0.0_f64; SEGMENTS]; 4], [[0.0_f64; SEGMENTS]; 4]);
+    let (rows, _) = lanes.as_chunks::<SEGMENTS>();
+    for u in rows {
+        for j in 0..4 {
+            for s in 0..SEGMENTS {
+                let s0 = c[j].mul_add(s1[j][s], u[s] - s2[j][s]);
+                s2[j][s] = s1[j][s];
+                s1[j][s] = s0;
+            }
+        }
+    }
+    (s1, s2)
 }
 
 /// The vertex of the parabola through (−h, ym), (0, y0), (h, yp), as a
@@ -117,11 +168,12 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
     };
     let h = df / 8.0;
     let grid: [f64; 12] = std::array::from_fn(|i| (f0 + (i as f64 - 5.5) * h).max(0.0));
-    let y = dtft_mag(x, mean, grid, dt_s);
+    let seg = interleave(x, mean, &mut ws.lanes);
+    let y = dtft_mag(&ws.lanes, seg, grid, dt_s);
     let best = (1..11).max_by(|&a, &b| y[a].total_cmp(&y[b])).unwrap_or(5);
     f0 = (grid[best] + vertex(y[best - 1], y[best], y[best + 1]) * h).max(0.0);
     let h = df / 64.0;
-    let [ym, y0, yp] = dtft_mag(x, mean, [(f0 - h).max(0.0), f0, f0 + h], dt_s);
+    let [ym, y0, yp] = dtft_mag(&ws.lanes, seg, [(f0 - h).max(0.0), f0, f0 + h], dt_s);
     f0 = (f0 + vertex(ym, y0, yp) * h).max(0.0);
     f0
 }
@@ -130,6 +182,43 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    #[test]
+    fn segmented_goertzel_is_the_dtft() {
+        // Against the direct sum Σ u_k e^{−iωk} on a pseudo-random record of
+        // a length that leaves the last segment short.
+        let mut seed = 3u64;
+        let x: Vec<f64> = (0..8003)
+            .map(|k| {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (seed >> 11) as f64 / (1u64 << 53) as f64 + (k as f64 * 0.01).sin()
+            })
+            .collect();
+        let mean = x.iter().sum::<f64>() / x.len() as f64;
+        let dt = 1e-3;
+        let f = [0.0, 0.37, 1.59, 7.3, 49.9, 312.5];
+        let mut lanes = Vec::new();
+        let seg = interleave(&x, mean, &mut lanes);
+        let got = dtft_mag(&lanes, seg, f, dt);
+        for (j, fj) in f.iter().enumerate() {
+            let w = 2.0 * PI * fj * dt;
+            let direct: Complex<f64> = x
+                .iter()
+                .enumerate()
+                .map(|(k, v)| (v - mean) * Complex::from_polar(1.0, -w * k as f64))
+                .sum();
+            // The direct sum's own rounding is ~√n·1e-16 of Σ|u|.
+            let scale: f64 = x.iter().map(|v| (v - mean).abs()).sum();
+            assert!(
+                (got[j] - direct.norm()).abs() < 1e-12 * scale,
+                "{fj} Hz: {} vs {}",
+                got[j],
+                direct.norm()
+            );
+        }
+    }
 
     #[test]
     fn frequency_of_a_decaying_sine() {
