@@ -29,6 +29,7 @@ pub mod measured;
 pub mod modes;
 pub mod paper;
 pub mod profile;
+pub mod reduce;
 pub mod report;
 pub mod ride;
 pub mod roughness;

@@ -172,14 +172,11 @@ impl Collector {
             .event_outs
             .chunks_exact(1 + nt)
             .fold(f64::NEG_INFINITY, |m, e| m.max(sign * e[1 + i]));
-        // The extreme value by a vectorisable reduction, then its first index.
-        let top = f.iter().fold(f64::NEG_INFINITY, |m, &v| {
-            let v = sign * v;
-            if v > m { v } else { m }
-        });
-        let Some(k) = f.iter().position(|&v| sign * v == top) else {
+        // The extreme sample and its first index.
+        let Some(e) = crate::reduce::extremes(f) else {
             return sign * at_events;
         };
+        let k = if sign > 0.0 { e.at_max } else { e.at_min };
         let mut best = sign * f[k];
         if k > 0 && k + 1 < f.len() {
             let (t0, t1) = ((k - 1) as f64 * self.dt_s, (k + 1) as f64 * self.dt_s);
@@ -574,11 +571,12 @@ impl Evaluator {
             tire_max_force_n: tmax,
             tire_min_force_n: tmin,
             tire_static_force_n: c.static_n.clone(),
-            peak_rider_acceleration_m_s2: c
-                .rider
-                .iter()
-                .chain(c.event_outs.iter().step_by(1 + c.forces.len()))
-                .fold(0.0, |m, v| m.max(v.abs())),
+            peak_rider_acceleration_m_s2: crate::reduce::max_abs(&c.rider).max(
+                c.event_outs
+                    .iter()
+                    .step_by(1 + c.forces.len())
+                    .fold(0.0, |m, v| m.max(v.abs())),
+            ),
             lift_off,
             tire_contact: tire_contact.into(),
             airborne_time_s: cs.airborne_time_s,

@@ -127,7 +127,7 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
     if n < 4 {
         return 0.0;
     }
-    let mean = x.iter().sum::<f64>() / n as f64;
+    let mean = crate::reduce::sum(x) / n as f64;
     let nfft = n.next_power_of_two();
     let fft = ws.planner.plan_fft_forward(nfft);
     ws.input.clear();
@@ -142,16 +142,14 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
     {
         return 0.0;
     }
-    let (kmax, mag) = ws
-        .output
-        .iter()
-        .enumerate()
-        .skip(1)
-        .map(|(k, c)| (k, c.norm_sqr()))
-        .fold(
-            (0, 0.0),
-            |best, cur| if cur.1 > best.1 { cur } else { best },
-        );
+    // The largest bin above 0 Hz (the FFT's input is free scratch now).
+    ws.input.clear();
+    ws.input
+        .extend(ws.output.iter().skip(1).map(|c| c.norm_sqr()));
+    let Some(top) = crate::reduce::extremes(&ws.input) else {
+        return 0.0;
+    };
+    let (kmax, mag) = (top.at_max + 1, top.max);
     if mag <= 0.0 {
         return 0.0;
     }
