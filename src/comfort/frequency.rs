@@ -26,9 +26,21 @@ fn interleave(x: &[f64], mean: f64, lanes: &mut Vec<f64>) -> usize {
     let seg = x.len().div_ceil(SEGMENTS);
     lanes.clear();
     lanes.resize(seg * SEGMENTS, 0.0);
-    for (s, part) in x.chunks(seg).enumerate() {
-        for (i, v) in part.iter().enumerate() {
-            lanes[i * SEGMENTS + s] = v - mean;
+    let (rows, _) = lanes.as_chunks_mut::<SEGMENTS>();
+    // Rows where every segment has a sample: four streams in, one out.
+    let full = x.len().saturating_sub((SEGMENTS - 1) * seg);
+    let parts: [&[f64]; SEGMENTS] = std::array::from_fn(|s| &x[(s * seg).min(x.len())..][..full]);
+    for (i, row) in rows[..full].iter_mut().enumerate() {
+        for s in 0..SEGMENTS {
+            row[s] = parts[s][i] - mean;
+        }
+    }
+    // The rows after the last segment's end.
+    for (i, row) in rows.iter_mut().enumerate().skip(full) {
+        for (s, v) in row.iter_mut().enumerate() {
+            if let Some(u) = x.get(s * seg + i) {
+                *v = u - mean;
+            }
         }
     }
     seg
@@ -154,10 +166,11 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
         return 0.0;
     }
     let df = 1.0 / (nfft as f64 * dt_s);
-    // Parabolic interpolation on the FFT bins; then one pass of the exact
-    // DTFT on 12 points df/8 apart around it (the largest and a parabola
-    // through its neighbours), then one pass at ±df/64: the location error
-    // falls far below 1e-3 Hz.
+    // Parabolic interpolation on the FFT bins; then the exact DTFT on four
+    // points df/8 apart around it, moved by two points towards the larger
+    // end until the largest is inside (at most 4 moves: ±1 bin), and a
+    // parabola through it and its neighbours; then one pass at ±df/64: the
+    // location error falls far below 1e-3 Hz.
     let mag = |k: usize| ws.output.get(k).map_or(0.0, |c| c.norm());
     let mut f0 = if kmax >= 1 && kmax + 1 < ws.output.len() {
         (kmax as f64 + vertex(mag(kmax - 1), mag(kmax), mag(kmax + 1))) * df
@@ -165,11 +178,19 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
         kmax as f64 * df
     };
     let h = df / 8.0;
-    let grid: [f64; 12] = std::array::from_fn(|i| (f0 + (i as f64 - 5.5) * h).max(0.0));
     let seg = interleave(x, mean, &mut ws.lanes);
-    let y = dtft_mag(&ws.lanes, seg, grid, dt_s);
-    let best = (1..11).max_by(|&a, &b| y[a].total_cmp(&y[b])).unwrap_or(5);
-    f0 = (grid[best] + vertex(y[best - 1], y[best], y[best + 1]) * h).max(0.0);
+    let mut centre = f0;
+    for moves in 0..=4 {
+        let grid: [f64; 4] = std::array::from_fn(|i| (centre + (i as f64 - 1.5) * h).max(0.0));
+        let y = dtft_mag(&ws.lanes, seg, grid, dt_s);
+        let best = (0..4).max_by(|&a, &b| y[a].total_cmp(&y[b])).unwrap_or(1);
+        let inner = best.clamp(1, 2);
+        if best == inner || moves == 4 || grid[0] == 0.0 && best == 0 {
+            f0 = (grid[inner] + vertex(y[inner - 1], y[inner], y[inner + 1]) * h).max(0.0);
+            break;
+        }
+        centre += if best == 0 { -2.0 } else { 2.0 } * h;
+    }
     let h = df / 64.0;
     let [ym, y0, yp] = dtft_mag(&ws.lanes, seg, [(f0 - h).max(0.0), f0, f0 + h], dt_s);
     f0 = (f0 + vertex(ym, y0, yp) * h).max(0.0);
@@ -194,11 +215,17 @@ mod tests {
                 (seed >> 11) as f64 / (1u64 << 53) as f64 + (k as f64 * 0.01).sin()
             })
             .collect();
+        for len in [4, 5, 6, 7, 9, 13, 8003] {
+            check(&x[..len]);
+        }
+    }
+
+    fn check(x: &[f64]) {
         let mean = x.iter().sum::<f64>() / x.len() as f64;
         let dt = 1e-3;
         let f = [0.0, 0.37, 1.59, 7.3, 49.9, 312.5];
         let mut lanes = Vec::new();
-        let seg = interleave(&x, mean, &mut lanes);
+        let seg = interleave(x, mean, &mut lanes);
         let got = dtft_mag(&lanes, seg, f, dt);
         for (j, fj) in f.iter().enumerate() {
             let w = 2.0 * PI * fj * dt;
@@ -215,6 +242,56 @@ mod tests {
                 got[j],
                 direct.norm()
             );
+        }
+    }
+
+    /// |Σ (x_k − mean) e^{−2πif·k·dt}| summed directly.
+    fn direct_mag(x: &[f64], f: f64, dt: f64) -> f64 {
+        let mean = x.iter().sum::<f64>() / x.len() as f64;
+        let w = 2.0 * PI * f * dt;
+        x.iter()
+            .enumerate()
+            .map(|(k, v)| (v - mean) * Complex::from_polar(1.0, -w * k as f64))
+            .sum::<Complex<f64>>()
+            .norm()
+    }
+
+    #[test]
+    fn frequency_is_the_largest_peak_of_the_exact_spectrum() {
+        // Two damped modes (body and wheel hop) and a step transient, each
+        // mode dominating in turn: against a brute-force search of the
+        // directly summed DTFT (0.01 Hz grid to 25 Hz, then golden section).
+        let dt = 1e-3;
+        for (a1, a2) in [(1.0, 0.3), (0.2, 1.0), (1.0, 0.93)] {
+            let x: Vec<f64> = (0..8001)
+                .map(|k| {
+                    let t = k as f64 * dt;
+                    a1 * (-0.9 * t).exp() * (2.0 * PI * 1.43 * t).sin()
+                        + a2 * (-4.0 * t).exp() * (2.0 * PI * 9.71 * t + 0.4).sin()
+                        + if t > 2.0 { 0.05 } else { 0.0 }
+                })
+                .collect();
+            let (mut best, mut fb) = (0.0, 0.0);
+            for i in 1..2500 {
+                let f = i as f64 * 0.01;
+                let m = direct_mag(&x, f, dt);
+                if m > best {
+                    (best, fb) = (m, f);
+                }
+            }
+            let (mut lo, mut hi) = (fb - 0.01, fb + 0.01);
+            let g = (5f64.sqrt() - 1.0) / 2.0;
+            for _ in 0..40 {
+                let (c, d) = (hi - g * (hi - lo), lo + g * (hi - lo));
+                if direct_mag(&x, c, dt) > direct_mag(&x, d, dt) {
+                    hi = d;
+                } else {
+                    lo = c;
+                }
+            }
+            let want = 0.5 * (lo + hi);
+            let got = vibration_frequency_hz(&x, dt, &mut SpectrumWorkspace::default());
+            assert!((got - want).abs() < 1e-4, "{a1}, {a2}: {got} vs {want} Hz");
         }
     }
 
