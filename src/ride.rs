@@ -164,8 +164,9 @@ impl Collector {
     /// the sampled extreme refined by the parabola through it and its two
     /// neighbours (error O(dt⁴) for a smooth force; skipped where a
     /// breakpoint lies between the neighbours, whose one-sided limits are
-    /// counted exactly instead), and the breakpoint limits.
-    fn extreme(&self, i: usize, sign: f64) -> f64 {
+    /// counted exactly instead), and the breakpoint limits. `sampled`: the
+    /// extremes of the tire's samples ([`crate::reduce::extremes`]).
+    fn extreme(&self, i: usize, sign: f64, sampled: Option<crate::reduce::Extremes>) -> f64 {
         let f = &self.forces[i];
         let nt = self.forces.len();
         let at_events = self
@@ -173,7 +174,7 @@ impl Collector {
             .chunks_exact(1 + nt)
             .fold(f64::NEG_INFINITY, |m, e| m.max(sign * e[1 + i]));
         // The extreme sample and its first index.
-        let Some(e) = crate::reduce::extremes(f) else {
+        let Some(e) = sampled else {
             return sign * at_events;
         };
         let k = if sign > 0.0 { e.at_max } else { e.at_min };
@@ -520,12 +521,12 @@ impl Evaluator {
         };
         let c = &self.collector;
         let (wm, frequency_hz, msdv) = (rm.weighted, rm.frequency_hz, rm.msdv_m_s1_5);
-        let tmax: Vec<f64> = (0..c.forces.len())
-            .map(|i| c.static_n[i] + c.extreme(i, 1.0))
-            .collect();
-        let tmin: Vec<f64> = (0..c.forces.len())
-            .map(|i| c.static_n[i] + c.extreme(i, -1.0))
-            .collect();
+        let (mut tmax, mut tmin) = (Vec::new(), Vec::new());
+        for (i, f) in c.forces.iter().enumerate() {
+            let sampled = crate::reduce::extremes(f);
+            tmax.push(c.static_n[i] + c.extreme(i, 1.0, sampled));
+            tmin.push(c.static_n[i] + c.extreme(i, -1.0, sampled));
+        }
         let max_tire = tmax.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let finite = [
             wm.mtvv_m_s2,

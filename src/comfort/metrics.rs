@@ -314,43 +314,47 @@ fn largest_window_sum(x: &[f64], n: usize, sq: &mut Vec<f64>) -> (f64, usize) {
     // Segments of at most 8n samples, a multiple of four of them.
     let segments = len.div_ceil(8 * n).next_multiple_of(4);
     let seg = len.div_ceil(segments);
-    let (mut best, mut at) = (f64::NEG_INFINITY, 0usize);
+    let bounds = |s: usize| ((s * seg).min(len), ((s + 1) * seg).min(len));
+    // The window ending just before sample c0: sq[c0 .. c0 + n].
+    let before = |c0: usize| crate::reduce::sum(&sq[c0..c0 + n]);
+    // First the largest sum, four segments at a time, without branches.
+    let (mut best, mut best_seg) = (f64::NEG_INFINITY, 0usize);
     for group in (0..segments).step_by(4) {
-        let start: [usize; 4] = std::array::from_fn(|l| ((group + l) * seg).min(len));
-        let end: [usize; 4] = std::array::from_fn(|l| ((group + l + 1) * seg).min(len));
-        // The window ending just before each segment: sq[c0 .. c0 + n].
-        let mut sum: [f64; 4] = std::array::from_fn(|l| sq[start[l]..start[l] + n].iter().sum());
+        let se: [(usize, usize); 4] = std::array::from_fn(|l| bounds(group + l));
+        let mut sum: [f64; 4] = std::array::from_fn(|l| before(se[l].0));
         let mut top = [f64::NEG_INFINITY; 4];
-        let mut top_at = [0usize; 4];
-        let common = (0..4).map(|l| end[l] - start[l]).min().unwrap_or(0);
+        let common = se.iter().map(|(s, e)| e - s).min().unwrap_or(0);
         // Exact-length slices: the added and the removed square of each lane.
-        let add: [&[f64]; 4] = std::array::from_fn(|l| &sq[start[l] + n..start[l] + n + common]);
-        let sub: [&[f64]; 4] = std::array::from_fn(|l| &sq[start[l]..start[l] + common]);
+        let add: [&[f64]; 4] = std::array::from_fn(|l| &sq[se[l].0 + n..se[l].0 + n + common]);
+        let sub: [&[f64]; 4] = std::array::from_fn(|l| &sq[se[l].0..se[l].0 + common]);
         for i in 0..common {
             for l in 0..4 {
                 sum[l] += add[l][i] - sub[l][i];
-                if sum[l] > top[l] {
-                    top[l] = sum[l];
-                    top_at[l] = start[l] + i;
-                }
+                top[l] = if sum[l] > top[l] { sum[l] } else { top[l] };
             }
         }
         for l in 0..4 {
-            for k in start[l] + common..end[l] {
+            for k in se[l].0 + common..se[l].1 {
                 sum[l] += sq[k + n] - sq[k];
-                if sum[l] > top[l] {
-                    top[l] = sum[l];
-                    top_at[l] = k;
-                }
+                top[l] = if sum[l] > top[l] { sum[l] } else { top[l] };
             }
-            // Segments in order: a tie keeps the earlier sample.
+            // Segments in order: a tie keeps the earlier one.
             if top[l] > best {
-                best = top[l];
-                at = top_at[l];
+                (best, best_seg) = (top[l], group + l);
             }
         }
     }
-    (best.max(0.0), at)
+    // Then where it first occurs: the winning segment's sums again, in the
+    // same order of operations (so equal to the bit).
+    let (c0, c1) = bounds(best_seg);
+    let mut sum = before(c0);
+    for k in c0..c1 {
+        sum += sq[k + n] - sq[k];
+        if sum == best {
+            return (best.max(0.0), k);
+        }
+    }
+    (best.max(0.0), 0)
 }
 
 /// Metrics of a weighted acceleration record.
