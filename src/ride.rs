@@ -313,6 +313,27 @@ pub struct Kept {
     event_outs: Vec<f64>,
     events_s: Vec<f64>,
     unilateral: bool,
+    /// Every signal and event output exactly zero (the road's part that
+    /// does not depend on the amplitude is level and rigid).
+    zero: bool,
+    /// The run's vibration frequency, Hz.
+    frequency_hz: f64,
+}
+
+impl Kept {
+    /// The memory the kept signals take, bytes.
+    pub fn bytes(&self) -> usize {
+        let n = self.rider.len()
+            + self
+                .filtered
+                .iter()
+                .chain(&self.forces)
+                .map(Vec::len)
+                .sum::<usize>()
+            + self.event_outs.len()
+            + self.events_s.len();
+        n * std::mem::size_of::<f64>()
+    }
 }
 
 /// Evaluates runs of one prepared model, reusing filters and buffers.
@@ -410,7 +431,7 @@ impl Evaluator {
     /// Simulates `drive` and computes its metrics.
     pub fn evaluate(&mut self, drive: &Drive) -> Result<RunMetrics> {
         let n = simulate(&self.model, drive, &mut self.collector)?;
-        self.metrics(n)
+        self.metrics(n, None)
     }
 
     /// Simulates `drive`, keeps its signals (for [`Evaluator::combine`])
@@ -418,7 +439,12 @@ impl Evaluator {
     pub fn evaluate_kept(&mut self, drive: &Drive) -> Result<(RunMetrics, Kept)> {
         let n = simulate(&self.model, drive, &mut self.collector)?;
         let c = &self.collector;
-        let kept = Kept {
+        let zero = [&c.rider, &c.event_outs]
+            .into_iter()
+            .chain(&c.filtered)
+            .chain(&c.forces)
+            .all(|x| crate::reduce::max_abs(x) == 0.0);
+        let mut kept = Kept {
             n,
             rider: c.rider.clone(),
             filtered: c.filtered.clone(),
@@ -426,14 +452,20 @@ impl Evaluator {
             event_outs: c.event_outs.clone(),
             events_s: c.events_s.clone(),
             unilateral: c.f_lin_min.is_some(),
+            zero,
+            frequency_hz: 0.0,
         };
-        Ok((self.metrics(n)?, kept))
+        let m = self.metrics(n, None)?;
+        kept.frequency_hz = m.frequency_hz;
+        Ok((m, kept))
     }
 
     /// The metrics of the response `a + w·(b − a)` of two kept runs of the
     /// same drive but for one road amplitude (docs/model.md §5.1): exact when
     /// the response is affine in it (a linear tire, or no wheel leaving the
-    /// road), as every signal and every event output is then that sum.
+    /// road), as every signal and every event output is then that sum. When
+    /// `a` is identically zero the sum is `w·b`, whose spectrum peaks where
+    /// b's does: b's frequency is taken (0 for w = 0) instead of a new one.
     pub fn combine(&mut self, a: &Kept, b: &Kept, w: f64) -> Result<RunMetrics> {
         let mix = |out: &mut Vec<f64>, x: &[f64], y: &[f64]| {
             out.clear();
@@ -468,7 +500,10 @@ impl Evaluator {
                 })
                 .collect()
         });
-        self.metrics(a.n)
+        let frequency_hz = a
+            .zero
+            .then_some(if w == 0.0 { 0.0 } else { b.frequency_hz });
+        self.metrics(a.n, frequency_hz)
     }
 
     /// The MTVV of `a + w·(b − a)` for every w (a quadratic per sample of the
@@ -497,8 +532,9 @@ impl Evaluator {
         )
     }
 
-    /// The metrics of the collector's record of `n` samples.
-    fn metrics(&mut self, n: usize) -> Result<RunMetrics> {
+    /// The metrics of the collector's record of `n` samples (with its
+    /// vibration frequency when known, Hz).
+    fn metrics(&mut self, n: usize, frequency_hz: Option<f64>) -> Result<RunMetrics> {
         let dt = self.model.dt_s;
         let rm = match self.weighted_at {
             Some(i) => {
@@ -511,7 +547,7 @@ impl Evaluator {
                     _ => (&mut self.collector.filtered[i], None),
                 };
                 self.analyser
-                    .analyse_weighted_in(&self.collector.rider, weighted, wf)
+                    .analyse_weighted_in(&self.collector.rider, weighted, wf, frequency_hz)
             }
             None => {
                 let wf = self.wf_at.map(|j| self.collector.filtered[j].as_slice());

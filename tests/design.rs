@@ -231,6 +231,120 @@ fn sweep_rows_identical_with_one_and_two_threads() {
     }
 }
 
+/// The rows and the simulation count of a sweep.
+fn rows_of(base: &Case, grid: &Grid, threads: usize, task: &Task) -> (Vec<Vec<String>>, usize) {
+    let plan = grid.plan(base).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let mut out = Vec::new();
+    let sims = run_sweep(
+        &plan,
+        task,
+        Some(&pool),
+        7,
+        |p, o| {
+            out.push(bridgebump::design::sweep::row(p, o));
+            Ok(())
+        },
+        |_| {},
+    )
+    .unwrap();
+    (out, sims)
+}
+
+/// Rows superposed from two runs a speed equal the rows of a simulation
+/// each (to 1e-10 of each number, seen ≤ 1e-12: they differ by rounding only): a rigid
+/// slab, a compliant step (linear tire), a slab on a sloping deck (a
+/// non-zero response at slope 0) with unilateral contact, and unilateral
+/// steps up to ones that make the rear wheel hop (those rows simulated);
+/// the rows are the same to the bit with one and two threads.
+#[test]
+fn superposed_sweep_rows_equal_simulated_ones() {
+    let unilateral_step = Scenario::default().resolve().unwrap();
+    let deck = Scenario {
+        deck_slope: Some(0.01),
+        tire_contact: Some("unilateral".into()),
+        ..paper::case_two_slab()
+    }
+    .resolve()
+    .unwrap();
+    let slopes = vec![-0.012, 0.0, 0.004, 0.01, 0.03];
+    let steps = vec![0.0, 0.01, 0.03, 0.05, 0.08];
+    let speeds = vec![12.0, 25.0, 33.33];
+    let cases: Vec<(&str, Case, Grid, bool)> = vec![
+        (
+            "rigid slab",
+            paper::case_two_slab().resolve().unwrap(),
+            Grid {
+                slab_slopes: slopes.clone(),
+                speeds_m_s: speeds.clone(),
+                ..Default::default()
+            },
+            false,
+        ),
+        (
+            "compliant step",
+            paper::case_one_step().resolve().unwrap(),
+            Grid {
+                steps_m: steps.clone(),
+                speeds_m_s: speeds.clone(),
+                ..Default::default()
+            },
+            false,
+        ),
+        (
+            "deck slope, unilateral",
+            deck,
+            Grid {
+                slab_slopes: slopes.clone(),
+                slab_lengths_m: vec![6.0, 12.0],
+                speeds_m_s: speeds.clone(),
+                ..Default::default()
+            },
+            true,
+        ),
+        (
+            "unilateral steps",
+            unilateral_step,
+            Grid {
+                steps_m: steps.clone(),
+                speeds_m_s: speeds.clone(),
+                ..Default::default()
+            },
+            true,
+        ),
+    ];
+    for (name, base, grid, unilateral) in cases {
+        let (fast, sims) = rows_of(&base, &grid, 2, &Task::Simulate);
+        let (each, sims_each) = rows_of(&base, &grid, 2, &Task::SimulateEach);
+        assert_eq!(sims_each, each.len(), "{name}");
+        // Two runs a (length, speed), and one a row whose wheel leaves the
+        // road under unilateral contact.
+        let pairs = 2 * grid.speeds_m_s.len() * grid.slab_lengths_m.len().max(1);
+        let lift = bridgebump::design::sweep::header(false)
+            .iter()
+            .position(|h| *h == "lift_off")
+            .unwrap();
+        let hopping = each.iter().filter(|r| r[lift] == "true").count();
+        assert_eq!(sims, pairs + if unilateral { hopping } else { 0 }, "{name}");
+        assert_eq!(fast.len(), each.len());
+        for (a, b) in fast.iter().zip(&each) {
+            for (x, y) in a.iter().zip(b) {
+                match (x.parse::<f64>(), y.parse::<f64>()) {
+                    (Ok(p), Ok(q)) => assert!(
+                        (p - q).abs() <= 1e-10 * p.abs().max(q.abs()) + 1e-13,
+                        "{name}: {x} vs {y} in {a:?} / {b:?}"
+                    ),
+                    _ => assert_eq!(x, y, "{name}: {a:?} / {b:?}"),
+                }
+            }
+        }
+        assert_eq!(rows_of(&base, &grid, 1, &Task::Simulate).0, fast, "{name}");
+    }
+}
+
 /// Superposition answers as the full search does (to its tolerance, 1e-4),
 /// with three simulations; a wheel hop falls back to the root finder.
 #[test]

@@ -44,6 +44,11 @@ pub(crate) struct SweepCmd {
     /// Solve each grid point for its allowable value instead of simulating it
     #[arg(long)]
     pub(crate) allowable: bool,
+    /// Simulate every grid point (by default rows that differ only in the
+    /// step or slab slope are superposed from two simulations a speed where
+    /// the crossing is linear: the same numbers to rounding, much faster)
+    #[arg(long)]
+    pub(crate) simulate_each: bool,
     /// Output CSV (stdout without it)
     #[arg(long, value_name = "FILE.csv")]
     pub(crate) output: Option<PathBuf>,
@@ -130,6 +135,8 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
             criteria(&c.criteria, &sc.criteria)?,
             SearchOptions::default(),
         )
+    } else if c.simulate_each {
+        Task::SimulateEach
     } else {
         Task::Simulate
     };
@@ -157,6 +164,7 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
     };
     let mut chart_rows: Vec<(String, f64, f64)> = Vec::new();
     let started = std::time::Instant::now();
+    let mut simulations = 0;
     let mut write_rows = |w: &mut dyn Write| -> std::io::Result<()> {
         let mut wr = csv::Writer::from_writer(w);
         let conv: Vec<(String, f64)> = header(c.allowable).iter().map(|h| u.column(h)).collect();
@@ -193,7 +201,8 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
             )
         };
         wr.flush()?;
-        res.map_err(std::io::Error::other)
+        simulations = res.map_err(std::io::Error::other)?;
+        Ok(())
     };
     match &c.output {
         Some(path) => bridgebump::io::write_atomic(path, |w| write_rows(w))?,
@@ -208,7 +217,7 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
     }
     let secs = started.elapsed().as_secs_f64();
     eprintln!(
-        "{} cases in {secs:.2} s ({:.0} µs a case){}",
+        "{} cases in {secs:.2} s ({:.0} µs a case, {simulations} simulations){}",
         plan.len(),
         secs * 1e6 / plan.len().max(1) as f64,
         c.output

@@ -95,7 +95,7 @@ impl Analyser {
             }
         }
         let wf = self.wf.as_ref().map(|wf| wf.apply(record));
-        self.finish(record, wf.as_deref())
+        self.finish(record, wf.as_deref(), None)
     }
 
     /// The metrics of a simulated record whose weighting was done exactly
@@ -115,28 +115,37 @@ impl Analyser {
         } else {
             self.weighted.extend_from_slice(record);
         }
-        self.finish(record, wf.filter(|_| self.options.msdv))
+        self.finish(record, wf.filter(|_| self.options.msdv), None)
     }
 
     /// As [`Analyser::analyse_weighted`], taking the weighted samples by
     /// exchanging buffers with `weighted` (no copy; `weighted` comes back
     /// holding the previous record's buffer).
+    /// `frequency_hz`: the record's vibration frequency when the caller
+    /// knows it (a record that is a multiple of one already analysed), Hz.
     pub fn analyse_weighted_in(
         &mut self,
         record: &[f64],
         weighted: &mut Vec<f64>,
         wf: Option<&[f64]>,
+        frequency_hz: Option<f64>,
     ) -> RecordMetrics {
         std::mem::swap(&mut self.weighted, weighted);
-        self.finish(record, wf.filter(|_| self.options.msdv))
+        self.finish(record, wf.filter(|_| self.options.msdv), frequency_hz)
     }
 
     /// Running RMS, MTVV, RMS, VDV of `self.weighted`, the frequency of
-    /// `record`, the MSDV of `wf`.
-    fn finish(&mut self, record: &[f64], wf: Option<&[f64]>) -> RecordMetrics {
+    /// `record` (unless given), the MSDV of `wf`.
+    fn finish(
+        &mut self,
+        record: &[f64],
+        wf: Option<&[f64]>,
+        frequency_hz: Option<f64>,
+    ) -> RecordMetrics {
         RecordMetrics {
             weighted: self.acc.record(&self.weighted),
-            frequency_hz: vibration_frequency_hz(record, self.dt_s, &mut self.spectrum),
+            frequency_hz: frequency_hz
+                .unwrap_or_else(|| vibration_frequency_hz(record, self.dt_s, &mut self.spectrum)),
             msdv_m_s1_5: wf.map(|w| msdv_m_s1_5(w, self.dt_s)),
         }
     }

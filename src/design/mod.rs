@@ -1,6 +1,7 @@
 //! Design questions (docs/model.md §5): the allowable settlement and sweeps over designs.
 
 pub mod allowable;
+pub mod superposed;
 pub mod sweep;
 
 pub use allowable::{

@@ -3,6 +3,7 @@
 //! allowable value, in parallel, rows streamed out in grid order.
 
 use super::allowable::{Allowable, Criteria, SearchOptions, allowable, dynamic_load_factor};
+use super::superposed::{Basis, MAX_BASIS_BYTES};
 use crate::error::{Error, Result};
 use crate::ride::{Evaluator, RunMetrics};
 use crate::scenario::{Approach, Case};
@@ -216,6 +217,27 @@ impl GridPlan {
         self.len() == 0
     }
 
+    /// Whether rows that differ only in the step or slope may be superposed
+    /// ([`super::superposed`]): a step or slab sweep with more than two amounts (two runs make every row).
+    pub fn superposable(&self) -> bool {
+        !self.keep_approach && self.amounts.len() > 2
+    }
+
+    /// The step height or slab slope of point `index`, and the grid indices
+    /// of everything else: (vehicle, slab length, speed).
+    pub fn amount_and_rest(&self, index: usize) -> (f64, (usize, usize, usize)) {
+        let ns = self.speeds_m_s.len();
+        let (speed, i) = (index % ns, index / ns);
+        let (amount, i) = (i % self.amounts.len(), i / self.amounts.len());
+        let (length, vehicle) = (i % self.lengths_m.len(), i / self.lengths_m.len());
+        (self.amounts[amount], (vehicle, length, speed))
+    }
+
+    /// The number of speeds.
+    pub fn speeds(&self) -> usize {
+        self.speeds_m_s.len()
+    }
+
     /// Point `index` in grid order (speed fastest).
     pub fn point(&self, index: usize) -> GridPoint {
         let mut i = index;
@@ -374,16 +396,45 @@ pub fn row(p: &GridPoint, o: &Outcome) -> Vec<String> {
 /// What a sweep does at each grid point.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Task {
-    /// Simulate and report the metrics.
+    /// Report the metrics: superposed where the response is affine in the
+    /// step or slope ([`super::superposed`]), simulated otherwise.
     Simulate,
+    /// Report the metrics of a simulation of every point.
+    SimulateEach,
     /// Solve for the allowable value under these criteria.
     Allowable(Criteria, SearchOptions),
+}
+
+/// Evaluators of a sweep: one slot per worker thread (and one for a caller
+/// outside the pool), each with an evaluator per vehicle.
+type Slots = [std::sync::Mutex<Vec<(VehicleKind, Evaluator)>>];
+
+/// Runs `f` on the calling worker's evaluator of `case`'s vehicle (built on
+/// first use; a rayon split is not a thread, so evaluators are kept per
+/// thread for the whole sweep and each worker locks only its own slot).
+fn on_evaluator<T>(
+    slots: &Slots,
+    threads: usize,
+    case: &Case,
+    f: impl FnOnce(&mut Evaluator) -> Result<T>,
+) -> Result<T> {
+    let slot = rayon::current_thread_index().map_or(threads, |i| i.min(threads));
+    let mut evs = slots[slot].lock().unwrap_or_else(|e| e.into_inner());
+    // Only the vehicle differs between grid points' models.
+    let i = match evs.iter().position(|(k, _)| *k == case.vehicle) {
+        Some(i) => i,
+        None => {
+            evs.push((case.vehicle, case.evaluator(false)?));
+            evs.len() - 1
+        }
+    };
+    f(&mut evs[i].1)
 }
 
 /// Runs the points of `plan` in parallel on `pool` (the global rayon pool without one),
 /// handing outcomes to `sink` in grid order, `block` points at a time
 /// (memory stays flat in the number of points). `progress` is called with
-/// the number done.
+/// the number done. Returns the number of full simulations run.
 pub fn run_sweep(
     plan: &GridPlan,
     task: &Task,
@@ -391,7 +442,9 @@ pub fn run_sweep(
     block: usize,
     mut sink: impl FnMut(&GridPoint, &Outcome) -> Result<()>,
     mut progress: impl FnMut(usize),
-) -> Result<()> {
+) -> Result<usize> {
+    use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+    let simulations = AtomicUsize::new(0);
     // One evaluator per worker thread and vehicle for the whole sweep (a
     // rayon split is not a thread: per-split evaluators were rebuilt hundreds
     // of times); each worker locks only its own slot.
@@ -399,36 +452,81 @@ pub fn run_sweep(
     let slots: Vec<std::sync::Mutex<Vec<(VehicleKind, Evaluator)>>> = (0..=threads)
         .map(|_| std::sync::Mutex::new(Vec::new()))
         .collect();
+    // Superposed rows: the two kept runs of each (vehicle, length, speed),
+    // made when a block first needs them, dropped when the sweep moves to
+    // the next vehicle or slab length (grid order: speed fastest, then the
+    // amount), so at most one run pair per speed is held.
+    let mut superpose = *task == Task::Simulate && plan.superposable();
+    let mut bases: std::collections::HashMap<(usize, usize, usize), Basis> =
+        std::collections::HashMap::new();
     let block = block.max(1);
     let mut done = 0;
     let mut chunk = Vec::with_capacity(block);
     while done < plan.len() {
         chunk.clear();
         chunk.extend((done..(done + block).min(plan.len())).map(|i| plan.point(i)));
+        if superpose {
+            let rest = |i: usize| plan.amount_and_rest(i).1;
+            let (v, l, _) = rest(done);
+            bases.retain(|&(bv, bl, _), _| (bv, bl) == (v, l));
+            let mut missing: Vec<usize> = Vec::new();
+            for p in &chunk {
+                let key = rest(p.index);
+                if !bases.contains_key(&key) && !missing.iter().any(|&m| rest(m) == key) {
+                    missing.push(p.index);
+                }
+            }
+            let made = || -> Vec<Result<Basis>> {
+                missing
+                    .par_iter()
+                    .map(|&i| {
+                        on_evaluator(&slots, threads, &chunk[i - done].case, |ev| {
+                            simulations.fetch_add(2, Relaxed);
+                            Basis::of(plan, i, ev)
+                        })
+                    })
+                    .collect()
+            };
+            let made = match pool {
+                Some(p) => p.install(made),
+                None => made(),
+            };
+            for (&i, b) in missing.iter().zip(made) {
+                let b = b?;
+                // Too many speeds to hold a run pair each: simulate every point.
+                if b.bytes().saturating_mul(plan.speeds()) > MAX_BASIS_BYTES {
+                    superpose = false;
+                    bases.clear();
+                    break;
+                }
+                bases.insert(rest(i), b);
+            }
+        }
         let solve = || -> Vec<Result<Outcome>> {
             chunk
                 .par_iter()
                 .map(|p| {
-                    let slot = rayon::current_thread_index().map_or(threads, |i| i.min(threads));
-                    let mut evs = slots[slot].lock().unwrap_or_else(|e| e.into_inner());
-                    // Only the vehicle differs between grid points' models.
                     let c = &p.case;
-                    let i = match evs.iter().position(|(k, _)| *k == c.vehicle) {
-                        Some(i) => i,
-                        None => {
-                            evs.push((c.vehicle, c.evaluator(false)?));
-                            evs.len() - 1
+                    on_evaluator(&slots, threads, c, |ev| match task {
+                        Task::Simulate if superpose => {
+                            let (amount, key) = plan.amount_and_rest(p.index);
+                            let (m, sims) = bases[&key].metrics(plan, p.index, amount, ev)?;
+                            simulations.fetch_add(sims, Relaxed);
+                            Ok(Outcome::Run(m))
                         }
-                    };
-                    let ev = &mut evs[i].1;
-                    match task {
-                        Task::Simulate => Ok(Outcome::Run(ev.evaluate(&c.drive())?)),
+                        Task::Simulate | Task::SimulateEach => {
+                            simulations.fetch_add(1, Relaxed);
+                            Ok(Outcome::Run(ev.evaluate(&c.drive())?))
+                        }
                         Task::Allowable(cr, opts) => match allowable(c, cr, ev, *opts) {
-                            Ok(a) => Ok(Outcome::Allowable(a)),
+                            Ok(a) => {
+                                simulations.fetch_add(a.simulations, Relaxed);
+                                Ok(Outcome::Allowable(a))
+                            }
                             Err(Error::NoSolution(m)) => Ok(Outcome::NoSolution(m)),
                             Err(e) => Err(e),
                         },
-                    }
+                    })
                 })
                 .collect()
         };
@@ -442,7 +540,7 @@ pub fn run_sweep(
         done += chunk.len();
         progress(done);
     }
-    Ok(())
+    Ok(simulations.into_inner())
 }
 
 #[cfg(test)]

@@ -1,0 +1,89 @@
+//! Sweep rows by superposition (docs/model.md §5.2): grid points that differ
+//! only in the step height or slab slope share everything else, and on a
+//! linear crossing the response is affine in that amount, so two kept
+//! simulations of a (vehicle, slab length, speed) — amount 0 and a
+//! reference amount — give every amount's signals as their weighted sum;
+//! only the post-processing (running RMS, extremes, and the frequency unless
+//! the amount-0 response is identically zero) is done per row. A row whose
+//! summed tire force goes below zero under unilateral contact (a wheel would
+//! leave the road: not linear) is simulated instead, as is every row of a
+//! (vehicle, length, speed) whose own two runs lift a wheel.
+
+use super::sweep::GridPlan;
+use crate::error::Result;
+use crate::ride::{Evaluator, Kept, RunMetrics};
+use crate::scenario::Approach;
+
+/// The reference amounts: those of the allowable search's first trial.
+const REFERENCE_STEP_M: f64 = 0.01;
+const REFERENCE_SLOPE: f64 = 0.005;
+
+/// Most memory the kept runs of one sweep may hold (two runs per speed).
+pub const MAX_BASIS_BYTES: usize = 512 << 20;
+
+/// The two kept runs of one (vehicle, slab length, speed).
+pub struct Basis {
+    at_zero: Kept,
+    at_reference: Kept,
+    reference: f64,
+    /// Neither run lifts a wheel under unilateral contact.
+    linear: bool,
+}
+
+impl Basis {
+    /// Simulates the grid point `index`'s (vehicle, length, speed) at
+    /// amount 0 and at the reference amount.
+    pub fn of(plan: &GridPlan, index: usize, ev: &mut Evaluator) -> Result<Basis> {
+        let case = plan.point(index).case;
+        let (reference, at) = match case.approach {
+            Approach::Slab { length_m, .. } => (
+                REFERENCE_SLOPE,
+                Box::new(move |x: f64| Approach::Slab { slope: x, length_m })
+                    as Box<dyn Fn(f64) -> Approach>,
+            ),
+            _ => (
+                REFERENCE_STEP_M,
+                Box::new(|x: f64| Approach::Step { step_m: x }) as Box<dyn Fn(f64) -> Approach>,
+            ),
+        };
+        let drive = |x: f64| {
+            let mut c = case.clone();
+            c.approach = at(x);
+            c.drive()
+        };
+        let (m0, at_zero) = ev.evaluate_kept(&drive(0.0))?;
+        let (m1, at_reference) = ev.evaluate_kept(&drive(reference))?;
+        Ok(Basis {
+            at_zero,
+            at_reference,
+            reference,
+            linear: !m0.lift_off_unilateral() && !m1.lift_off_unilateral(),
+        })
+    }
+
+    /// The memory the two runs take, bytes.
+    pub fn bytes(&self) -> usize {
+        self.at_zero.bytes() + self.at_reference.bytes()
+    }
+
+    /// The metrics of grid point `index` (whose amount is `amount`) and
+    /// the simulations they took: the superposed runs where that is exact
+    /// (0), else a simulation of its own (1).
+    pub fn metrics(
+        &self,
+        plan: &GridPlan,
+        index: usize,
+        amount: f64,
+        ev: &mut Evaluator,
+    ) -> Result<(RunMetrics, usize)> {
+        if self.linear {
+            let m = ev.combine(&self.at_zero, &self.at_reference, amount / self.reference)?;
+            // Under unilateral contact a summed force below zero means a
+            // wheel would leave the road (the margin of the linear forces).
+            if !(m.lift_off && m.tire_contact == "unilateral") {
+                return Ok((m, 0));
+            }
+        }
+        Ok((ev.evaluate(&plan.point(index).case.drive())?, 1))
+    }
+}
