@@ -1,11 +1,12 @@
 //! A fixed amount of work for `valgrind --tool=callgrind`, whose instruction
 //! counts repeat exactly (wall-clock medians on a shared VM drift 20–50 %):
 //! 300 Case II metric runs (Wk, no MSDV), then 30 allowable searches of
-//! Case I with the MSDV on (Wk and Wf in the state space).
+//! Case I with the MSDV on (Wk and Wf in the state space), then a Case II
+//! sweep of 10 speeds × 100 slab slopes on one thread (superposed rows).
 //!
 //! `cargo build --release --example instruction_count &&
 //!  valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/instruction_count`
-//! (give `case-two` or `allowable` to run one part only).
+//! (give `case-two`, `allowable` or `sweep` to run one part only).
 
 use bridgebump::design::{Criteria, SearchOptions, allowable};
 use bridgebump::paper;
@@ -36,6 +37,38 @@ fn main() -> Result<(), bridgebump::Error> {
             u = a.allowable_step_m.unwrap_or(f64::NAN);
         }
         println!("case I: 30 allowable searches, step {:.4} mm", u * 1e3);
+    }
+    if which.is_empty() || which == "sweep" {
+        use bridgebump::design::{Grid, Outcome, Task, run_sweep};
+        let base = paper::case_two_slab().resolve()?;
+        let grid = Grid {
+            speeds_m_s: (0..10).map(|i| 10.0 + 2.5 * i as f64).collect(),
+            slab_slopes: (0..100).map(|i| 0.001 + 1e-4 * i as f64).collect(),
+            ..Default::default()
+        };
+        let plan = grid.plan(&base)?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .map_err(|e| bridgebump::Error::Model(e.to_string()))?;
+        let mut sum = 0.0;
+        let sims = run_sweep(
+            &plan,
+            &Task::Simulate,
+            Some(&pool),
+            256,
+            |_, o| {
+                if let Outcome::Run(m) = o {
+                    sum += m.mtvv_m_s2;
+                }
+                Ok(())
+            },
+            |_| {},
+        )?;
+        println!(
+            "sweep: 1000 cases, {sims} simulations, mean MTVV {:.6} m/s²",
+            sum / 1000.0
+        );
     }
     Ok(())
 }

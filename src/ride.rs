@@ -469,7 +469,12 @@ impl Evaluator {
     pub fn combine(&mut self, a: &Kept, b: &Kept, w: f64) -> Result<RunMetrics> {
         let mix = |out: &mut Vec<f64>, x: &[f64], y: &[f64]| {
             out.clear();
-            out.extend(x.iter().zip(y).map(|(p, q)| p + w * (q - p)));
+            if a.zero {
+                // x + w·(y − x) with x = 0 is w·y (the same value): y alone is read.
+                out.extend(y.iter().map(|q| w * q));
+            } else {
+                out.extend(x.iter().zip(y).map(|(p, q)| p + w * (q - p)));
+            }
         };
         let c = &mut self.collector;
         mix(&mut c.rider, &a.rider, &b.rider);

@@ -459,7 +459,16 @@ pub fn run_sweep(
     let mut superpose = *task == Task::Simulate && plan.superposable();
     let mut bases: std::collections::HashMap<(usize, usize, usize), Basis> =
         std::collections::HashMap::new();
-    let block = block.max(1);
+    // Superposed blocks hold several amounts of every speed, and their rows
+    // run grouped by (length, speed), so that a run pair is read from cache
+    // for consecutive rows rather than from memory for each.
+    let block = if superpose {
+        block
+            .max(1)
+            .max(plan.speeds().saturating_mul(16).min(1 << 16))
+    } else {
+        block.max(1)
+    };
     let mut done = 0;
     let mut chunk = Vec::with_capacity(block);
     while done < plan.len() {
@@ -502,12 +511,18 @@ pub fn run_sweep(
                 bases.insert(rest(i), b);
             }
         }
-        let solve = || -> Vec<Result<Outcome>> {
-            chunk
+        let mut order: Vec<usize> = (0..chunk.len()).collect();
+        if superpose {
+            order.sort_by_key(|&j| (plan.amount_and_rest(chunk[j].index).1, j));
+        }
+        let solve = || -> Vec<(usize, Result<Outcome>)> {
+            order
                 .par_iter()
-                .map(|p| {
+                .with_min_len(8)
+                .map(|&j| {
+                    let p = &chunk[j];
                     let c = &p.case;
-                    on_evaluator(&slots, threads, c, |ev| match task {
+                    let outcome = on_evaluator(&slots, threads, c, |ev| match task {
                         Task::Simulate if superpose => {
                             let (amount, key) = plan.amount_and_rest(p.index);
                             let (m, sims) = bases[&key].metrics(plan, p.index, amount, ev)?;
@@ -526,16 +541,20 @@ pub fn run_sweep(
                             Err(Error::NoSolution(m)) => Ok(Outcome::NoSolution(m)),
                             Err(e) => Err(e),
                         },
-                    })
+                    });
+                    (j, outcome)
                 })
                 .collect()
         };
-        let outcomes = match pool {
+        let mut outcomes: Vec<Option<Result<Outcome>>> = (0..chunk.len()).map(|_| None).collect();
+        for (j, o) in match pool {
             Some(p) => p.install(solve),
             None => solve(),
-        };
+        } {
+            outcomes[j] = Some(o);
+        }
         for (p, o) in chunk.iter().zip(outcomes) {
-            sink(p, &o?)?;
+            sink(p, &o.expect("every point ran")?)?;
         }
         done += chunk.len();
         progress(done);
