@@ -24,6 +24,22 @@ pub fn sum(x: &[f64]) -> f64 {
     s
 }
 
+/// `Σ x²`, in [`LANES`] partial sums.
+pub fn sum_of_squares(x: &[f64]) -> f64 {
+    let (rows, rest) = x.as_chunks::<LANES>();
+    let mut acc = [0.0f64; LANES];
+    for r in rows {
+        for l in 0..LANES {
+            acc[l] += r[l] * r[l];
+        }
+    }
+    let mut s = acc.iter().sum::<f64>();
+    for v in rest {
+        s += v * v;
+    }
+    s
+}
+
 /// `max |x|` (0 for an empty slice; NaNs are passed over).
 pub fn max_abs(x: &[f64]) -> f64 {
     let (rows, rest) = x.as_chunks::<LANES>();
@@ -158,6 +174,10 @@ mod tests {
             let finite: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
             // Whole numbers: every partial sum is exact.
             assert_eq!(sum(&finite), finite.iter().sum::<f64>());
+            assert_eq!(
+                sum_of_squares(&finite),
+                finite.iter().map(|v| v * v).sum::<f64>()
+            );
             let peak = x
                 .iter()
                 .filter(|v| !v.is_nan())

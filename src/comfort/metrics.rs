@@ -234,31 +234,15 @@ impl MetricsAccumulator {
     /// rounding of the sliding sum never spans more than eight windows).
     pub fn record(&mut self, x: &[f64]) -> WeightedMetrics {
         self.reset();
-        let mut s2 = [0.0f64; 4];
-        let mut s4 = [0.0f64; 4];
-        let mut pk = [0.0f64; 4];
-        let mut quads = x.chunks_exact(4);
-        for c in &mut quads {
-            for l in 0..4 {
-                let q = c[l] * c[l];
-                s2[l] += q;
-                s4[l] += q * q;
-                pk[l] = pk[l].max(c[l].abs());
-            }
-        }
-        for (l, &v) in quads.remainder().iter().enumerate() {
-            let q = v * v;
-            s2[l] += q;
-            s4[l] += q * q;
-            pk[l] = pk[l].max(v.abs());
-        }
-        self.sum_sq = (s2[0] + s2[1]) + (s2[2] + s2[3]);
-        self.sum_4 = (s4[0] + s4[1]) + (s4[2] + s4[3]);
-        self.peak = pk.iter().copied().fold(0.0, f64::max);
+        let lead = match self.running.averaging {
+            Averaging::Linear => self.running.ring.len(),
+            Averaging::Exponential => 0,
+        };
+        (self.sum_sq, self.sum_4, self.peak) = power_sums(x, lead, &mut self.scratch);
         self.n = x.len();
         let (ms, at) = match self.running.averaging {
             Averaging::Linear => {
-                let (sum, at) = largest_window_sum(x, self.running.ring.len(), &mut self.scratch);
+                let (sum, at) = largest_window_sum(x.len(), lead, &self.scratch);
                 (sum * self.running.dt_over_tau, at)
             }
             Averaging::Exponential => {
@@ -300,17 +284,27 @@ impl MetricsAccumulator {
     }
 }
 
-/// The largest sum of `n` consecutive squares of `x` (zeros before the
-/// record: the window at sample k holds `x[k+1−n ..= k]`) and the first k
-/// where it occurs. `sq` is scratch (the squares, with n leading zeros).
-fn largest_window_sum(x: &[f64], n: usize, sq: &mut Vec<f64>) -> (f64, usize) {
-    let len = x.len();
+/// `(Σ x², Σ x⁴, max |x|)` of `x`, each a pass in lanes
+/// ([`crate::reduce`]), with `sq` set to `lead` zeros then the squares.
+fn power_sums(x: &[f64], lead: usize, sq: &mut Vec<f64>) -> (f64, f64, f64) {
+    sq.clear();
+    sq.resize(lead, 0.0);
+    sq.extend(x.iter().map(|v| v * v));
+    let squares = &sq[lead..];
+    (
+        crate::reduce::sum(squares),
+        crate::reduce::sum_of_squares(squares),
+        crate::reduce::max_abs(x),
+    )
+}
+
+/// The largest sum of `n` consecutive squares of a record of `len` samples
+/// (zeros before the record: the window at sample k holds `x[k+1−n ..= k]`)
+/// and the first k where it occurs; `sq` holds n zeros then the squares.
+fn largest_window_sum(len: usize, n: usize, sq: &[f64]) -> (f64, usize) {
     if len == 0 {
         return (0.0, 0);
     }
-    sq.clear();
-    sq.resize(n, 0.0);
-    sq.extend(x.iter().map(|v| v * v));
     // Segments of at most 8n samples, a multiple of four of them.
     let segments = len.div_ceil(8 * n).next_multiple_of(4);
     let seg = len.div_ceil(segments);
