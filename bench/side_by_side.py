@@ -11,7 +11,10 @@ vibration frequency by FFT refined on the DTFT, the tire-force maximum).
     outputs, weighting, running RMS and extremes fused in one @njit loop per
     case; the FFT by numpy and the DTFT refinement by an @njit phasor loop;
   bridgebump: `sweep --threads 1` over the same grid (exact breakpoints,
-    exact Wk in the state space, unilateral contact that never lifts here).
+    exact Wk in the state space, unilateral contact that never lifts here),
+    twice: as the sweep runs (rows that differ only in the slope superposed
+    from two simulations a speed) and with `--simulate-each` (a simulation
+    per case, like the Python pipelines; they could superpose too).
 
 Usage (needs numpy, scipy, numba; pins itself to one core and one BLAS thread):
   python3 bench/side_by_side.py [N_SPEEDS] [N_SLOPES]
@@ -105,8 +108,9 @@ def vertex(ym, y0, yp):
 
 def frequency_hz(x, dtft):
     """Largest peak of |DTFT| of x (mean removed): rfft bins, a parabola, then
-    the DTFT on 12 points df/8 apart and on 3 points df/64 apart (bridgebump's
-    definition); `dtft(x, grid)` evaluates |DTFT| on a grid of frequencies."""
+    the DTFT on 12 points df/8 apart and on 3 points df/64 apart (the peak
+    bridgebump's four-point search finds); `dtft(x, grid)` evaluates |DTFT|
+    on a grid of frequencies."""
     x = x - x.mean()
     nfft = 1 << (len(x) - 1).bit_length()
     mag = np.abs(np.fft.rfft(x, nfft))
@@ -213,7 +217,7 @@ def case_numba(v, theta, acc):
     return mtvv, frequency_hz(acc, dtft_numba), (fmax + STATIC_N).max()
 
 
-def bridgebump(speeds, slopes):
+def bridgebump(speeds, slopes, extra=()):
     exe = ROOT / "target" / "release" / "bridgebump"
     subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
     with tempfile.TemporaryDirectory() as tmp:
@@ -221,7 +225,7 @@ def bridgebump(speeds, slopes):
         args = [str(exe), "sweep", "--approach", "slab", "--slab-length", "10", "--duration", "8",
                 "--speeds", ",".join(f"{v!r}" for v in speeds),
                 "--slab-slopes", ",".join(f"{s!r}" for s in slopes),
-                "--threads", "1", "--output", str(out)]
+                "--threads", "1", "--output", str(out), *extra]
         t0 = time.perf_counter()
         subprocess.run(args, check=True, stderr=subprocess.DEVNULL)
         el = time.perf_counter() - t0
@@ -237,6 +241,8 @@ def main():
     slopes = [float(round(x, 7)) for x in np.linspace(0.001, 0.01, n_s)]
     grid = [(v, s) for v in speeds for s in slopes]
     bb_per_case, bb = bridgebump(speeds, slopes)
+    each_per_case, each = bridgebump(speeds, slopes, ["--simulate-each"])
+    agree = max(abs(bb[c] - each[c]) / each[c] for c in grid)
     sub = grid[:: max(1, len(grid) // 100)][:100]  # the Python pipelines on 100 of the cases
     t0 = time.perf_counter()
     sp = [case_scipy(v, s) for v, s in sub]
@@ -248,9 +254,13 @@ def main():
     nb_per_case = (time.perf_counter() - t0) / len(sub)
     worst = max(max(abs(a[0] - bb[c]) / bb[c], abs(n[0] - bb[c]) / bb[c]) for c, a, n in zip(sub, sp, nb))
     print(f"one core each, Case II, 8 s at 1 ms ({len(grid)} cases for bridgebump, {len(sub)} for Python):")
-    print(f"  bridgebump sweep --threads 1: {bb_per_case * 1e6:8.1f} µs a case")
-    print(f"  numpy/scipy (expert):         {sp_per_case * 1e6:8.1f} µs a case   ratio {sp_per_case / bb_per_case:6.1f}× (goal ≥ 50×)")
-    print(f"  numba (one fused loop):       {nb_per_case * 1e6:8.1f} µs a case   ratio {nb_per_case / bb_per_case:6.1f}× (goal ≥ 4×)")
+    print(f"  bridgebump sweep --threads 1 (superposed rows): {bb_per_case * 1e6:8.1f} µs a case")
+    print(f"  bridgebump sweep --threads 1 --simulate-each:   {each_per_case * 1e6:8.1f} µs a case"
+          f"   (rows agree to {agree:.1e})")
+    for name, t in (("numpy/scipy (expert)", sp_per_case), ("numba (one fused loop)", nb_per_case)):
+        goal = "≥ 50×" if name.startswith("numpy") else "≥ 4×"
+        print(f"  {name + ':':<47} {t * 1e6:8.1f} µs a case   ratio {t / bb_per_case:6.1f}× the sweep,"
+              f" {t / each_per_case:5.1f}× a simulation each (goal {goal})")
     print(f"  largest MTVV difference to bridgebump: {worst:.2e} relative")
 
 

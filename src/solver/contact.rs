@@ -173,13 +173,17 @@ impl Watch {
             let col = |j: usize| y[j * n_out + 1 + i];
             let mut prev = (h[1] / s) - p_n[i];
             let mut j = 0;
+            // Comparisons rather than f64::min/max (the same with NaNs passed
+            // over, and without their NaN fix-ups: they vectorise).
+            let low = |a: f64, b: f64| if b < a { b } else { a };
+            let high = |a: f64, b: f64| if b > a { b } else { a };
             while j + 4 <= m {
                 for l in 0..4 {
                     let v = col(j + l);
                     let pv = if l == 0 { prev } else { col(j + l - 1) };
-                    lo[l] = lo[l].min(v);
-                    hi[l] = hi[l].max(v);
-                    step[l] = step[l].max((v - pv).abs());
+                    lo[l] = low(lo[l], v);
+                    hi[l] = high(hi[l], v);
+                    step[l] = high(step[l], (v - pv).abs());
                 }
                 prev = col(j + 3);
                 j += 4;
