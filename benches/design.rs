@@ -10,22 +10,26 @@ fn main() {
     divan::main();
 }
 
-/// The allowable step of the paper's Case I (compliant roadway k = 6e6 N/m)
-/// at MTVV 1.0 m/s².
-#[divan::bench]
-fn allowable_case_one(bencher: divan::Bencher) {
-    let case = paper::case_one_step().resolve().unwrap();
+/// Benches the allowable search of `case` under the default criteria.
+fn bench_allowable(bencher: divan::Bencher, case: &bridgebump::scenario::Case) {
     let mut ev = case.evaluator(false).unwrap();
     bencher.bench_local(|| {
         allowable(
-            &case,
+            case,
             &Criteria::default(),
             &mut ev,
             SearchOptions::default(),
         )
         .unwrap()
-        .allowable_step_m
+        .simulations
     });
+}
+
+/// The allowable step of the paper's Case I (compliant roadway k = 6e6 N/m)
+/// at MTVV 1.0 m/s².
+#[divan::bench]
+fn allowable_case_one(bencher: divan::Bencher) {
+    bench_allowable(bencher, &paper::case_one_step().resolve().unwrap());
 }
 
 /// The allowable slab slope of the paper's Case II (no wheel leaves the
@@ -37,18 +41,7 @@ fn allowable_case_two(bencher: divan::Bencher, roadway: &str) {
         roadway_stiffness_n_m: (roadway == "compliant").then_some(6e6),
         ..paper::case_two_slab()
     };
-    let case = sc.resolve().unwrap();
-    let mut ev = case.evaluator(false).unwrap();
-    bencher.bench_local(|| {
-        allowable(
-            &case,
-            &Criteria::default(),
-            &mut ev,
-            SearchOptions::default(),
-        )
-        .unwrap()
-        .allowable_slope
-    });
+    bench_allowable(bencher, &sc.resolve().unwrap());
 }
 
 /// The allowable step of the default scenario (a drop large enough that

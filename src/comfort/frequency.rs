@@ -82,16 +82,20 @@ fn dtft_mag<const N: usize>(lanes: &[f64], seg: usize, f_hz: [f64; N], dt_s: f64
 
 /// The Goertzel recurrences `s_n = u_n + c·s_{n−1} − s_{n−2}` of four
 /// coefficients over the interleaved segments (a chain per coefficient and
-/// segment); returns the last two states of each.
+/// segment), each step `step(c, s_{n−1}, u_n − s_{n−2})` (u − s_{n−2} is off
+/// the recurrence's critical path); returns the last two states of each.
 #[inline(always)]
-fn goertzel(lanes: &[f64], c: &[f64; 4]) -> ([[f64; SEGMENTS]; 4], [[f64; SEGMENTS]; 4]) {
+fn goertzel_by(
+    lanes: &[f64],
+    c: &[f64; 4],
+    step: impl Fn(f64, f64, f64) -> f64,
+) -> ([[f64; SEGMENTS]; 4], [[f64; SEGMENTS]; 4]) {
     let (mut s1, mut s2) = ([[0.0_f64; SEGMENTS]; 4], [[0.0_f64; SEGMENTS]; 4]);
     let (rows, _) = lanes.as_chunks::<SEGMENTS>();
     for u in rows {
         for j in 0..4 {
             for s in 0..SEGMENTS {
-                // u − s_{n−2} is off the recurrence's critical path.
-                let s0 = c[j] * s1[j][s] + (u[s] - s2[j][s]);
+                let s0 = step(c[j], s1[j][s], u[s] - s2[j][s]);
                 s2[j][s] = s1[j][s];
                 s1[j][s] = s0;
             }
@@ -100,23 +104,17 @@ fn goertzel(lanes: &[f64], c: &[f64; 4]) -> ([[f64; SEGMENTS]; 4], [[f64; SEGMEN
     (s1, s2)
 }
 
-/// [`goertzel`] with fused multiply-adds (AVX2/FMA: a chain's step is one
-/// FMA latency, the segments fill a register).
+/// [`goertzel_by`] with a multiply and an add.
+fn goertzel(lanes: &[f64], c: &[f64; 4]) -> ([[f64; SEGMENTS]; 4], [[f64; SEGMENTS]; 4]) {
+    goertzel_by(lanes, c, |c, s1, r| c * s1 + r)
+}
+
+/// [`goertzel_by`] with fused multiply-adds (AVX2/FMA: a chain's step is
+/// one FMA latency, the segments fill a register).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn goertzel_fma(lanes: &[f64], c: &[f64; 4]) -> ([[f64; SEGMENTS]; 4], [[f64; SEGMENTS]; 4]) {
-    let (mut s1, mut s2) = ([[0.0_f64; SEGMENTS]; 4], [[0.0_f64; SEGMENTS]; 4]);
-    let (rows, _) = lanes.as_chunks::<SEGMENTS>();
-    for u in rows {
-        for j in 0..4 {
-            for s in 0..SEGMENTS {
-                let s0 = c[j].mul_add(s1[j][s], u[s] - s2[j][s]);
-                s2[j][s] = s1[j][s];
-                s1[j][s] = s0;
-            }
-        }
-    }
-    (s1, s2)
+    goertzel_by(lanes, c, |c, s1, r| c.mul_add(s1, r))
 }
 
 /// The vertex of the parabola through (−h, ym), (0, y0), (h, yp), as a
