@@ -321,6 +321,28 @@ pub struct Kept {
 }
 
 impl Kept {
+    /// A run of the same drive whose every signal and event output is zero
+    /// (the response to a level, rigid road from static equilibrium).
+    pub fn zeros(&self) -> Kept {
+        let zero = |v: &Vec<f64>| vec![0.0; v.len()];
+        Kept {
+            n: self.n,
+            rider: zero(&self.rider),
+            filtered: self.filtered.iter().map(zero).collect(),
+            forces: self.forces.iter().map(zero).collect(),
+            event_outs: zero(&self.event_outs),
+            events_s: self.events_s.clone(),
+            unilateral: self.unilateral,
+            zero: true,
+            frequency_hz: 0.0,
+        }
+    }
+
+    /// Whether every signal and event output is exactly zero.
+    pub fn is_zero(&self) -> bool {
+        self.zero
+    }
+
     /// The memory the kept signals take, bytes.
     pub fn bytes(&self) -> usize {
         let n = self.rider.len()

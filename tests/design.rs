@@ -320,9 +320,14 @@ fn superposed_sweep_rows_equal_simulated_ones() {
         let (fast, sims) = rows_of(&base, &grid, 2, &Task::Simulate);
         let (each, sims_each) = rows_of(&base, &grid, 2, &Task::SimulateEach);
         assert_eq!(sims_each, each.len(), "{name}");
-        // Two runs a (length, speed), and one a row whose wheel leaves the
-        // road under unilateral contact.
-        let pairs = 2 * grid.speeds_m_s.len() * grid.slab_lengths_m.len().max(1);
+        // Two runs a (length, speed) — one on a level, rigid road — and one
+        // a row whose wheel leaves the road under unilateral contact.
+        let runs = if bridgebump::design::allowable::level_and_rigid(&base) {
+            1
+        } else {
+            2
+        };
+        let pairs = runs * grid.speeds_m_s.len() * grid.slab_lengths_m.len().max(1);
         let lift = bridgebump::design::sweep::header(false)
             .iter()
             .position(|h| *h == "lift_off")
@@ -346,7 +351,7 @@ fn superposed_sweep_rows_equal_simulated_ones() {
 }
 
 /// Superposition answers as the full search does (to its tolerance, 1e-4),
-/// with three simulations; a wheel hop falls back to the root finder.
+/// with one or two simulations; a wheel hop falls back to the root finder.
 #[test]
 fn superposition_equals_the_full_search() {
     use bridgebump::scenario::Scenario;
@@ -378,7 +383,13 @@ fn superposition_equals_the_full_search() {
         let slow = allowable(&case, &Criteria::default(), &mut ev, full).unwrap();
         assert_eq!(fast.method, "superposition", "{name}");
         assert_eq!(slow.method, "search", "{name}");
-        assert_eq!(fast.simulations, 3, "{name}");
+        // One run on a level, rigid road (its x = 0 response is zero), else two.
+        let runs = if bridgebump::design::allowable::level_and_rigid(&case) {
+            1
+        } else {
+            2
+        };
+        assert_eq!(fast.simulations, runs, "{name}");
         let (a, b) = (
             fast.allowable_step_m.or(fast.allowable_slope).unwrap(),
             slow.allowable_step_m.or(slow.allowable_slope).unwrap(),

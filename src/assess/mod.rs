@@ -889,6 +889,7 @@ fn respond(
         lower,
         what: "settlement",
         verify: false,
+        zero_at_zero: false,
     };
     match solve(&family, criteria, ev, search) {
         Ok(s) => Ok(Answer::Solved(Box::new(s))),

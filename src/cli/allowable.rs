@@ -48,17 +48,24 @@ pub(crate) fn allowable_sentence(
         ),
         Governing::LiftOff => "wheel lift-off governs".to_string(),
     };
+    let simulations = |n: usize| {
+        if n == 1 {
+            "1 simulation".to_string()
+        } else {
+            format!("{n} simulations")
+        }
+    };
     match (a.allowable_step_m, a.allowable_slope) {
         (Some(step), _) => format!(
-            "For the {veh} vehicle driving {} at {speed}, the allowable step at the bridge joint is {} ({crit}, {} weighting); {gov}. Found in {} simulations, {}.",
+            "For the {veh} vehicle driving {} at {speed}, the allowable step at the bridge joint is {} ({crit}, {} weighting); {gov}. Found in {}, {}.",
             case.direction.name(),
             u.small_length(step),
             m.weighting,
-            a.simulations,
+            simulations(a.simulations),
             method_words(&a.method)
         ),
         (None, Some(t)) => format!(
-            "For the {veh} vehicle driving {} at {speed}, the allowable approach-slab slope is {:.4} (1/{:.0}), i.e. a differential settlement of {} over the {} slab ({crit}, {} weighting); {gov}. Found in {} simulations, {}.",
+            "For the {veh} vehicle driving {} at {speed}, the allowable approach-slab slope is {:.4} (1/{:.0}), i.e. a differential settlement of {} over the {} slab ({crit}, {} weighting); {gov}. Found in {}, {}.",
             case.direction.name(),
             t,
             1.0 / t,
@@ -71,7 +78,7 @@ pub(crate) fn allowable_sentence(
                 1
             ),
             m.weighting,
-            a.simulations,
+            simulations(a.simulations),
             method_words(&a.method)
         ),
         _ => "no allowable value".into(),

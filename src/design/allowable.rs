@@ -439,9 +439,13 @@ pub struct Family<'a> {
     pub lower: f64,
     /// The unknown's name in messages ("step", "settlement").
     pub what: &'a str,
-    /// Check a superposed answer with a simulation at it (`false`: the
+    /// Give a superposed answer its metrics (the two runs' weighted sum at
+    /// x) and check that no wheel leaves the road there (`false`: the
     /// caller checks the answers that matter: [`Solution::metrics`] is then `None`).
     pub verify: bool,
+    /// The response at x = 0 is identically zero (a level, rigid road with
+    /// nothing but the settlement on it), so that run is not simulated.
+    pub zero_at_zero: bool,
 }
 
 /// The answer of [`solve`].
@@ -451,10 +455,10 @@ pub struct Solution {
     pub x: f64,
     /// The binding criterion at x.
     pub governing: Governing,
-    /// The metrics of the simulation at x; `None` for a superposed answer
-    /// not yet checked by one (a family with `verify: false`).
+    /// The metrics at x (superposed or simulated); `None` for a superposed
+    /// answer of a family with `verify: false`.
     pub metrics: Option<RunMetrics>,
-    /// The metrics at x = 0 (a simulation).
+    /// The metrics at x = 0.
     pub at_zero: RunMetrics,
     /// Full simulations run.
     pub simulations: usize,
@@ -466,11 +470,12 @@ pub struct Solution {
 }
 
 /// The largest x of `family` for which every criterion holds (docs/model.md
-/// §5, §5.1): by superposition first — two simulations (x = 0 and the first
-/// trial) give every trial's signals as their weighted sum, and one
-/// simulation at the answer checks it (the same margin to 1e-9 and no
-/// take-off) — else, when a wheel hops or the check differs, by the root
-/// finder on a simulation per trial. With x = 0 failing, the answer is the
+/// §5, §5.1): by superposition first — two simulations (x = 0, unless its
+/// response is identically zero, and the first trial) give every trial's
+/// signals as their weighted sum, the answer's metrics included (checked:
+/// the same margin as the trials' to 1e-9, and no wheel off the road) —
+/// else, when a wheel hops or the check differs, by the root finder on a
+/// simulation per trial. With x = 0 failing, the answer is the
 /// largest x in `[family.lower, 0]` that meets them (an error without one).
 pub fn solve(
     family: &Family,
@@ -485,11 +490,17 @@ pub fn solve(
         lower,
         what,
         verify,
+        zero_at_zero,
     } = *family;
-    let mut sims = 0usize;
-    let (m0, k0) = ev.evaluate_kept(&drive_at(0.0))?;
     let (m1, k1) = ev.evaluate_kept(&drive_at(first))?;
-    sims += 2;
+    let mut sims = 1usize;
+    let (m0, k0) = if zero_at_zero {
+        let k0 = k1.zeros();
+        (ev.combine(&k0, &k1, 0.0)?, k0)
+    } else {
+        sims += 1;
+        ev.evaluate_kept(&drive_at(0.0))?
+    };
     if opts.superposition && !m0.lift_off_unilateral() && !m1.lift_off_unilateral() {
         // Each trial's MTVV is the largest of a quadratic per sample; a
         // constant MTVV limit alone needs nothing else, other criteria (and a
@@ -533,10 +544,12 @@ pub fn solve(
                     predicted_margin: predicted,
                 });
             }
-            let m = ev.evaluate(&drive_at(x))?;
-            sims += 1;
+            let m = ev.combine(&k0, &k1, x / first)?;
             let (g, governing) = criteria.margin(&m);
-            if (g - predicted).abs() <= 1e-9 && !m.lift_off_unilateral() {
+            // Under unilateral contact a summed force below zero means a
+            // wheel would leave the road at x: not linear there.
+            let lifts = m.lift_off && m.tire_contact == "unilateral";
+            if (g - predicted).abs() <= 1e-9 && !lifts {
                 return Ok(Solution {
                     x,
                     governing,
@@ -589,6 +602,17 @@ pub fn solve(
     })
 }
 
+/// Whether `case` with no settlement is a level, rigid, smooth road — a
+/// step or slab approach on a level deck, no roadway compliance, no
+/// background roughness — so that its crossing from static equilibrium has
+/// an identically zero response (tested against the simulation).
+pub fn level_and_rigid(case: &Case) -> bool {
+    matches!(case.approach, Approach::Step { .. } | Approach::Slab { .. })
+        && case.deck_slope == 0.0
+        && case.roadway.stiffness_n_m.is_none()
+        && case.background.is_none()
+}
+
 /// Finds the allowable step (Case I) or slab slope (Case II) of `case`
 /// under `criteria`, using `ev` (built from `case.model()`) for every trial.
 ///
@@ -617,6 +641,7 @@ pub fn allowable(
             lower: 0.0,
             what,
             verify: true,
+            zero_at_zero: level_and_rigid(case),
         },
         criteria,
         ev,
@@ -664,6 +689,58 @@ pub fn allowable_case(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn level_rigid_roads_respond_with_exact_zeros() {
+        // What lets the searches skip the run at x = 0: it is identically
+        // zero whenever `level_and_rigid` says so — both tire contacts,
+        // every envelope, steps and slabs, up and down — and not otherwise.
+        use crate::scenario::Scenario;
+        let mut cases = Vec::new();
+        for base in [
+            crate::paper::case_two_slab(),
+            crate::paper::case_one_step_rigid(),
+        ] {
+            for contact in ["linear", "unilateral"] {
+                for envelope in ["point", "footprint"] {
+                    for direction in ["down", "up"] {
+                        cases.push(Scenario {
+                            tire_contact: Some(contact.into()),
+                            tire_envelope: Some(envelope.into()),
+                            direction: Some(direction.into()),
+                            ..base.clone()
+                        });
+                    }
+                }
+            }
+        }
+        for sc in cases {
+            let case = sc.resolve().unwrap();
+            assert!(level_and_rigid(&case), "{sc:?}");
+            let unknown = unknown_of(&case).unwrap();
+            let mut ev = case.evaluator(false).unwrap();
+            let (_, k) = ev
+                .evaluate_kept(&with_unknown(&case, unknown, 0.0).drive())
+                .unwrap();
+            assert!(k.is_zero(), "{sc:?}");
+        }
+        for sc in [
+            crate::paper::case_one_step(),
+            Scenario {
+                deck_slope: Some(0.01),
+                ..crate::paper::case_two_slab()
+            },
+        ] {
+            let case = sc.resolve().unwrap();
+            assert!(!level_and_rigid(&case));
+            let mut ev = case.evaluator(false).unwrap();
+            let unknown = unknown_of(&case).unwrap();
+            let (_, k) = ev
+                .evaluate_kept(&with_unknown(&case, unknown, 0.0).drive())
+                .unwrap();
+            assert!(!k.is_zero(), "{sc:?}");
+        }
+    }
 
     #[test]
     fn curve_interpolates_log_log_and_holds_flat() {

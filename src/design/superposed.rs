@@ -2,7 +2,8 @@
 //! only in the step height or slab slope share everything else, and on a
 //! linear crossing the response is affine in that amount, so two kept
 //! simulations of a (vehicle, slab length, speed) — amount 0 and a
-//! reference amount — give every amount's signals as their weighted sum;
+//! reference amount; one on a level, rigid road, whose response at amount 0
+//! is identically zero — give every amount's signals as their weighted sum;
 //! only the post-processing (running RMS, extremes, and the frequency unless
 //! the amount-0 response is identically zero) is done per row. A row whose
 //! summed tire force goes below zero under unilateral contact (a wheel would
@@ -28,6 +29,7 @@ pub struct Basis {
     reference: f64,
     /// Neither run lifts a wheel under unilateral contact.
     linear: bool,
+    simulations: usize,
 }
 
 impl Basis {
@@ -51,14 +53,25 @@ impl Basis {
             c.approach = at(x);
             c.drive()
         };
-        let (m0, at_zero) = ev.evaluate_kept(&drive(0.0))?;
         let (m1, at_reference) = ev.evaluate_kept(&drive(reference))?;
+        let (zero_lifts, at_zero, simulations) = if super::allowable::level_and_rigid(&case) {
+            (false, at_reference.zeros(), 1)
+        } else {
+            let (m0, k0) = ev.evaluate_kept(&drive(0.0))?;
+            (m0.lift_off_unilateral(), k0, 2)
+        };
         Ok(Basis {
             at_zero,
             at_reference,
             reference,
-            linear: !m0.lift_off_unilateral() && !m1.lift_off_unilateral(),
+            linear: !zero_lifts && !m1.lift_off_unilateral(),
+            simulations,
         })
+    }
+
+    /// The simulations the basis took (1 on a level, rigid road, else 2).
+    pub fn simulations(&self) -> usize {
+        self.simulations
     }
 
     /// The memory the two runs take, bytes.

@@ -490,8 +490,9 @@ pub fn run_sweep(
                     .par_iter()
                     .map(|&i| {
                         on_evaluator(&slots, threads, &chunk[i - done].case, |ev| {
-                            simulations.fetch_add(2, Relaxed);
-                            Basis::of(plan, i, ev)
+                            let b = Basis::of(plan, i, ev)?;
+                            simulations.fetch_add(b.simulations(), Relaxed);
+                            Ok(b)
                         })
                     })
                     .collect()
