@@ -318,23 +318,26 @@ pub struct Kept {
     zero: bool,
     /// The run's vibration frequency, Hz.
     frequency_hz: f64,
+    /// The run's MTVV, m/s².
+    mtvv_m_s2: f64,
 }
 
 impl Kept {
     /// A run of the same drive whose every signal and event output is zero
-    /// (the response to a level, rigid road from static equilibrium).
+    /// (the response to a level, rigid road from static equilibrium). Its
+    /// signals are not stored: a zero run is never read, only its flag.
     pub fn zeros(&self) -> Kept {
-        let zero = |v: &Vec<f64>| vec![0.0; v.len()];
         Kept {
             n: self.n,
-            rider: zero(&self.rider),
-            filtered: self.filtered.iter().map(zero).collect(),
-            forces: self.forces.iter().map(zero).collect(),
-            event_outs: zero(&self.event_outs),
+            rider: Vec::new(),
+            filtered: vec![Vec::new(); self.filtered.len()],
+            forces: vec![Vec::new(); self.forces.len()],
+            event_outs: Vec::new(),
             events_s: self.events_s.clone(),
             unilateral: self.unilateral,
             zero: true,
             frequency_hz: 0.0,
+            mtvv_m_s2: 0.0,
         }
     }
 
@@ -476,9 +479,11 @@ impl Evaluator {
             unilateral: c.f_lin_min.is_some(),
             zero,
             frequency_hz: 0.0,
+            mtvv_m_s2: 0.0,
         };
         let m = self.metrics(n, None)?;
         kept.frequency_hz = m.frequency_hz;
+        kept.mtvv_m_s2 = m.mtvv_m_s2;
         Ok((m, kept))
     }
 
@@ -541,6 +546,10 @@ impl Evaluator {
                 Some(i) => &k.filtered[i],
                 None => &k.rider,
             }
+        }
+        if a.zero {
+            // Every trial is w·b: its MTVV is |w| times b's.
+            return crate::comfort::metrics::QuadraticRms::scaling(b.mtvv_m_s2);
         }
         let (wa, wb) = (pick(a, self.weighted_at), pick(b, self.weighted_at));
         let d: Vec<f64> = wb.iter().zip(wa).map(|(y, x)| y - x).collect();

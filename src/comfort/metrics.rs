@@ -116,7 +116,13 @@ impl RunningRms {
 /// (docs/model.md §5.1).
 #[derive(Debug, Clone)]
 pub struct QuadraticRms {
-    abc: Vec<[f64; 3]>,
+    /// The running means of `x0²`, `x0·d` and `d²` at every sample.
+    a: Vec<f64>,
+    b: Vec<f64>,
+    c: Vec<f64>,
+    /// The largest of `c` when `x0` is identically zero (then every
+    /// quadratic is `w²·C`, whose largest is `w²·max C`).
+    c_only: Option<f64>,
 }
 
 impl QuadraticRms {
@@ -125,7 +131,11 @@ impl QuadraticRms {
         let n = ((tau_s / dt_s).round() as usize).max(1);
         let f = dt_s / tau_s;
         let decay = (-dt_s / tau_s).exp();
-        let mut abc = Vec::with_capacity(x0.len());
+        let (mut a, mut b, mut c) = (
+            Vec::with_capacity(x0.len()),
+            Vec::with_capacity(x0.len()),
+            Vec::with_capacity(x0.len()),
+        );
         let mut sum = [0.0f64; 3];
         for k in 0..x0.len() {
             let p = [x0[k] * x0[k], x0[k] * d[k], d[k] * d[k]];
@@ -144,26 +154,64 @@ impl QuadraticRms {
                             sum[i] -= q[i];
                         }
                     }
-                    abc.push([sum[0] * f, sum[1] * f, sum[2] * f]);
+                    a.push(sum[0] * f);
+                    b.push(sum[1] * f);
+                    c.push(sum[2] * f);
                 }
                 Averaging::Exponential => {
                     for i in 0..3 {
                         sum[i] = sum[i] * decay + p[i] * f;
                     }
-                    abc.push(sum);
+                    a.push(sum[0]);
+                    b.push(sum[1]);
+                    c.push(sum[2]);
                 }
             }
         }
-        QuadraticRms { abc }
+        let c_only = (crate::reduce::max_abs(x0) == 0.0).then(|| {
+            c.iter()
+                .copied()
+                .fold(0.0, |m: f64, v| if v > m { v } else { m })
+        });
+        QuadraticRms { a, b, c, c_only }
     }
 
-    /// The MTVV of `x0 + w·d`, m/s².
+    /// The MTVV of `w·d` for a record `d` of MTVV `mtvv_m_s2` (x0 = 0):
+    /// `|w|·mtvv`.
+    pub fn scaling(mtvv_m_s2: f64) -> QuadraticRms {
+        QuadraticRms {
+            a: Vec::new(),
+            b: Vec::new(),
+            c: Vec::new(),
+            c_only: Some(mtvv_m_s2 * mtvv_m_s2),
+        }
+    }
+
+    /// The MTVV of `x0 + w·d`, m/s²: the largest quadratic in eight lanes
+    /// (the same operations, in the same order, at every sample).
     pub fn mtvv(&self, w: f64) -> f64 {
-        self.abc
-            .iter()
-            .map(|[a, b, c]| a + 2.0 * w * b + w * w * c)
-            .fold(0.0, f64::max)
-            .sqrt()
+        let (tw, ww) = (2.0 * w, w * w);
+        if let Some(c_max) = self.c_only {
+            // a = b = 0: each quadratic rounds to ww·c, monotone in c.
+            return (0.0f64 + ww * c_max).max(0.0).sqrt();
+        }
+        const L: usize = 8;
+        let (ra, ta) = self.a.as_chunks::<L>();
+        let (rb, tb) = self.b.as_chunks::<L>();
+        let (rc, tc) = self.c.as_chunks::<L>();
+        let mut m = [0.0f64; L];
+        for ((a, b), c) in ra.iter().zip(rb).zip(rc) {
+            for l in 0..L {
+                let v = a[l] + tw * b[l] + ww * c[l];
+                m[l] = if v > m[l] { v } else { m[l] };
+            }
+        }
+        let mut top = m.iter().copied().fold(0.0, f64::max);
+        for ((a, b), c) in ta.iter().zip(tb).zip(tc) {
+            let v = a + tw * b + ww * c;
+            top = if v > top { v } else { top };
+        }
+        top.sqrt()
     }
 }
 
@@ -403,21 +451,37 @@ mod tests {
     /// The quadratic form is the running RMS of the summed record.
     #[test]
     fn quadratic_rms_is_the_running_rms_of_the_sum() {
-        let x0: Vec<f64> = (0..3000).map(|k| (k as f64 * 0.013).sin()).collect();
-        let d: Vec<f64> = (0..3000)
+        // A non-zero x0, and x0 identically zero (the shortcut w²·max C);
+        // lengths off the lanes' width.
+        let d: Vec<f64> = (0..3003)
             .map(|k| 0.3 * (k as f64 * 0.041).cos() + 0.1)
             .collect();
+        for x0 in [
+            (0..3003)
+                .map(|k| (k as f64 * 0.013).sin())
+                .collect::<Vec<f64>>(),
+            vec![0.0; 3003],
+        ] {
+            check_quadratic(&x0, &d);
+        }
+    }
+
+    fn check_quadratic(x0: &[f64], d: &[f64]) {
         for av in [Averaging::Linear, Averaging::Exponential] {
-            let q = QuadraticRms::new(&x0, &d, av, 1.0, 1e-3);
+            let q = QuadraticRms::new(x0, d, av, 1.0, 1e-3);
             for w in [0.0, 0.7, -2.5, 11.0] {
                 let mut r = RunningRms::new(av, 1.0, 1e-3);
                 let direct = x0
                     .iter()
-                    .zip(&d)
+                    .zip(d)
                     .map(|(a, b)| r.push_mean_square(a + w * b))
                     .fold(0.0, f64::max)
                     .sqrt();
-                assert!((q.mtvv(w) / direct - 1.0).abs() < 1e-10, "{av:?} {w}");
+                let got = q.mtvv(w);
+                assert!(
+                    (got - direct).abs() <= 1e-10 * direct,
+                    "{av:?} {w}: {got} vs {direct}"
+                );
             }
         }
     }
