@@ -270,6 +270,26 @@ fn superposed_sweep_rows_equal_simulated_ones() {
     }
     .resolve()
     .unwrap();
+    // Roads not affine in the amount (a footprint's tabulated parabolas at
+    // a slab's kinks, a rolling wheel's path): a simulation each.
+    let footprint_slab = Scenario {
+        tire_envelope: Some("footprint".into()),
+        ..paper::case_two_slab()
+    }
+    .resolve()
+    .unwrap();
+    let rolling_step = Scenario {
+        tire_envelope: Some("rolling-circle".into()),
+        ..paper::case_one_step()
+    }
+    .resolve()
+    .unwrap();
+    let footprint_step = Scenario {
+        tire_envelope: Some("footprint".into()),
+        ..paper::case_one_step()
+    }
+    .resolve()
+    .unwrap();
     let slopes = vec![-0.012, 0.0, 0.004, 0.01, 0.03];
     let steps = vec![0.0, 0.01, 0.03, 0.05, 0.08];
     let speeds = vec![12.0, 25.0, 33.33];
@@ -306,6 +326,16 @@ fn superposed_sweep_rows_equal_simulated_ones() {
             true,
         ),
         (
+            "footprint step",
+            footprint_step,
+            Grid {
+                steps_m: steps.clone(),
+                speeds_m_s: speeds.clone(),
+                ..Default::default()
+            },
+            false,
+        ),
+        (
             "unilateral steps",
             unilateral_step,
             Grid {
@@ -316,6 +346,19 @@ fn superposed_sweep_rows_equal_simulated_ones() {
             true,
         ),
     ];
+    for (name, base, slab) in [
+        ("footprint slab", footprint_slab, true),
+        ("rolling-circle step", rolling_step, false),
+    ] {
+        let grid = Grid {
+            slab_slopes: if slab { slopes.clone() } else { Vec::new() },
+            steps_m: if slab { Vec::new() } else { steps.clone() },
+            speeds_m_s: speeds.clone(),
+            ..Default::default()
+        };
+        let (_, sims) = rows_of(&base, &grid, 2, &Task::Simulate);
+        assert_eq!(sims, grid.speeds_m_s.len() * 5, "{name}");
+    }
     for (name, base, grid, unilateral) in cases {
         let (fast, sims) = rows_of(&base, &grid, 2, &Task::Simulate);
         let (each, sims_each) = rows_of(&base, &grid, 2, &Task::SimulateEach);
@@ -396,6 +439,22 @@ fn superposition_equals_the_full_search() {
         );
         assert!((a / b - 1.0).abs() < 2e-4, "{name}: {a} vs {b}");
         assert!(fast.simulations < slow.simulations, "{name}");
+    }
+    // A footprint over a slab, a rolling wheel: not affine — the search.
+    for sc in [
+        Scenario {
+            tire_envelope: Some("footprint".into()),
+            ..paper::case_two_slab()
+        },
+        Scenario {
+            tire_envelope: Some("rolling-circle".into()),
+            ..paper::case_one_step()
+        },
+    ] {
+        let case = sc.resolve().unwrap();
+        let mut ev = evaluator(&case);
+        let a = solve(&case, &Criteria::default(), &mut ev).unwrap();
+        assert_eq!(a.method, "search", "{sc:?}");
     }
     // The default step: the rear wheel hops at the answer — the full search.
     let case = Scenario::default().resolve().unwrap();

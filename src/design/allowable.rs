@@ -613,6 +613,21 @@ pub fn level_and_rigid(case: &Case) -> bool {
         && case.background.is_none()
 }
 
+/// Whether the road `case`'s tires follow is exactly affine in the step or
+/// slope: a point contact, or a footprint over a step (the average of a
+/// jump is a straight ramp, so its tabulation does not change with the
+/// height). A footprint's parabolas at a slab's kinks are tabulated more
+/// finely the steeper the slope, and a rolling wheel's path is not linear
+/// in the road at all: those are searched on simulations.
+pub fn affine_in_amount(case: &Case) -> bool {
+    use crate::profile::envelope::Envelope;
+    match case.tire_envelope {
+        Envelope::Point => true,
+        Envelope::Footprint { .. } => matches!(case.approach, Approach::Step { .. }),
+        Envelope::RollingCircle { .. } => false,
+    }
+}
+
 /// Finds the allowable step (Case I) or slab slope (Case II) of `case`
 /// under `criteria`, using `ev` (built from `case.model()`) for every trial.
 ///
@@ -633,6 +648,10 @@ pub fn allowable(
         Unknown::SlabSlope => (0.005, 0.5, "slab slope"),
     };
     let drive_at = |x: f64| with_unknown(case, unknown, x).drive();
+    let opts = SearchOptions {
+        superposition: opts.superposition && affine_in_amount(case),
+        ..opts
+    };
     let s = solve(
         &Family {
             drive_at: &drive_at,

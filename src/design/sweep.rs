@@ -218,9 +218,20 @@ impl GridPlan {
     }
 
     /// Whether rows that differ only in the step or slope may be superposed
-    /// ([`super::superposed`]): a step or slab sweep with more than two amounts (two runs make every row).
+    /// ([`super::superposed`]): a step or slab sweep with more than two
+    /// amounts (two runs make every row) on a road affine in the amount
+    /// ([`super::allowable::affine_in_amount`]).
     pub fn superposable(&self) -> bool {
-        !self.keep_approach && self.amounts.len() > 2
+        let mut case = self.base.clone();
+        case.approach = if self.is_slab {
+            Approach::Slab {
+                slope: 0.0,
+                length_m: 1.0,
+            }
+        } else {
+            Approach::Step { step_m: 0.0 }
+        };
+        !self.keep_approach && self.amounts.len() > 2 && super::allowable::affine_in_amount(&case)
     }
 
     /// The step height or slab slope of point `index`, and the grid indices
