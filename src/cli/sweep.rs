@@ -45,8 +45,9 @@ pub(crate) struct SweepCmd {
     #[arg(long)]
     pub(crate) allowable: bool,
     /// Simulate every grid point (by default rows that differ only in the
-    /// step or slab slope are superposed from two simulations a speed where
-    /// the crossing is linear: the same numbers to rounding, much faster)
+    /// step or slab slope are superposed from two simulations a speed, one
+    /// on a level rigid road, where the crossing is linear: the same numbers
+    /// to rounding, much faster)
     #[arg(long)]
     pub(crate) simulate_each: bool,
     /// Output CSV (stdout without it)
