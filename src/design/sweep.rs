@@ -456,9 +456,7 @@ pub fn run_sweep(
 ) -> Result<usize> {
     use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
     let simulations = AtomicUsize::new(0);
-    // One evaluator per worker thread and vehicle for the whole sweep (a
-    // rayon split is not a thread: per-split evaluators were rebuilt hundreds
-    // of times); each worker locks only its own slot.
+    // Evaluator slots (see `on_evaluator`).
     let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
     let slots: Vec<std::sync::Mutex<Vec<(VehicleKind, Evaluator)>>> = (0..=threads)
         .map(|_| std::sync::Mutex::new(Vec::new()))
@@ -470,13 +468,25 @@ pub fn run_sweep(
     let mut superpose = *task == Task::Simulate && plan.superposable();
     let mut bases: std::collections::HashMap<(usize, usize, usize), Basis> =
         std::collections::HashMap::new();
+    if superpose {
+        // The first run pair tells what one costs in memory: too many speeds
+        // to hold a pair each, and every point is simulated instead.
+        let first = plan.point(0);
+        let b = on_evaluator(&slots, threads, &first.case, |ev| Basis::of(plan, 0, ev))?;
+        simulations.fetch_add(b.simulations(), Relaxed);
+        if b.bytes().saturating_mul(plan.speeds()) > MAX_BASIS_BYTES {
+            superpose = false;
+        } else {
+            bases.insert(plan.amount_and_rest(0).1, b);
+        }
+    }
     // Superposed blocks hold several amounts of every speed, and their rows
     // run grouped by (length, speed), so that a run pair is read from cache
     // for consecutive rows rather than from memory for each.
     let block = if superpose {
         block
             .max(1)
-            .max(plan.speeds().saturating_mul(16).min(1 << 16))
+            .max(plan.speeds().saturating_mul(16).min(1 << 14))
     } else {
         block.max(1)
     };
@@ -490,9 +500,10 @@ pub fn run_sweep(
             let (v, l, _) = rest(done);
             bases.retain(|&(bv, bl, _), _| (bv, bl) == (v, l));
             let mut missing: Vec<usize> = Vec::new();
+            let mut seen = std::collections::HashSet::new();
             for p in &chunk {
                 let key = rest(p.index);
-                if !bases.contains_key(&key) && !missing.iter().any(|&m| rest(m) == key) {
+                if !bases.contains_key(&key) && seen.insert(key) {
                     missing.push(p.index);
                 }
             }
@@ -513,14 +524,7 @@ pub fn run_sweep(
                 None => made(),
             };
             for (&i, b) in missing.iter().zip(made) {
-                let b = b?;
-                // Too many speeds to hold a run pair each: simulate every point.
-                if b.bytes().saturating_mul(plan.speeds()) > MAX_BASIS_BYTES {
-                    superpose = false;
-                    bases.clear();
-                    break;
-                }
-                bases.insert(rest(i), b);
+                bases.insert(rest(i), b?);
             }
         }
         let mut order: Vec<usize> = (0..chunk.len()).collect();
