@@ -66,10 +66,12 @@ pub struct RunMetrics {
 }
 
 impl RunMetrics {
-    /// Whether a wheel left the road under unilateral contact (the response
-    /// is then not affine in the road).
+    /// Whether a wheel leaves the road under unilateral contact (the
+    /// response is then not affine in the road): a take-off in a
+    /// simulation, or a linear tire force below zero in a superposed run
+    /// ([`Evaluator::combine`]), which records no contact events.
     pub fn lift_off_unilateral(&self) -> bool {
-        self.take_offs.iter().any(|&n| n > 0)
+        self.tire_contact == "unilateral" && self.lift_off
     }
 
     /// One sentence on the run's validity as to tire contact: which model,

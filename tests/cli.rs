@@ -877,23 +877,26 @@ fn assess_manifest_runs_every_row_and_reports_the_bad_ones() {
          badjoint,a.erd,abc,,\n",
     )
     .unwrap();
+    // The manifest at 100 km/h going down, written to `out` (CSV or DIR/).
+    let run = |out: &std::path::Path, extra: &[&str]| {
+        bin()
+            .args([
+                "assess",
+                "--manifest",
+                man.to_str().unwrap(),
+                "--speeds-kmh",
+                "100",
+                "--direction",
+                "down",
+                "--output",
+                out.to_str().unwrap(),
+            ])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
     let out = dir.join("results.csv");
-    let o = bin()
-        .args([
-            "assess",
-            "--manifest",
-            man.to_str().unwrap(),
-            "--speeds-kmh",
-            "100",
-            "--direction",
-            "down",
-            "--output",
-            out.to_str().unwrap(),
-            "--threads",
-            "2",
-        ])
-        .output()
-        .unwrap();
+    let o = run(&out, &["--threads", "2"]);
     assert_eq!(
         o.status.code(),
         Some(1),
@@ -944,20 +947,7 @@ fn assess_manifest_runs_every_row_and_reports_the_bad_ones() {
     assert_eq!(rem(&rows[0]), want);
     // Pages: one per bridge end and an index, sorted worst first.
     let pages = dir.join("pages/");
-    let o = bin()
-        .args([
-            "assess",
-            "--manifest",
-            man.to_str().unwrap(),
-            "--speeds-kmh",
-            "100",
-            "--direction",
-            "down",
-            "--output",
-            pages.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let o = run(&pages, &[]);
     assert_eq!(o.status.code(), Some(1));
     let index = std::fs::read_to_string(pages.join("index.html")).unwrap();
     let (b_at, a_at) = (index.find(">B</a>").unwrap(), index.find(">A</a>").unwrap());

@@ -120,8 +120,8 @@ pub struct QuadraticRms {
     a: Vec<f64>,
     b: Vec<f64>,
     c: Vec<f64>,
-    /// The largest of `c` when `x0` is identically zero (then every
-    /// quadratic is `w²·C`, whose largest is `w²·max C`).
+    /// The largest of `C` for a record scaled from one of known MTVV
+    /// ([`QuadraticRms::scaling`]: every quadratic is `w²·C`).
     c_only: Option<f64>,
 }
 
@@ -168,12 +168,12 @@ impl QuadraticRms {
                 }
             }
         }
-        let c_only = (crate::reduce::max_abs(x0) == 0.0).then(|| {
-            c.iter()
-                .copied()
-                .fold(0.0, |m: f64, v| if v > m { v } else { m })
-        });
-        QuadraticRms { a, b, c, c_only }
+        QuadraticRms {
+            a,
+            b,
+            c,
+            c_only: None,
+        }
     }
 
     /// The MTVV of `w·d` for a record `d` of MTVV `mtvv_m_s2` (x0 = 0):
@@ -192,8 +192,7 @@ impl QuadraticRms {
     pub fn mtvv(&self, w: f64) -> f64 {
         let (tw, ww) = (2.0 * w, w * w);
         if let Some(c_max) = self.c_only {
-            // a = b = 0: each quadratic rounds to ww·c, monotone in c.
-            return (0.0f64 + ww * c_max).max(0.0).sqrt();
+            return (ww * c_max).max(0.0).sqrt();
         }
         const L: usize = 8;
         let (ra, ta) = self.a.as_chunks::<L>();
@@ -451,8 +450,8 @@ mod tests {
     /// The quadratic form is the running RMS of the summed record.
     #[test]
     fn quadratic_rms_is_the_running_rms_of_the_sum() {
-        // A non-zero x0, and x0 identically zero (the shortcut w²·max C);
-        // lengths off the lanes' width.
+        // A non-zero x0, and x0 identically zero (also through the
+        // shortcut `scaling`, from d's own MTVV); lengths off the lanes' width.
         let d: Vec<f64> = (0..3003)
             .map(|k| 0.3 * (k as f64 * 0.041).cos() + 0.1)
             .collect();
@@ -477,11 +476,18 @@ mod tests {
                     .map(|(a, b)| r.push_mean_square(a + w * b))
                     .fold(0.0, f64::max)
                     .sqrt();
-                let got = q.mtvv(w);
-                assert!(
-                    (got - direct).abs() <= 1e-10 * direct,
-                    "{av:?} {w}: {got} vs {direct}"
-                );
+                let mut got = vec![q.mtvv(w)];
+                if x0.iter().all(|&v| v == 0.0) {
+                    let mut r = RunningRms::new(av, 1.0, 1e-3);
+                    let of_d = d.iter().map(|&v| r.push_mean_square(v)).fold(0.0, f64::max);
+                    got.push(QuadraticRms::scaling(of_d.sqrt()).mtvv(w));
+                }
+                for got in got {
+                    assert!(
+                        (got - direct).abs() <= 1e-10 * direct,
+                        "{av:?} {w}: {got} vs {direct}"
+                    );
+                }
             }
         }
     }

@@ -273,7 +273,17 @@ impl Default for SearchOptions {
     }
 }
 
-fn with_unknown(case: &Case, unknown: Unknown, x: f64) -> Case {
+/// The search range of an unknown: the first trial above 0 (whose doubling
+/// brackets the root), the largest value tried, and its name in messages.
+pub(crate) fn search_range(unknown: Unknown) -> (f64, f64, &'static str) {
+    match unknown {
+        Unknown::Step => (0.01, 1.0, "step"),
+        Unknown::SlabSlope => (0.005, 0.5, "slab slope"),
+    }
+}
+
+/// `case` with its step or slab slope set to `x`.
+pub(crate) fn with_unknown(case: &Case, unknown: Unknown, x: f64) -> Case {
     let mut c = case.clone();
     c.approach = match (unknown, &case.approach) {
         (Unknown::Step, _) => Approach::Step { step_m: x },
@@ -546,10 +556,7 @@ pub fn solve(
             }
             let m = ev.combine(&k0, &k1, x / first)?;
             let (g, governing) = criteria.margin(&m);
-            // Under unilateral contact a summed force below zero means a
-            // wheel would leave the road at x: not linear there.
-            let lifts = m.lift_off && m.tire_contact == "unilateral";
-            if (g - predicted).abs() <= 1e-9 && !lifts {
+            if (g - predicted).abs() <= 1e-9 && !m.lift_off_unilateral() {
                 return Ok(Solution {
                     x,
                     governing,
@@ -643,10 +650,7 @@ pub fn allowable(
     opts: SearchOptions,
 ) -> Result<Allowable> {
     let unknown = unknown_of(case)?;
-    let (first, bound, what) = match unknown {
-        Unknown::Step => (0.01, 1.0, "step"),
-        Unknown::SlabSlope => (0.005, 0.5, "slab slope"),
-    };
+    let (first, bound, what) = search_range(unknown);
     let drive_at = |x: f64| with_unknown(case, unknown, x).drive();
     let opts = SearchOptions {
         superposition: opts.superposition && affine_in_amount(case),

@@ -10,14 +10,10 @@
 //! leave the road: not linear) is simulated instead, as is every row of a
 //! (vehicle, length, speed) whose own two runs lift a wheel.
 
-use super::sweep::GridPlan;
+use super::allowable::{level_and_rigid, search_range, unknown_of, with_unknown};
 use crate::error::Result;
 use crate::ride::{Evaluator, Kept, RunMetrics};
-use crate::scenario::Approach;
-
-/// The reference amounts: those of the allowable search's first trial.
-const REFERENCE_STEP_M: f64 = 0.01;
-const REFERENCE_SLOPE: f64 = 0.005;
+use crate::scenario::{Approach, Case};
 
 /// Most memory the kept runs of one sweep may hold (two runs per speed).
 pub const MAX_BASIS_BYTES: usize = 512 << 20;
@@ -33,28 +29,14 @@ pub struct Basis {
 }
 
 impl Basis {
-    /// Simulates the grid point `index`'s (vehicle, length, speed) at
-    /// amount 0 and at the reference amount.
-    pub fn of(plan: &GridPlan, index: usize, ev: &mut Evaluator) -> Result<Basis> {
-        let case = plan.point(index).case;
-        let (reference, at) = match case.approach {
-            Approach::Slab { length_m, .. } => (
-                REFERENCE_SLOPE,
-                Box::new(move |x: f64| Approach::Slab { slope: x, length_m })
-                    as Box<dyn Fn(f64) -> Approach>,
-            ),
-            _ => (
-                REFERENCE_STEP_M,
-                Box::new(|x: f64| Approach::Step { step_m: x }) as Box<dyn Fn(f64) -> Approach>,
-            ),
-        };
-        let drive = |x: f64| {
-            let mut c = case.clone();
-            c.approach = at(x);
-            c.drive()
-        };
+    /// Simulates the (vehicle, length, speed) of `case` at amount 0 and at
+    /// the reference amount (the allowable search's first trial).
+    pub fn of(case: &Case, ev: &mut Evaluator) -> Result<Basis> {
+        let unknown = unknown_of(case)?;
+        let reference = search_range(unknown).0;
+        let drive = |x: f64| with_unknown(case, unknown, x).drive();
         let (m1, at_reference) = ev.evaluate_kept(&drive(reference))?;
-        let (zero_lifts, at_zero, simulations) = if super::allowable::level_and_rigid(&case) {
+        let (zero_lifts, at_zero, simulations) = if level_and_rigid(case) {
             (false, at_reference.zeros(), 1)
         } else {
             let (m0, k0) = ev.evaluate_kept(&drive(0.0))?;
@@ -79,24 +61,21 @@ impl Basis {
         self.at_zero.bytes() + self.at_reference.bytes()
     }
 
-    /// The metrics of grid point `index` (whose amount is `amount`) and
-    /// the simulations they took: the superposed runs where that is exact
-    /// (0), else a simulation of its own (1).
-    pub fn metrics(
-        &self,
-        plan: &GridPlan,
-        index: usize,
-        amount: f64,
-        ev: &mut Evaluator,
-    ) -> Result<(RunMetrics, usize)> {
-        if self.linear {
+    /// The metrics of `case` (this basis's vehicle, length and speed at its
+    /// own step or slope) and the simulations they took: the superposed
+    /// runs where that is exact (0), else a simulation of its own (1).
+    pub fn metrics(&self, case: &Case, ev: &mut Evaluator) -> Result<(RunMetrics, usize)> {
+        let amount = match case.approach {
+            Approach::Step { step_m } => step_m,
+            Approach::Slab { slope, .. } => slope,
+            Approach::Profile(..) => f64::NAN,
+        };
+        if self.linear && amount.is_finite() {
             let m = ev.combine(&self.at_zero, &self.at_reference, amount / self.reference)?;
-            // Under unilateral contact a summed force below zero means a
-            // wheel would leave the road (the margin of the linear forces).
-            if !(m.lift_off && m.tire_contact == "unilateral") {
+            if !m.lift_off_unilateral() {
                 return Ok((m, 0));
             }
         }
-        Ok((ev.evaluate(&plan.point(index).case.drive())?, 1))
+        Ok((ev.evaluate(&case.drive())?, 1))
     }
 }

@@ -222,26 +222,20 @@ impl GridPlan {
     /// amounts (two runs make every row) on a road affine in the amount
     /// ([`super::allowable::affine_in_amount`]).
     pub fn superposable(&self) -> bool {
-        let mut case = self.base.clone();
-        case.approach = if self.is_slab {
-            Approach::Slab {
-                slope: 0.0,
-                length_m: 1.0,
-            }
-        } else {
-            Approach::Step { step_m: 0.0 }
-        };
-        !self.keep_approach && self.amounts.len() > 2 && super::allowable::affine_in_amount(&case)
+        // Every point shares the base's envelope and kind of approach.
+        !self.keep_approach
+            && self.amounts.len() > 2
+            && super::allowable::affine_in_amount(&self.base)
     }
 
-    /// The step height or slab slope of point `index`, and the grid indices
-    /// of everything else: (vehicle, slab length, speed).
-    pub fn amount_and_rest(&self, index: usize) -> (f64, (usize, usize, usize)) {
+    /// The grid indices of point `index` but its step or slope: (vehicle,
+    /// slab length, speed).
+    pub fn rest_of(&self, index: usize) -> (usize, usize, usize) {
         let ns = self.speeds_m_s.len();
         let (speed, i) = (index % ns, index / ns);
-        let (amount, i) = (i % self.amounts.len(), i / self.amounts.len());
+        let i = i / self.amounts.len();
         let (length, vehicle) = (i % self.lengths_m.len(), i / self.lengths_m.len());
-        (self.amounts[amount], (vehicle, length, speed))
+        (vehicle, length, speed)
     }
 
     /// The number of speeds.
@@ -472,12 +466,14 @@ pub fn run_sweep(
         // The first run pair tells what one costs in memory: too many speeds
         // to hold a pair each, and every point is simulated instead.
         let first = plan.point(0);
-        let b = on_evaluator(&slots, threads, &first.case, |ev| Basis::of(plan, 0, ev))?;
+        let b = on_evaluator(&slots, threads, &first.case, |ev| {
+            Basis::of(&first.case, ev)
+        })?;
         simulations.fetch_add(b.simulations(), Relaxed);
         if b.bytes().saturating_mul(plan.speeds()) > MAX_BASIS_BYTES {
             superpose = false;
         } else {
-            bases.insert(plan.amount_and_rest(0).1, b);
+            bases.insert(plan.rest_of(0), b);
         }
     }
     // Superposed blocks hold several amounts of every speed, and their rows
@@ -496,7 +492,7 @@ pub fn run_sweep(
         chunk.clear();
         chunk.extend((done..(done + block).min(plan.len())).map(|i| plan.point(i)));
         if superpose {
-            let rest = |i: usize| plan.amount_and_rest(i).1;
+            let rest = |i: usize| plan.rest_of(i);
             let (v, l, _) = rest(done);
             bases.retain(|&(bv, bl, _), _| (bv, bl) == (v, l));
             let mut missing: Vec<usize> = Vec::new();
@@ -512,7 +508,7 @@ pub fn run_sweep(
                     .par_iter()
                     .map(|&i| {
                         on_evaluator(&slots, threads, &chunk[i - done].case, |ev| {
-                            let b = Basis::of(plan, i, ev)?;
+                            let b = Basis::of(&chunk[i - done].case, ev)?;
                             simulations.fetch_add(b.simulations(), Relaxed);
                             Ok(b)
                         })
@@ -529,7 +525,7 @@ pub fn run_sweep(
         }
         let mut order: Vec<usize> = (0..chunk.len()).collect();
         if superpose {
-            order.sort_by_key(|&j| (plan.amount_and_rest(chunk[j].index).1, j));
+            order.sort_by_key(|&j| (plan.rest_of(chunk[j].index), j));
         }
         let solve = || -> Vec<(usize, Result<Outcome>)> {
             order
@@ -540,8 +536,7 @@ pub fn run_sweep(
                     let c = &p.case;
                     let outcome = on_evaluator(&slots, threads, c, |ev| match task {
                         Task::Simulate if superpose => {
-                            let (amount, key) = plan.amount_and_rest(p.index);
-                            let (m, sims) = bases[&key].metrics(plan, p.index, amount, ev)?;
+                            let (m, sims) = bases[&plan.rest_of(p.index)].metrics(c, ev)?;
                             simulations.fetch_add(sims, Relaxed);
                             Ok(Outcome::Run(m))
                         }
