@@ -830,36 +830,17 @@ fn assess_contract() {
         "bridge side of the joint",
     );
     run_err(&["assess", "--input", &be], "--joint");
-    run_err(
-        &[
-            "assess",
-            "--input",
-            &be,
-            "--joint",
-            "100",
-            "--settlement-rate",
-            "fast",
-        ],
-        "--settlement-rate",
-    );
-    run_err(
-        &[
-            "assess", "--input", &be, "--joint", "100", "--output", "x.txt",
-        ],
-        "--output",
-    );
-    run_err(
-        &[
-            "assess",
-            "--input",
-            &be,
-            "--joint",
-            "100",
-            "--tire-envelope",
-            "rolling-circle",
-        ],
-        "--tire-envelope",
-    );
+    // Bad values of a flag at a valid joint: the flag is named.
+    for (flag, value) in [
+        ("--settlement-rate", "fast"),
+        ("--output", "x.txt"),
+        ("--tire-envelope", "rolling-circle"),
+    ] {
+        run_err(
+            &["assess", "--input", &be, "--joint", "100", flag, value],
+            flag,
+        );
+    }
 }
 
 #[test]
