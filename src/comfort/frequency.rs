@@ -24,7 +24,7 @@ const SEGMENTS: usize = 4;
 /// Returns L.
 fn interleave(x: &[f64], mean: f64, lanes: &mut Vec<f64>) -> usize {
     let seg = x.len().div_ceil(SEGMENTS);
-    lanes.clear();
+    // Every entry is written below: only a longer buffer is filled first.
     lanes.resize(seg * SEGMENTS, 0.0);
     let (rows, _) = lanes.as_chunks_mut::<SEGMENTS>();
     // Rows where every segment has a sample: four streams in, one out.
@@ -38,9 +38,7 @@ fn interleave(x: &[f64], mean: f64, lanes: &mut Vec<f64>) -> usize {
     // The rows after the last segment's end.
     for (i, row) in rows.iter_mut().enumerate().skip(full) {
         for (s, v) in row.iter_mut().enumerate() {
-            if let Some(u) = x.get(s * seg + i) {
-                *v = u - mean;
-            }
+            *v = x.get(s * seg + i).map_or(0.0, |u| u - mean);
         }
     }
     seg
