@@ -1,12 +1,13 @@
 //! A fixed amount of work for `valgrind --tool=callgrind`, whose instruction
 //! counts repeat exactly (wall-clock medians on a shared VM drift 20–50 %):
 //! 300 Case II metric runs (Wk, no MSDV), then 30 allowable searches of
-//! Case I with the MSDV on (Wk and Wf in the state space), then a Case II
+//! Case I with the MSDV on (Wk and Wf in the state space), 30 of Case II on
+//! a compliant roadway (k = 6e6 N/m, superposition), then a Case II
 //! sweep of 10 speeds × 100 slab slopes on one thread (superposed rows).
 //!
 //! `cargo build --release --example instruction_count &&
 //!  valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/instruction_count`
-//! (give `case-two`, `allowable` or `sweep` to run one part only).
+//! (give `case-two`, `allowable`, `compliant` or `sweep` to run one part only).
 
 use bridgebump::design::{Criteria, SearchOptions, allowable};
 use bridgebump::paper;
@@ -37,6 +38,25 @@ fn main() -> Result<(), bridgebump::Error> {
             u = a.allowable_step_m.unwrap_or(f64::NAN);
         }
         println!("case I: 30 allowable searches, step {:.4} mm", u * 1e3);
+    }
+    if which.is_empty() || which == "compliant" {
+        let sc = bridgebump::scenario::Scenario {
+            roadway_stiffness_n_m: Some(6e6),
+            ..paper::case_two_slab()
+        };
+        let case = sc.resolve()?;
+        let mut ev = case.evaluator(false)?;
+        let mut u = 0.0;
+        for _ in 0..30 {
+            let a = allowable(
+                &case,
+                &Criteria::default(),
+                &mut ev,
+                SearchOptions::default(),
+            )?;
+            u = a.allowable_slope.unwrap_or(f64::NAN);
+        }
+        println!("case II compliant: 30 allowable searches, slope {u:.6}");
     }
     if which.is_empty() || which == "sweep" {
         use bridgebump::design::{Grid, Outcome, Task, run_sweep};
