@@ -131,40 +131,45 @@ impl QuadraticRms {
         let n = ((tau_s / dt_s).round() as usize).max(1);
         let f = dt_s / tau_s;
         let decay = (-dt_s / tau_s).exp();
-        let (mut a, mut b, mut c) = (
-            Vec::with_capacity(x0.len()),
-            Vec::with_capacity(x0.len()),
-            Vec::with_capacity(x0.len()),
-        );
+        let len = x0.len().min(d.len());
+        let (x0, d) = (&x0[..len], &d[..len]);
+        let (mut a, mut b, mut c) = (vec![0.0; len], vec![0.0; len], vec![0.0; len]);
+        let products = |x: f64, y: f64| [x * x, x * y, y * y];
         let mut sum = [0.0f64; 3];
-        for k in 0..x0.len() {
-            let p = [x0[k] * x0[k], x0[k] * d[k], d[k] * d[k]];
-            match averaging {
-                Averaging::Linear => {
+        // The same operations in the same order at every sample as one
+        // running mean each (the window's first n samples add only).
+        match averaging {
+            Averaging::Linear => {
+                let head = n.min(len);
+                let (ah, at) = a.split_at_mut(head);
+                let (bh, bt) = b.split_at_mut(head);
+                let (ch, ct) = c.split_at_mut(head);
+                let (new_h, new_t) = (x0.iter().zip(d), x0[head..].iter().zip(&d[head..]));
+                for (((ak, bk), ck), (&x, &y)) in ah.iter_mut().zip(bh).zip(ch).zip(new_h) {
+                    let p = products(x, y);
                     for i in 0..3 {
                         sum[i] += p[i];
                     }
-                    if k >= n {
-                        let q = [
-                            x0[k - n] * x0[k - n],
-                            x0[k - n] * d[k - n],
-                            d[k - n] * d[k - n],
-                        ];
-                        for i in 0..3 {
-                            sum[i] -= q[i];
-                        }
-                    }
-                    a.push(sum[0] * f);
-                    b.push(sum[1] * f);
-                    c.push(sum[2] * f);
+                    (*ak, *bk, *ck) = (sum[0] * f, sum[1] * f, sum[2] * f);
                 }
-                Averaging::Exponential => {
+                let tail = at.iter_mut().zip(bt).zip(ct).zip(new_t);
+                for ((((ak, bk), ck), (&x, &y)), (&xo, &yo)) in tail.zip(x0.iter().zip(d)) {
+                    let (p, q) = (products(x, y), products(xo, yo));
+                    for i in 0..3 {
+                        sum[i] += p[i];
+                        sum[i] -= q[i];
+                    }
+                    (*ak, *bk, *ck) = (sum[0] * f, sum[1] * f, sum[2] * f);
+                }
+            }
+            Averaging::Exponential => {
+                let outs = a.iter_mut().zip(b.iter_mut()).zip(c.iter_mut());
+                for (((ak, bk), ck), (&x, &y)) in outs.zip(x0.iter().zip(d)) {
+                    let p = products(x, y);
                     for i in 0..3 {
                         sum[i] = sum[i] * decay + p[i] * f;
                     }
-                    a.push(sum[0]);
-                    b.push(sum[1]);
-                    c.push(sum[2]);
+                    (*ak, *bk, *ck) = (sum[0], sum[1], sum[2]);
                 }
             }
         }
