@@ -97,3 +97,44 @@ fn run_step_50mm(bencher: divan::Bencher, contact: &str) {
     let mut ev = case.evaluator(false).unwrap();
     bencher.bench_local(|| divan::black_box(ev.evaluate(&drive).unwrap().mtvv_m_s2));
 }
+
+/// The modal kernel alone (`modal::run`): 8 000 steps of Case II's size
+/// (20 modal states, 4 outputs) in blocks of 256 as the solver runs them, on
+/// a stable synthetic step (complex pairs of modulus 0.999).
+#[divan::bench]
+fn modal_kernel_8000_steps(bencher: divan::Bencher) {
+    use bridgebump::solver::modal::{self, AffineOutputs, ModalOutputs, ModalStep};
+    use nalgebra::DMatrix;
+    let np = 20;
+    let (mut alpha, mut beta) = (vec![0.0; np], vec![0.0; np]);
+    for p in (0..np).step_by(2) {
+        let th = 0.01 * (p + 1) as f64;
+        (alpha[p], alpha[p + 1]) = (0.999 * th.cos(), 0.999 * th.cos());
+        (beta[p], beta[p + 1]) = (-0.999 * th.sin(), 0.999 * th.sin());
+    }
+    let step = ModalStep {
+        alpha,
+        beta,
+        g0: DMatrix::zeros(np, 2),
+        g1: DMatrix::zeros(np, 2),
+    };
+    let outs = ModalOutputs::new(&DMatrix::from_fn(4, np, |r, c| (r + c) as f64 * 0.1));
+    let (a, d) = ([0.1; 4], [1e-3; 4]);
+    let ds = vec![1e-6; np];
+    let block = 256;
+    let mut y = vec![0.0; block * 4 + 8];
+    bencher.bench_local(|| {
+        let mut zeta = vec![1.0; np];
+        let mut s = vec![0.0; np];
+        for b in 0..8000_usize.div_ceil(block) {
+            let m = (8000 - block * b).min(block);
+            let affine = AffineOutputs {
+                a: &a,
+                d: &d,
+                j0: 1.0,
+            };
+            modal::run(&step, &outs, &mut zeta, &mut s, &ds, affine, 4, m, &mut y);
+        }
+        divan::black_box(y[5])
+    });
+}
