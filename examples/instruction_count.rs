@@ -9,7 +9,7 @@
 //!  valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/instruction_count`
 //! (give `case-two`, `allowable`, `compliant` or `sweep` to run one part only).
 
-use bridgebump::design::{Criteria, SearchOptions, allowable};
+use bridgebump::design::{Allowable, Criteria, SearchOptions, allowable};
 use bridgebump::paper;
 
 fn main() -> Result<(), bridgebump::Error> {
@@ -25,18 +25,8 @@ fn main() -> Result<(), bridgebump::Error> {
         println!("case II: 300 runs, MTVV {mtvv:.6} m/s²");
     }
     if which.is_empty() || which == "allowable" {
-        let case = paper::case_one_step().resolve()?;
-        let mut ev = case.evaluator(true)?;
-        let mut u = 0.0;
-        for _ in 0..30 {
-            let a = allowable(
-                &case,
-                &Criteria::default(),
-                &mut ev,
-                SearchOptions::default(),
-            )?;
-            u = a.allowable_step_m.unwrap_or(f64::NAN);
-        }
+        let a = searches(&paper::case_one_step().resolve()?, true)?;
+        let u = a.allowable_step_m.unwrap_or(f64::NAN);
         println!("case I: 30 allowable searches, step {:.4} mm", u * 1e3);
     }
     if which.is_empty() || which == "compliant" {
@@ -44,18 +34,8 @@ fn main() -> Result<(), bridgebump::Error> {
             roadway_stiffness_n_m: Some(6e6),
             ..paper::case_two_slab()
         };
-        let case = sc.resolve()?;
-        let mut ev = case.evaluator(false)?;
-        let mut u = 0.0;
-        for _ in 0..30 {
-            let a = allowable(
-                &case,
-                &Criteria::default(),
-                &mut ev,
-                SearchOptions::default(),
-            )?;
-            u = a.allowable_slope.unwrap_or(f64::NAN);
-        }
+        let a = searches(&sc.resolve()?, false)?;
+        let u = a.allowable_slope.unwrap_or(f64::NAN);
         println!("case II compliant: 30 allowable searches, slope {u:.6}");
     }
     if which.is_empty() || which == "sweep" {
@@ -91,4 +71,20 @@ fn main() -> Result<(), bridgebump::Error> {
         );
     }
     Ok(())
+}
+
+/// 30 allowable searches of `case` on the default criteria (the MSDV's Wf
+/// in the state space with `msdv`); the last answer.
+fn searches(case: &bridgebump::scenario::Case, msdv: bool) -> Result<Allowable, bridgebump::Error> {
+    let mut ev = case.evaluator(msdv)?;
+    let mut last = None;
+    for _ in 0..30 {
+        last = Some(allowable(
+            case,
+            &Criteria::default(),
+            &mut ev,
+            SearchOptions::default(),
+        )?);
+    }
+    Ok(last.expect("30 searches ran"))
 }
