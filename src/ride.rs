@@ -162,39 +162,66 @@ impl Collector {
         }
     }
 
-    /// The largest (`sign` = 1) or smallest (−1) dynamic force of tire `i`:
-    /// the sampled extreme refined by the parabola through it and its two
-    /// neighbours (error O(dt⁴) for a smooth force; skipped where a
-    /// breakpoint lies between the neighbours, whose one-sided limits are
-    /// counted exactly instead), and the breakpoint limits. `sampled`: the
-    /// extremes of the tire's samples ([`crate::reduce::extremes`]).
+    /// The largest (`sign` = 1) or smallest (−1) dynamic force of tire `i`
+    /// ([`force_extreme`] of its samples, event outputs and breakpoints).
     fn extreme(&self, i: usize, sign: f64, sampled: Option<crate::reduce::Extremes>) -> f64 {
-        let f = &self.forces[i];
-        let nt = self.forces.len();
-        let at_events = self
-            .event_outs
-            .chunks_exact(1 + nt)
-            .fold(f64::NEG_INFINITY, |m, e| m.max(sign * e[1 + i]));
-        // The extreme sample and its first index.
-        let Some(e) = sampled else {
-            return sign * at_events;
+        let r = Record {
+            forces: &self.forces,
+            event_outs: &self.event_outs,
+            events_s: &self.events_s,
+            dt_s: self.dt_s,
         };
-        let k = if sign > 0.0 { e.at_max } else { e.at_min };
-        let mut best = sign * f[k];
-        if k > 0 && k + 1 < f.len() {
-            let (t0, t1) = ((k - 1) as f64 * self.dt_s, (k + 1) as f64 * self.dt_s);
-            let kink = self.events_s.iter().any(|&t| t > t0 && t < t1);
-            let (y0, y1, y2) = (sign * f[k - 1], sign * f[k], sign * f[k + 1]);
-            let curv = y0 - 2.0 * y1 + y2;
-            if !kink && curv < 0.0 {
-                let delta = 0.5 * (y0 - y2) / curv;
-                if delta.abs() <= 1.0 {
-                    best = best.max(y1 - 0.25 * (y0 - y2) * delta);
-                }
+        force_extreme(&r, i, sign, sampled)
+    }
+}
+
+/// A run's tire forces as [`force_extreme`] reads them (a collector's, or a
+/// kept run's).
+struct Record<'a> {
+    forces: &'a [Vec<f64>],
+    /// Rider acceleration and tire forces at every event instant.
+    event_outs: &'a [f64],
+    events_s: &'a [f64],
+    dt_s: f64,
+}
+
+/// The largest (`sign` = 1) or smallest (−1) dynamic force of tire `i`:
+/// the sampled extreme refined by the parabola through it and its two
+/// neighbours (error O(dt⁴) for a smooth force; skipped where a
+/// breakpoint lies between the neighbours, whose one-sided limits are
+/// counted exactly instead), and the breakpoint limits. `sampled`: the
+/// extremes of the tire's samples ([`crate::reduce::extremes`]).
+fn force_extreme(
+    r: &Record<'_>,
+    i: usize,
+    sign: f64,
+    sampled: Option<crate::reduce::Extremes>,
+) -> f64 {
+    let f = &r.forces[i];
+    let nt = r.forces.len();
+    let at_events = r
+        .event_outs
+        .chunks_exact(1 + nt)
+        .fold(f64::NEG_INFINITY, |m, e| m.max(sign * e[1 + i]));
+    // The extreme sample and its first index.
+    let Some(e) = sampled else {
+        return sign * at_events;
+    };
+    let k = if sign > 0.0 { e.at_max } else { e.at_min };
+    let mut best = sign * f[k];
+    if k > 0 && k + 1 < f.len() {
+        let (t0, t1) = ((k - 1) as f64 * r.dt_s, (k + 1) as f64 * r.dt_s);
+        let kink = r.events_s.iter().any(|&t| t > t0 && t < t1);
+        let (y0, y1, y2) = (sign * f[k - 1], sign * f[k], sign * f[k + 1]);
+        let curv = y0 - 2.0 * y1 + y2;
+        if !kink && curv < 0.0 {
+            let delta = 0.5 * (y0 - y2) / curv;
+            if delta.abs() <= 1.0 {
+                best = best.max(y1 - 0.25 * (y0 - y2) * delta);
             }
         }
-        sign * best.max(at_events)
     }
+    sign * best.max(at_events)
 }
 
 impl Collector {
@@ -322,6 +349,24 @@ pub struct Kept {
     frequency_hz: f64,
     /// The run's MTVV, m/s².
     mtvv_m_s2: f64,
+    /// Sampling interval, s.
+    dt_s: f64,
+    /// The run's metrics (`None` for a zero run) and, made on first use,
+    /// its dynamic force extremes: what the metrics of `w` times this run
+    /// are made of ([`Evaluator::combine`] with a zero first run).
+    metrics: Option<Box<RunMetrics>>,
+    scalable: std::sync::OnceLock<Option<Scalable>>,
+}
+
+/// A kept run's metrics with the dynamic force extremes they came from
+/// (N, per tire): `[min, max]` with the parabola through a sampled extreme
+/// (the tire-force columns of [`RunMetrics`] before the static load is added
+/// and a unilateral tire's minimum is clamped), and `[min, max]` over the
+/// samples and event outputs alone (a unilateral tire's smallest `F_lin`).
+#[derive(Debug, Clone)]
+struct Scalable {
+    refined: Vec<[f64; 2]>,
+    sampled: Vec<[f64; 2]>,
 }
 
 impl Kept {
@@ -340,7 +385,41 @@ impl Kept {
             zero: true,
             frequency_hz: 0.0,
             mtvv_m_s2: 0.0,
+            dt_s: self.dt_s,
+            metrics: None,
+            scalable: std::sync::OnceLock::new(),
         }
+    }
+
+    /// The run's metrics and dynamic force extremes, when it has metrics
+    /// and no wheel took off (scaling is then exact).
+    fn scalable(&self) -> Option<(&RunMetrics, &Scalable)> {
+        let m = self.metrics.as_deref()?;
+        if self.zero || m.take_offs.iter().any(|&t| t > 0) {
+            return None;
+        }
+        let sc = self.scalable.get_or_init(|| {
+            let r = Record {
+                forces: &self.forces,
+                event_outs: &self.event_outs,
+                events_s: &self.events_s,
+                dt_s: self.dt_s,
+            };
+            let nt = self.forces.len();
+            let (mut refined, mut sampled) = (Vec::new(), Vec::new());
+            for (i, f) in self.forces.iter().enumerate() {
+                let e = crate::reduce::extremes(f);
+                refined.push([force_extreme(&r, i, -1.0, e), force_extreme(&r, i, 1.0, e)]);
+                // The samples' extremes (in lanes), then the event outputs'.
+                let mut range = e.map_or([f64::INFINITY, f64::NEG_INFINITY], |e| [e.min, e.max]);
+                for ev in self.event_outs.chunks_exact(1 + nt) {
+                    range = [range[0].min(ev[1 + i]), range[1].max(ev[1 + i])];
+                }
+                sampled.push(range);
+            }
+            Some(Scalable { refined, sampled })
+        });
+        Some((m, sc.as_ref()?))
     }
 
     /// Whether every signal and event output is exactly zero.
@@ -482,20 +561,78 @@ impl Evaluator {
             zero,
             frequency_hz: 0.0,
             mtvv_m_s2: 0.0,
+            dt_s: self.model.dt_s,
+            metrics: None,
+            scalable: std::sync::OnceLock::new(),
         };
         let m = self.metrics(n, None)?;
         kept.frequency_hz = m.frequency_hz;
         kept.mtvv_m_s2 = m.mtvv_m_s2;
+        kept.metrics = Some(Box::new(m.clone()));
         Ok((m, kept))
+    }
+
+    /// The metrics of `w·b` (w ≠ 0) from b's own (docs/model.md §5.2):
+    /// every comfort metric scales by |w| (the MTVV's instant, the crest
+    /// factor and the frequency stay), a tire's dynamic extremes by w (its
+    /// maximum and minimum exchanged for w < 0). `None` when b keeps no
+    /// metrics (a zero run, or one with take-offs) or a value would not be
+    /// finite (the summed signals then give the error).
+    fn scaled(b: &Kept, w: f64) -> Option<RunMetrics> {
+        if w == 0.0 || !w.is_finite() {
+            return None;
+        }
+        let (bm, sc) = b.scalable()?;
+        let mut m = bm.clone();
+        let s = w.abs();
+        let (lo, hi) = if w > 0.0 { (0, 1) } else { (1, 0) };
+        let unilateral = b.unilateral;
+        let mut f_lin_min = Vec::with_capacity(sc.refined.len());
+        for (i, (r, q)) in sc.refined.iter().zip(&sc.sampled).enumerate() {
+            let p = m.tire_static_force_n[i];
+            m.tire_max_force_n[i] = p + w * r[hi];
+            let tmin = p + w * r[lo];
+            m.tire_min_force_n[i] = if unilateral { tmin.max(0.0) } else { tmin };
+            f_lin_min.push(if unilateral { p + w * q[lo] } else { tmin });
+        }
+        m.max_tire_force_n = m
+            .tire_max_force_n
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        m.contact_margin = f_lin_min
+            .iter()
+            .zip(&m.tire_static_force_n)
+            .map(|(f, p)| f / p)
+            .fold(f64::INFINITY, f64::min);
+        m.lift_off = m.contact_margin < 0.0;
+        m.peak_rider_acceleration_m_s2 *= s;
+        m.mtvv_m_s2 *= s;
+        m.rms_m_s2 *= s;
+        m.vdv_m_s1_75 *= s;
+        m.msdv_m_s1_5 = m.msdv_m_s1_5.map(|v| v * s);
+        m.comfort = comfort_band(m.mtvv_m_s2);
+        let finite = [m.mtvv_m_s2, m.rms_m_s2, m.vdv_m_s1_75, m.max_tire_force_n]
+            .iter()
+            .chain(&m.tire_min_force_n)
+            .all(|v| v.is_finite());
+        finite.then_some(m)
     }
 
     /// The metrics of the response `a + w·(b − a)` of two kept runs of the
     /// same drive but for one road amplitude (docs/model.md §5.1): exact when
     /// the response is affine in it (a linear tire, or no wheel leaving the
     /// road), as every signal and every event output is then that sum. When
-    /// `a` is identically zero the sum is `w·b`, whose spectrum peaks where
-    /// b's does: b's frequency is taken (0 for w = 0) instead of a new one.
+    /// `a` is identically zero the sum is `w·b`, whose metrics are b's
+    /// scaled (`Evaluator::scaled`: no signal is summed) and whose spectrum
+    /// peaks where b's does (b's frequency; 0 for w = 0). Only the metrics
+    /// are returned: the evaluator's signals afterwards are not the sum's.
     pub fn combine(&mut self, a: &Kept, b: &Kept, w: f64) -> Result<RunMetrics> {
+        if a.zero
+            && let Some(m) = Evaluator::scaled(b, w)
+        {
+            return Ok(m);
+        }
         let mix = |out: &mut Vec<f64>, x: &[f64], y: &[f64]| {
             out.clear();
             if a.zero {
@@ -677,5 +814,65 @@ impl Evaluator {
     /// The running RMS of the last run's weighted acceleration, m/s².
     pub fn running_rms(&self) -> Vec<f64> {
         self.analyser.running_rms()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every number of `a` equals `b`'s to `rel` of its size (or of 1e-9
+    /// absolute), every other value exactly.
+    fn assert_close(a: &serde_json::Value, b: &serde_json::Value, rel: f64, at: &str) {
+        use serde_json::Value;
+        match (a, b) {
+            (Value::Number(x), Value::Number(y)) => {
+                let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+                let tol = rel * x.abs().max(y.abs()).max(1e-9 / rel);
+                assert!((x - y).abs() <= tol, "{at}: {x} vs {y}");
+            }
+            (Value::Array(x), Value::Array(y)) => {
+                assert_eq!(x.len(), y.len(), "{at}");
+                for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                    assert_close(p, q, rel, &format!("{at}[{i}]"));
+                }
+            }
+            (Value::Object(x), Value::Object(y)) => {
+                assert_eq!(x.len(), y.len(), "{at}");
+                for (k, p) in x {
+                    assert_close(p, &y[k], rel, &format!("{at}.{k}"));
+                }
+            }
+            _ => assert_eq!(a, b, "{at}"),
+        }
+    }
+
+    /// The metrics of w·b made from b's own (scaled) equal those of the
+    /// summed signals w·b (every signal multiplied and the metrics run
+    /// again) to 1e-12, for both tire contacts and w of either sign —
+    /// including a hump (w < 0) that lifts a wheel off under the linear
+    /// contact's margin.
+    #[test]
+    fn scaled_metrics_equal_the_summed_signals() {
+        for contact in ["unilateral", "linear"] {
+            let mut sc = crate::paper::case_two_slab();
+            sc.tire_contact = Some(contact.into());
+            let case = sc.resolve().unwrap();
+            let mut ev = case.evaluator(true).unwrap();
+            let (_, b) = ev.evaluate_kept(&case.drive()).unwrap();
+            assert!(b.scalable().is_some());
+            let zero = b.zeros();
+            let mut summed = b.clone();
+            summed.metrics = None;
+            for w in [0.37, 1.8, 6.0, -0.6, -4.0] {
+                let fast = ev.combine(&zero, &b, w).unwrap();
+                let slow = ev.combine(&zero, &summed, w).unwrap();
+                let (f, s) = (
+                    serde_json::to_value(&fast).unwrap(),
+                    serde_json::to_value(&slow).unwrap(),
+                );
+                assert_close(&f, &s, 1e-12, &format!("{contact} w {w}"));
+            }
+        }
     }
 }
