@@ -819,8 +819,6 @@ impl Evaluator {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     /// Every number of `a` equals `b`'s to `rel` of its size (or of 1e-9
     /// absolute), every other value exactly.
     fn assert_close(a: &serde_json::Value, b: &serde_json::Value, rel: f64, at: &str) {
