@@ -351,6 +351,9 @@ pub struct Kept {
     mtvv_m_s2: f64,
     /// Sampling interval, s.
     dt_s: f64,
+    /// The spectrum of the rider acceleration less its mean (empty for a
+    /// zero run): a sum's is the same sum of spectra.
+    spectrum: Vec<realfft::num_complex::Complex<f64>>,
     /// The run's metrics (`None` for a zero run) and, made on first use,
     /// its dynamic force extremes: what the metrics of `w` times this run
     /// are made of ([`Evaluator::combine`] with a zero first run).
@@ -386,6 +389,7 @@ impl Kept {
             frequency_hz: 0.0,
             mtvv_m_s2: 0.0,
             dt_s: self.dt_s,
+            spectrum: Vec::new(),
             metrics: None,
             scalable: std::sync::OnceLock::new(),
         }
@@ -437,7 +441,8 @@ impl Kept {
                 .map(Vec::len)
                 .sum::<usize>()
             + self.event_outs.len()
-            + self.events_s.len();
+            + self.events_s.len()
+            + 2 * self.spectrum.len();
         n * std::mem::size_of::<f64>()
     }
 }
@@ -562,6 +567,7 @@ impl Evaluator {
             frequency_hz: 0.0,
             mtvv_m_s2: 0.0,
             dt_s: self.model.dt_s,
+            spectrum: Vec::new(),
             metrics: None,
             scalable: std::sync::OnceLock::new(),
         };
@@ -569,6 +575,7 @@ impl Evaluator {
         kept.frequency_hz = m.frequency_hz;
         kept.mtvv_m_s2 = m.mtvv_m_s2;
         kept.metrics = Some(Box::new(m.clone()));
+        kept.spectrum = self.analyser.spectrum().to_vec();
         Ok((m, kept))
     }
 
@@ -625,8 +632,10 @@ impl Evaluator {
     /// road), as every signal and every event output is then that sum. When
     /// `a` is identically zero the sum is `w·b`, whose metrics are b's
     /// scaled (`Evaluator::scaled`: no signal is summed) and whose spectrum
-    /// peaks where b's does (b's frequency; 0 for w = 0). Only the metrics
-    /// are returned: the evaluator's signals afterwards are not the sum's.
+    /// peaks where b's does (b's frequency; 0 for w = 0); otherwise the
+    /// sum's spectrum is the same sum of the kept spectra (no FFT). Only the
+    /// metrics are returned: the evaluator's signals afterwards are not the
+    /// sum's.
     pub fn combine(&mut self, a: &Kept, b: &Kept, w: f64) -> Result<RunMetrics> {
         if a.zero
             && let Some(m) = Evaluator::scaled(b, w)
@@ -671,10 +680,14 @@ impl Evaluator {
                 })
                 .collect()
         });
-        let frequency_hz = a
-            .zero
-            .then_some(if w == 0.0 { 0.0 } else { b.frequency_hz });
-        self.metrics(a.n, frequency_hz)
+        let frequency_hz = if a.zero {
+            if w == 0.0 { 0.0 } else { b.frequency_hz }
+        } else {
+            let c = &self.collector;
+            self.analyser
+                .frequency_of_sum_hz(&c.rider, &a.spectrum, &b.spectrum, w)
+        };
+        self.metrics(a.n, Some(frequency_hz))
     }
 
     /// The MTVV of `a + w·(b − a)` for every w (a quadratic per sample of the

@@ -2,10 +2,11 @@
 //! simulated run and a measured record (`bridgebump comfort`): weighting,
 //! running RMS and MTVV, RMS, VDV, crest factor, MSDV, vibration frequency.
 
-use super::frequency::{SpectrumWorkspace, vibration_frequency_hz};
+use super::frequency::{SpectrumWorkspace, vibration_frequency_hz, vibration_frequency_of_sum_hz};
 use super::metrics::{Averaging, MetricsAccumulator, RunningRms, WeightedMetrics, msdv_m_s1_5};
 use super::weighting::{DiscreteWeighting, Weighting};
 use crate::error::{Result, positive};
+use realfft::num_complex::Complex;
 
 /// How an acceleration is judged (docs/model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -148,6 +149,25 @@ impl Analyser {
                 .unwrap_or_else(|| vibration_frequency_hz(record, self.dt_s, &mut self.spectrum)),
             msdv_m_s1_5: wf.map(|w| msdv_m_s1_5(w, self.dt_s)),
         }
+    }
+
+    /// The spectrum of the last record whose frequency was computed here
+    /// ([`SpectrumWorkspace::spectrum`]).
+    pub fn spectrum(&self) -> &[Complex<f64>] {
+        self.spectrum.spectrum()
+    }
+
+    /// The vibration frequency of `record`, the sum `x_a + w·(x_b − x_a)` of
+    /// two records of spectra `a`, `b`, Hz ([`vibration_frequency_of_sum_hz`]:
+    /// no FFT).
+    pub fn frequency_of_sum_hz(
+        &mut self,
+        record: &[f64],
+        a: &[Complex<f64>],
+        b: &[Complex<f64>],
+        w: f64,
+    ) -> f64 {
+        vibration_frequency_of_sum_hz(record, a, b, w, self.dt_s, &mut self.spectrum)
     }
 
     /// The weighted acceleration of the last record, m/s².

@@ -129,11 +129,56 @@ fn vertex(ym: f64, y0: f64, yp: f64) -> f64 {
 /// The vibration frequency (docs/model.md §4): the frequency of the largest peak of
 /// the amplitude spectrum of `x` (mean removed), Hz. The peak is located on a
 /// zero-padded FFT (to a power of two) and refined on the exact DTFT by successive parabolic
-/// fits to better than 1e-4 Hz. Returns 0 for a constant record.
+/// fits to better than 1e-4 Hz. Returns 0 for a constant record. The spectrum
+/// stays in `ws` ([`SpectrumWorkspace::spectrum`]).
 pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
+    match spectrum_into(x, ws) {
+        Some(mean) => peak_hz(x, mean, dt_s, ws),
+        None => 0.0,
+    }
+}
+
+/// The vibration frequency of `x` when it is the sum `x_a + w·(x_b − x_a)`
+/// of two records whose spectra `a`, `b` ([`SpectrumWorkspace::spectrum`])
+/// are known: the FFT is linear, so the sum's spectrum is `a + w·(b − a)`
+/// (no FFT; the refinement reads `x` as [`vibration_frequency_hz`] does).
+/// Spectra of another length give [`vibration_frequency_hz`] itself.
+pub fn vibration_frequency_of_sum_hz(
+    x: &[f64],
+    a: &[Complex<f64>],
+    b: &[Complex<f64>],
+    w: f64,
+    dt_s: f64,
+    ws: &mut SpectrumWorkspace,
+) -> f64 {
     let n = x.len();
+    if n < 4 || a.len() != n.next_power_of_two() / 2 + 1 || b.len() != a.len() {
+        return vibration_frequency_hz(x, dt_s, ws);
+    }
+    ws.output.resize(a.len(), Complex::new(0.0, 0.0));
+    for ((o, p), q) in ws.output.iter_mut().zip(a).zip(b) {
+        *o = Complex::new(p.re + w * (q.re - p.re), p.im + w * (q.im - p.im));
+    }
+    let mean = crate::reduce::sum(x) / n as f64;
+    peak_hz(x, mean, dt_s, ws)
+}
+
+impl SpectrumWorkspace {
+    /// The spectrum of the last record [`vibration_frequency_hz`] read (its
+    /// mean removed, zero-padded to a power of two N: N/2 + 1 bins; empty
+    /// for fewer than 4 samples).
+    pub fn spectrum(&self) -> &[Complex<f64>] {
+        &self.output
+    }
+}
+
+/// The FFT of `x − mean` (zero-padded to a power of two) into `ws.output`;
+/// the mean, or `None` (fewer than 4 samples; `ws.output` emptied).
+fn spectrum_into(x: &[f64], ws: &mut SpectrumWorkspace) -> Option<f64> {
+    let n = x.len();
+    ws.output.clear();
     if n < 4 {
-        return 0.0;
+        return None;
     }
     let mean = crate::reduce::sum(x) / n as f64;
     let nfft = n.next_power_of_two();
@@ -148,8 +193,17 @@ pub fn vibration_frequency_hz(x: &[f64], dt_s: f64, ws: &mut SpectrumWorkspace) 
         .process_with_scratch(&mut ws.input, &mut ws.output, &mut ws.scratch)
         .is_err()
     {
-        return 0.0;
+        ws.output.clear();
+        return None;
     }
+    Some(mean)
+}
+
+/// The frequency of the largest peak of the spectrum in `ws.output` (of
+/// `x − mean`, zero-padded to `x.len().next_power_of_two()`), refined on
+/// the exact DTFT of `x − mean`.
+fn peak_hz(x: &[f64], mean: f64, dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
+    let nfft = x.len().next_power_of_two();
     // The largest bin above 0 Hz (the FFT's input is free scratch now).
     ws.input.clear();
     ws.input
@@ -289,6 +343,40 @@ mod tests {
             let got = vibration_frequency_hz(&x, dt, &mut SpectrumWorkspace::default());
             assert!((got - want).abs() < 1e-4, "{a1}, {a2}: {got} vs {want} Hz");
         }
+    }
+
+    /// The frequency of a sum from the records' spectra equals the
+    /// frequency of the summed record (its own FFT) to 1e-9 Hz: a body-mode
+    /// record with an offset and a wheel-hop one, mixed so that either
+    /// mode dominates (w = 0.3 … 4, and past the second record, w = −1.5).
+    #[test]
+    fn the_spectrum_of_a_sum_is_the_sum_of_spectra() {
+        let dt = 1e-3;
+        let rec = |f: f64, s: f64, c: f64| -> Vec<f64> {
+            (0..8001)
+                .map(|k| {
+                    let t = k as f64 * dt;
+                    c + (-s * t).exp() * (2.0 * PI * f * t).sin()
+                })
+                .collect()
+        };
+        let (xa, xb) = (rec(1.43, 0.9, 0.2), rec(9.71, 4.0, -0.1));
+        let mut ws = SpectrumWorkspace::default();
+        vibration_frequency_hz(&xa, dt, &mut ws);
+        let sa = ws.spectrum().to_vec();
+        vibration_frequency_hz(&xb, dt, &mut ws);
+        let sb = ws.spectrum().to_vec();
+        assert_eq!((sa.len(), sb.len()), (4097, 4097));
+        let mut seen = Vec::new();
+        for w in [0.3, 0.8, 1.0, 4.0, -1.5] {
+            let x: Vec<f64> = xa.iter().zip(&xb).map(|(p, q)| p + w * (q - p)).collect();
+            let want = vibration_frequency_hz(&x, dt, &mut SpectrumWorkspace::default());
+            let got = vibration_frequency_of_sum_hz(&x, &sa, &sb, w, dt, &mut ws);
+            assert!((got - want).abs() < 1e-9, "w {w}: {got} vs {want} Hz");
+            seen.push(want.round());
+        }
+        // Both modes were the largest peak somewhere.
+        assert!(seen.contains(&1.0) && seen.contains(&10.0), "{seen:?}");
     }
 
     #[test]

@@ -9,7 +9,7 @@ pub mod record;
 pub mod weighting;
 
 pub use analysis::{Analyser, ComfortOptions, RecordMetrics};
-pub use frequency::{SpectrumWorkspace, vibration_frequency_hz};
+pub use frequency::{SpectrumWorkspace, vibration_frequency_hz, vibration_frequency_of_sum_hz};
 pub use metrics::{
     Averaging, MetricsAccumulator, RunningRms, WeightedMetrics, comfort_band, msdv_m_s1_5,
 };
