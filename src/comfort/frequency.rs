@@ -176,8 +176,8 @@ impl SpectrumWorkspace {
 /// the mean, or `None` (fewer than 4 samples; `ws.output` emptied).
 fn spectrum_into(x: &[f64], ws: &mut SpectrumWorkspace) -> Option<f64> {
     let n = x.len();
-    ws.output.clear();
     if n < 4 {
+        ws.output.clear();
         return None;
     }
     let mean = crate::reduce::sum(x) / n as f64;
@@ -186,6 +186,7 @@ fn spectrum_into(x: &[f64], ws: &mut SpectrumWorkspace) -> Option<f64> {
     ws.input.clear();
     ws.input.extend(x.iter().map(|v| v - mean));
     ws.input.resize(nfft, 0.0);
+    // Every bin is written by the FFT: only a longer buffer is filled first.
     ws.output.resize(nfft / 2 + 1, Complex::new(0.0, 0.0));
     ws.scratch
         .resize(fft.get_scratch_len(), Complex::new(0.0, 0.0));
