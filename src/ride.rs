@@ -361,7 +361,7 @@ pub struct Kept {
     scalable: std::sync::OnceLock<Option<Scalable>>,
 }
 
-/// A kept run's metrics with the dynamic force extremes they came from
+/// The dynamic force extremes a kept run's tire-force metrics came from
 /// (N, per tire): `[min, max]` with the parabola through a sampled extreme
 /// (the tire-force columns of [`RunMetrics`] before the static load is added
 /// and a unilateral tire's minimum is clamped), and `[min, max]` over the
