@@ -345,10 +345,6 @@ pub struct Kept {
     /// Every signal and event output exactly zero (the road's part that
     /// does not depend on the amplitude is level and rigid).
     zero: bool,
-    /// The run's vibration frequency, Hz.
-    frequency_hz: f64,
-    /// The run's MTVV, m/s².
-    mtvv_m_s2: f64,
     /// Sampling interval, s.
     dt_s: f64,
     /// The spectrum of the rider acceleration less its mean (empty for a
@@ -386,8 +382,6 @@ impl Kept {
             events_s: self.events_s.clone(),
             unilateral: self.unilateral,
             zero: true,
-            frequency_hz: 0.0,
-            mtvv_m_s2: 0.0,
             dt_s: self.dt_s,
             spectrum: Vec::new(),
             metrics: None,
@@ -424,6 +418,11 @@ impl Kept {
             Some(Scalable { refined, sampled })
         });
         Some((m, sc.as_ref()?))
+    }
+
+    /// One of the run's metrics (0 for a zero run).
+    fn metric(&self, f: impl Fn(&RunMetrics) -> f64) -> f64 {
+        self.metrics.as_deref().map_or(0.0, f)
     }
 
     /// Whether every signal and event output is exactly zero.
@@ -564,16 +563,12 @@ impl Evaluator {
             events_s: c.events_s.clone(),
             unilateral: c.f_lin_min.is_some(),
             zero,
-            frequency_hz: 0.0,
-            mtvv_m_s2: 0.0,
             dt_s: self.model.dt_s,
             spectrum: Vec::new(),
             metrics: None,
             scalable: std::sync::OnceLock::new(),
         };
         let m = self.metrics(n, None)?;
-        kept.frequency_hz = m.frequency_hz;
-        kept.mtvv_m_s2 = m.mtvv_m_s2;
         kept.metrics = Some(Box::new(m.clone()));
         kept.spectrum = self.analyser.spectrum().to_vec();
         Ok((m, kept))
@@ -681,7 +676,11 @@ impl Evaluator {
                 .collect()
         });
         let frequency_hz = if a.zero {
-            if w == 0.0 { 0.0 } else { b.frequency_hz }
+            if w == 0.0 {
+                0.0
+            } else {
+                b.metric(|m| m.frequency_hz)
+            }
         } else {
             let c = &self.collector;
             self.analyser
@@ -701,7 +700,7 @@ impl Evaluator {
         }
         if a.zero {
             // Every trial is w·b: its MTVV is |w| times b's.
-            return crate::comfort::metrics::QuadraticRms::scaling(b.mtvv_m_s2);
+            return crate::comfort::metrics::QuadraticRms::scaling(b.metric(|m| m.mtvv_m_s2));
         }
         let (wa, wb) = (pick(a, self.weighted_at), pick(b, self.weighted_at));
         let d: Vec<f64> = wb.iter().zip(wa).map(|(y, x)| y - x).collect();
@@ -874,7 +873,8 @@ mod tests {
             assert!(b.scalable().is_some());
             let zero = b.zeros();
             let mut summed = b.clone();
-            summed.metrics = None;
+            // No force extremes: combine sums the signals.
+            summed.scalable = std::sync::OnceLock::from(None);
             for w in [0.37, 1.8, 6.0, -0.6, -4.0] {
                 let fast = ev.combine(&zero, &b, w).unwrap();
                 let slow = ev.combine(&zero, &summed, w).unwrap();

@@ -272,24 +272,17 @@ fn superposed_sweep_rows_equal_simulated_ones() {
     .unwrap();
     // Roads not affine in the amount (a footprint's tabulated parabolas at
     // a slab's kinks, a rolling wheel's path): a simulation each.
-    let footprint_slab = Scenario {
-        tire_envelope: Some("footprint".into()),
-        ..paper::case_two_slab()
-    }
-    .resolve()
-    .unwrap();
-    let rolling_step = Scenario {
-        tire_envelope: Some("rolling-circle".into()),
-        ..paper::case_one_step()
-    }
-    .resolve()
-    .unwrap();
-    let footprint_step = Scenario {
-        tire_envelope: Some("footprint".into()),
-        ..paper::case_one_step()
-    }
-    .resolve()
-    .unwrap();
+    let enveloped = |envelope: &str, base: Scenario| {
+        Scenario {
+            tire_envelope: Some(envelope.into()),
+            ..base
+        }
+        .resolve()
+        .unwrap()
+    };
+    let footprint_slab = enveloped("footprint", paper::case_two_slab());
+    let rolling_step = enveloped("rolling-circle", paper::case_one_step());
+    let footprint_step = enveloped("footprint", paper::case_one_step());
     let slopes = vec![-0.012, 0.0, 0.004, 0.01, 0.03];
     let steps = vec![0.0, 0.01, 0.03, 0.05, 0.08];
     let speeds = vec![12.0, 25.0, 33.33];

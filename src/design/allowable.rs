@@ -3,7 +3,7 @@
 //! found by bracketing and Brent's method on the full simulation.
 
 use crate::error::{Error, Result};
-use crate::ride::{Evaluator, RunMetrics};
+use crate::ride::{Evaluator, Kept, RunMetrics};
 use crate::scenario::{Approach, Case};
 
 /// A frequency-dependent MTVV limit: points (f Hz, limit m/s²), interpolated
@@ -502,15 +502,11 @@ pub fn solve(
         verify,
         zero_at_zero,
     } = *family;
-    let (m1, k1) = ev.evaluate_kept(&drive_at(first))?;
-    let mut sims = 1usize;
-    let (m0, k0) = if zero_at_zero {
-        let k0 = k1.zeros();
-        (ev.combine(&k0, &k1, 0.0)?, k0)
-    } else {
-        sims += 1;
-        ev.evaluate_kept(&drive_at(0.0))?
-    };
+    let RunPair {
+        at_zero: (m0, k0),
+        at_first: (m1, k1),
+        simulations: mut sims,
+    } = run_pair(ev, drive_at, first, zero_at_zero)?;
     if opts.superposition && !m0.lift_off_unilateral() && !m1.lift_off_unilateral() {
         // Each trial's MTVV is the largest of a quadratic per sample; a
         // constant MTVV limit alone needs nothing else, other criteria (and a
@@ -606,6 +602,38 @@ pub fn solve(
         simulations: sims,
         method: "search",
         predicted_margin,
+    })
+}
+
+/// The kept runs at x = 0 and at the first trial, with their metrics, and
+/// the simulations they took ([`run_pair`]).
+pub(crate) struct RunPair {
+    pub at_zero: (RunMetrics, Kept),
+    pub at_first: (RunMetrics, Kept),
+    pub simulations: usize,
+}
+
+/// Simulates `drive_at(first)` and `drive_at(0)` keeping both runs, or only
+/// the first when `zero_at_zero` (the run at 0 is then the exact zeros of
+/// [`Kept::zeros`]): what the superposition of [`solve`] and of a sweep's
+/// rows ([`super::superposed`]) is made of.
+pub(crate) fn run_pair(
+    ev: &mut Evaluator,
+    drive_at: &dyn Fn(f64) -> crate::solver::Drive,
+    first: f64,
+    zero_at_zero: bool,
+) -> Result<RunPair> {
+    let at_first = ev.evaluate_kept(&drive_at(first))?;
+    let (at_zero, simulations) = if zero_at_zero {
+        let k0 = at_first.1.zeros();
+        ((ev.combine(&k0, &at_first.1, 0.0)?, k0), 1)
+    } else {
+        (ev.evaluate_kept(&drive_at(0.0))?, 2)
+    };
+    Ok(RunPair {
+        at_zero,
+        at_first,
+        simulations,
     })
 }
 

@@ -10,7 +10,9 @@
 //! leave the road: not linear) is simulated instead, as is every row of a
 //! (vehicle, length, speed) whose own two runs lift a wheel.
 
-use super::allowable::{level_and_rigid, search_range, unknown_of, with_unknown};
+use super::allowable::{
+    RunPair, level_and_rigid, run_pair, search_range, unknown_of, with_unknown,
+};
 use crate::error::Result;
 use crate::ride::{Evaluator, Kept, RunMetrics};
 use crate::scenario::{Approach, Case};
@@ -35,18 +37,16 @@ impl Basis {
         let unknown = unknown_of(case)?;
         let reference = search_range(unknown).0;
         let drive = |x: f64| with_unknown(case, unknown, x).drive();
-        let (m1, at_reference) = ev.evaluate_kept(&drive(reference))?;
-        let (zero_lifts, at_zero, simulations) = if level_and_rigid(case) {
-            (false, at_reference.zeros(), 1)
-        } else {
-            let (m0, k0) = ev.evaluate_kept(&drive(0.0))?;
-            (m0.lift_off_unilateral(), k0, 2)
-        };
+        let RunPair {
+            at_zero: (m0, at_zero),
+            at_first: (m1, at_reference),
+            simulations,
+        } = run_pair(ev, &drive, reference, level_and_rigid(case))?;
         Ok(Basis {
             at_zero,
             at_reference,
             reference,
-            linear: !zero_lifts && !m1.lift_off_unilateral(),
+            linear: !m0.lift_off_unilateral() && !m1.lift_off_unilateral(),
             simulations,
         })
     }
