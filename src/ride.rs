@@ -3,6 +3,7 @@
 //! rider acceleration, MTVV and the other weighted metrics, vibration frequency.
 
 pub use crate::comfort::ComfortOptions;
+use crate::comfort::metrics::QuadraticRms;
 use crate::comfort::{Analyser, comfort_band};
 use crate::error::Result;
 use crate::solver::{Block, Drive, Model, Observer, Sample, simulate};
@@ -332,6 +333,60 @@ fn extend_column(dst: &mut Vec<f64>, outs: &[f64], n: usize, c: usize) {
     }
 }
 
+/// Sample buffers of runs and quadratics a search is done with, reused by
+/// the next ([`Evaluator::recycle`]): a search keeps ~0.3–1 MB of signals,
+/// and handing them back to the allocator let it return the pages to the
+/// system, so the next search faulted them in again (~14 % of a search's
+/// time in the kernel).
+#[derive(Debug, Default)]
+struct Spare {
+    reals: Vec<Vec<f64>>,
+    spectra: Vec<Vec<realfft::num_complex::Complex<f64>>>,
+}
+
+impl Spare {
+    /// The most buffers of each kind kept (two runs of four signals, a
+    /// quadratic of three, with room for Wf).
+    const MOST: usize = 24;
+
+    /// A copy of `x` in a spare buffer.
+    fn copy(&mut self, x: &[f64]) -> Vec<f64> {
+        let mut v = self.reals.pop().unwrap_or_default();
+        v.clear();
+        v.extend_from_slice(x);
+        v
+    }
+
+    /// An empty buffer (a spare one when there is one).
+    fn take(&mut self) -> Vec<f64> {
+        let mut v = self.reals.pop().unwrap_or_default();
+        v.clear();
+        v
+    }
+
+    fn give(&mut self, v: Vec<f64>) {
+        if v.capacity() > 0 && self.reals.len() < Self::MOST {
+            self.reals.push(v);
+        }
+    }
+
+    fn copy_spectrum(
+        &mut self,
+        x: &[realfft::num_complex::Complex<f64>],
+    ) -> Vec<realfft::num_complex::Complex<f64>> {
+        let mut v = self.spectra.pop().unwrap_or_default();
+        v.clear();
+        v.extend_from_slice(x);
+        v
+    }
+
+    fn give_spectrum(&mut self, v: Vec<realfft::num_complex::Complex<f64>>) {
+        if v.capacity() > 0 && self.spectra.len() < Self::MOST {
+            self.spectra.push(v);
+        }
+    }
+}
+
 /// The signals of one run kept for superposition ([`Evaluator::combine`]).
 #[derive(Debug, Clone)]
 pub struct Kept {
@@ -464,6 +519,7 @@ pub struct Evaluator {
     /// Index in the filtered outputs of the weighting and of Wf.
     weighted_at: Option<usize>,
     wf_at: Option<usize>,
+    spare: Spare,
 }
 
 /// The rider filters an evaluation with `comfort` needs: its weighting, then
@@ -524,6 +580,7 @@ impl Evaluator {
             },
             model,
             comfort,
+            spare: Spare::default(),
         })
     }
 
@@ -548,7 +605,7 @@ impl Evaluator {
     /// and computes its metrics.
     pub fn evaluate_kept(&mut self, drive: &Drive) -> Result<(RunMetrics, Kept)> {
         let n = simulate(&self.model, drive, &mut self.collector)?;
-        let c = &self.collector;
+        let (c, spare) = (&self.collector, &mut self.spare);
         let zero = [&c.rider, &c.event_outs]
             .into_iter()
             .chain(&c.filtered)
@@ -556,10 +613,10 @@ impl Evaluator {
             .all(|x| crate::reduce::max_abs(x) == 0.0);
         let mut kept = Kept {
             n,
-            rider: c.rider.clone(),
-            filtered: c.filtered.clone(),
-            forces: c.forces.clone(),
-            event_outs: c.event_outs.clone(),
+            rider: spare.copy(&c.rider),
+            filtered: c.filtered.iter().map(|x| spare.copy(x)).collect(),
+            forces: c.forces.iter().map(|x| spare.copy(x)).collect(),
+            event_outs: spare.copy(&c.event_outs),
             events_s: c.events_s.clone(),
             unilateral: c.f_lin_min.is_some(),
             zero,
@@ -570,8 +627,34 @@ impl Evaluator {
         };
         let m = self.metrics(n, None)?;
         kept.metrics = Some(Box::new(m.clone()));
-        kept.spectrum = self.analyser.spectrum().to_vec();
+        kept.spectrum = self.spare.copy_spectrum(self.analyser.spectrum());
         Ok((m, kept))
+    }
+
+    /// The sample buffers held for reuse ([`Evaluator::recycle`]).
+    #[cfg(test)]
+    pub(crate) fn spare_buffers(&self) -> usize {
+        self.spare.reals.len() + self.spare.spectra.len()
+    }
+
+    /// Takes back the buffers of runs and quadratics a search is done with,
+    /// for the next [`Evaluator::evaluate_kept`] and
+    /// [`Evaluator::mtvv_quadratic`] to reuse (no allocation, no page
+    /// faults in a steady stream of searches).
+    pub fn recycle(&mut self, kept: impl IntoIterator<Item = Kept>, q: Option<QuadraticRms>) {
+        for k in kept {
+            for v in [k.rider, k.event_outs]
+                .into_iter()
+                .chain(k.filtered)
+                .chain(k.forces)
+            {
+                self.spare.give(v);
+            }
+            self.spare.give_spectrum(k.spectrum);
+        }
+        for v in q.into_iter().flat_map(QuadraticRms::into_buffers) {
+            self.spare.give(v);
+        }
     }
 
     /// The metrics of `w·b` (w ≠ 0) from b's own (docs/model.md §5.2):
@@ -691,7 +774,7 @@ impl Evaluator {
 
     /// The MTVV of `a + w·(b − a)` for every w (a quadratic per sample of the
     /// running mean square; no filtering or spectrum per trial).
-    pub fn mtvv_quadratic(&self, a: &Kept, b: &Kept) -> crate::comfort::metrics::QuadraticRms {
+    pub fn mtvv_quadratic(&mut self, a: &Kept, b: &Kept) -> QuadraticRms {
         fn pick(k: &Kept, at: Option<usize>) -> &[f64] {
             match at {
                 Some(i) => &k.filtered[i],
@@ -700,22 +783,28 @@ impl Evaluator {
         }
         if a.zero {
             // Every trial is w·b: its MTVV is |w| times b's.
-            return crate::comfort::metrics::QuadraticRms::scaling(b.metric(|m| m.mtvv_m_s2));
+            return QuadraticRms::scaling(b.metric(|m| m.mtvv_m_s2));
         }
         let (wa, wb) = (pick(a, self.weighted_at), pick(b, self.weighted_at));
-        let d: Vec<f64> = wb.iter().zip(wa).map(|(y, x)| y - x).collect();
-        self.quadratic_of(wa, &d)
+        let mut d = self.spare.take();
+        d.extend(wb.iter().zip(wa).map(|(y, x)| y - x));
+        let q = self.quadratic_of(wa, &d);
+        self.spare.give(d);
+        q
     }
 
     /// The MTVV of `a + w·d` for every w, `a` and `d` signals of
-    /// [`Evaluator::weighted_acceleration`] (docs/model.md §5.1).
-    pub fn quadratic_of(&self, a: &[f64], d: &[f64]) -> crate::comfort::metrics::QuadraticRms {
-        crate::comfort::metrics::QuadraticRms::new(
+    /// [`Evaluator::weighted_acceleration`] (docs/model.md §5.1), in spare
+    /// buffers ([`Evaluator::recycle`]).
+    pub fn quadratic_of(&mut self, a: &[f64], d: &[f64]) -> QuadraticRms {
+        let buffers = [self.spare.take(), self.spare.take(), self.spare.take()];
+        QuadraticRms::in_buffers(
             a,
             d,
             self.comfort.averaging,
             self.comfort.tau_s,
             self.model.dt_s,
+            buffers,
         )
     }
 

@@ -432,6 +432,20 @@ fn superposition_equals_the_full_search() {
         );
         assert!((a / b - 1.0).abs() < 2e-4, "{name}: {a} vs {b}");
         assert!(fast.simulations < slow.simulations, "{name}");
+        // The superposed root is located to 1e-9: the full search run that
+        // tightly lands on it (each within 1e-9, hence 3e-9 apart).
+        let tight = allowable(
+            &case,
+            &Criteria::default(),
+            &mut ev,
+            SearchOptions {
+                rel_tol: 1e-9,
+                ..full
+            },
+        )
+        .unwrap();
+        let c = tight.allowable_step_m.or(tight.allowable_slope).unwrap();
+        assert!((a / c - 1.0).abs() < 3e-9, "{name}: {a} vs {c}");
     }
     // A footprint over a slab, a rolling wheel: not affine — the search.
     for sc in [

@@ -932,11 +932,11 @@ fn respond_mtvv(
     let m0 = ev.evaluate(&roads.drive_on(&roads.measured, case, speed, dir))?;
     let w0 = ev.weighted_acceleration().to_vec();
     let m1 = ev.evaluate(&roads.drive_on(&roads.trial_alone, case, speed, dir))?;
-    let w1 = ev.weighted_acceleration();
+    let w1 = ev.weighted_acceleration().to_vec();
     if m0.lift_off_unilateral() || m1.lift_off_unilateral() || w1.len() != w0.len() {
         return Ok(None);
     }
-    let q = ev.quadratic_of(&w0, w1);
+    let q = ev.quadratic_of(&w0, &w1);
     let mut g = |x: f64| -> Result<(f64, Governing)> {
         Ok((q.mtvv(x / TRIAL_M) / limit - 1.0, Governing::Mtvv))
     };
@@ -947,7 +947,9 @@ fn respond_mtvv(
         lower,
         "settlement",
         criteria,
-        search.rel_tol,
+        search
+            .rel_tol
+            .min(crate::design::allowable::SUPERPOSED_REL_TOL),
     );
     match solved {
         Ok(x) => {

@@ -128,12 +128,28 @@ pub struct QuadraticRms {
 impl QuadraticRms {
     /// The running means of the products of `x0` and `d` (equal lengths).
     pub fn new(x0: &[f64], d: &[f64], averaging: Averaging, tau_s: f64, dt_s: f64) -> QuadraticRms {
+        QuadraticRms::in_buffers(x0, d, averaging, tau_s, dt_s, Default::default())
+    }
+
+    /// [`QuadraticRms::new`] in three given buffers (their contents are
+    /// replaced; [`QuadraticRms::into_buffers`] gives them back).
+    pub fn in_buffers(
+        x0: &[f64],
+        d: &[f64],
+        averaging: Averaging,
+        tau_s: f64,
+        dt_s: f64,
+        [mut a, mut b, mut c]: [Vec<f64>; 3],
+    ) -> QuadraticRms {
         let n = ((tau_s / dt_s).round() as usize).max(1);
         let f = dt_s / tau_s;
         let decay = (-dt_s / tau_s).exp();
         let len = x0.len().min(d.len());
         let (x0, d) = (&x0[..len], &d[..len]);
-        let (mut a, mut b, mut c) = (vec![0.0; len], vec![0.0; len], vec![0.0; len]);
+        for v in [&mut a, &mut b, &mut c] {
+            v.clear();
+            v.resize(len, 0.0);
+        }
         let products = |x: f64, y: f64| [x * x, x * y, y * y];
         let mut sum = [0.0f64; 3];
         // The same operations in the same order at every sample as one
@@ -179,6 +195,11 @@ impl QuadraticRms {
             c,
             c_only: None,
         }
+    }
+
+    /// The three running-mean buffers, for reuse.
+    pub fn into_buffers(self) -> [Vec<f64>; 3] {
+        [self.a, self.b, self.c]
     }
 
     /// The MTVV of `w·d` for a record `d` of MTVV `mtvv_m_s2` (x0 = 0):

@@ -2,6 +2,7 @@
 //! (Case I) or slab slope θ (Case II) for which every active criterion holds,
 //! found by bracketing and Brent's method on the full simulation.
 
+use crate::comfort::metrics::QuadraticRms;
 use crate::error::{Error, Result};
 use crate::ride::{Evaluator, Kept, RunMetrics};
 use crate::scenario::{Approach, Case};
@@ -252,6 +253,11 @@ pub struct Allowable {
     pub method: String,
 }
 
+/// Relative tolerance of the root on superposed trials (docs/model.md §5.2):
+/// each costs post-processing only, so the root is located far inside the
+/// search's own tolerance.
+pub const SUPERPOSED_REL_TOL: f64 = 1e-9;
+
 /// Settings of the root search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SearchOptions {
@@ -499,8 +505,8 @@ pub fn solve(
         bound,
         lower,
         what,
-        verify,
         zero_at_zero,
+        ..
     } = *family;
     let RunPair {
         at_zero: (m0, k0),
@@ -508,62 +514,15 @@ pub fn solve(
         simulations: mut sims,
     } = run_pair(ev, drive_at, first, zero_at_zero)?;
     if opts.superposition && !m0.lift_off_unilateral() && !m1.lift_off_unilateral() {
-        // Each trial's MTVV is the largest of a quadratic per sample; a
-        // constant MTVV limit alone needs nothing else, other criteria (and a
-        // limit curve's frequency) take the combined metrics.
-        let only_mtvv = criteria.max_tire_force_n.is_none()
-            && criteria.max_dynamic_load_factor.is_none()
-            && !criteria.no_lift_off;
         let q = ev.mtvv_quadratic(&k0, &k1);
-        let mut cheap = |x: f64| -> Result<(f64, Governing)> {
-            let mtvv = q.mtvv(x / first);
-            match (&criteria.mtvv, only_mtvv) {
-                (MtvvLimit::Constant(limit), true) => Ok((mtvv / limit - 1.0, Governing::Mtvv)),
-                _ => {
-                    let mut m = ev.combine(&k0, &k1, x / first)?;
-                    m.mtvv_m_s2 = mtvv;
-                    Ok(criteria.margin(&m))
-                }
-            }
-        };
-        let solved = bracket_and_solve(
-            &mut cheap,
-            first,
-            bound,
-            lower,
-            what,
-            criteria,
-            opts.rel_tol,
-        );
-        // Only an answer that checks is taken; any other outcome (no answer
-        // on the superposed signals included) goes to the full search.
-        if let Ok(x) = solved {
-            let (predicted, gov) = cheap(x)?;
-            if !verify {
-                return Ok(Solution {
-                    x,
-                    governing: gov,
-                    metrics: None,
-                    at_zero: m0,
-                    simulations: sims,
-                    method: "superposition",
-                    predicted_margin: predicted,
-                });
-            }
-            let m = ev.combine(&k0, &k1, x / first)?;
-            let (g, governing) = criteria.margin(&m);
-            if (g - predicted).abs() <= 1e-9 && !m.lift_off_unilateral() {
-                return Ok(Solution {
-                    x,
-                    governing,
-                    metrics: Some(m),
-                    at_zero: m0,
-                    simulations: sims,
-                    method: "superposition",
-                    predicted_margin: predicted,
-                });
-            }
+        let found = superposed(family, criteria, ev, opts, [&k0, &k1], &q, &m0, sims);
+        // The runs' buffers serve the next search (no page faults).
+        ev.recycle([k0, k1], Some(q));
+        if let Some(s) = found? {
+            return Ok(s);
         }
+    } else {
+        ev.recycle([k0, k1], None);
     }
     // The full search on simulations (the two runs above count).
     let mut memo: Vec<(f64, Governing, RunMetrics)> = Vec::new();
@@ -603,6 +562,89 @@ pub fn solve(
         method: "search",
         predicted_margin,
     })
+}
+
+/// The answer of [`solve`] on the superposed runs `k0` (x = 0) and `k1`
+/// (x = first) with `q` their MTVV quadratic (docs/model.md §5.1), or `None`
+/// when it does not check (the full search then runs).
+#[allow(clippy::too_many_arguments)]
+fn superposed(
+    family: &Family,
+    criteria: &Criteria,
+    ev: &mut Evaluator,
+    opts: SearchOptions,
+    [k0, k1]: [&Kept; 2],
+    q: &QuadraticRms,
+    m0: &RunMetrics,
+    simulations: usize,
+) -> Result<Option<Solution>> {
+    let Family {
+        first,
+        bound,
+        lower,
+        what,
+        verify,
+        ..
+    } = *family;
+    // Each trial's MTVV is the largest of a quadratic per sample; a
+    // constant MTVV limit alone needs nothing else, other criteria (and a
+    // limit curve's frequency) take the combined metrics.
+    let only_mtvv = criteria.max_tire_force_n.is_none()
+        && criteria.max_dynamic_load_factor.is_none()
+        && !criteria.no_lift_off;
+    let mut cheap = |x: f64| -> Result<(f64, Governing)> {
+        let mtvv = q.mtvv(x / first);
+        match (&criteria.mtvv, only_mtvv) {
+            (MtvvLimit::Constant(limit), true) => Ok((mtvv / limit - 1.0, Governing::Mtvv)),
+            _ => {
+                let mut m = ev.combine(k0, k1, x / first)?;
+                m.mtvv_m_s2 = mtvv;
+                Ok(criteria.margin(&m))
+            }
+        }
+    };
+    // A trial costs post-processing only: the superposed root is located
+    // to SUPERPOSED_REL_TOL, so the answer is the root itself, not a point
+    // within the search's tolerance of it.
+    let solved = bracket_and_solve(
+        &mut cheap,
+        first,
+        bound,
+        lower,
+        what,
+        criteria,
+        opts.rel_tol.min(SUPERPOSED_REL_TOL),
+    );
+    // Only an answer that checks is taken; any other outcome (no answer
+    // on the superposed signals included) goes to the full search.
+    if let Ok(x) = solved {
+        let (predicted, gov) = cheap(x)?;
+        if !verify {
+            return Ok(Some(Solution {
+                x,
+                governing: gov,
+                metrics: None,
+                at_zero: m0.clone(),
+                simulations,
+                method: "superposition",
+                predicted_margin: predicted,
+            }));
+        }
+        let m = ev.combine(k0, k1, x / first)?;
+        let (g, governing) = criteria.margin(&m);
+        if (g - predicted).abs() <= 1e-9 && !m.lift_off_unilateral() {
+            return Ok(Some(Solution {
+                x,
+                governing,
+                metrics: Some(m),
+                at_zero: m0.clone(),
+                simulations,
+                method: "superposition",
+                predicted_margin: predicted,
+            }));
+        }
+    }
+    Ok(None)
 }
 
 /// The kept runs at x = 0 and at the first trial, with their metrics, and
@@ -790,6 +832,40 @@ mod tests {
                 .evaluate_kept(&with_unknown(&case, unknown, 0.0).drive())
                 .unwrap();
             assert!(!k.is_zero(), "{sc:?}");
+        }
+    }
+
+    #[test]
+    fn recycled_buffers_give_the_same_answer() {
+        // A search hands its runs' buffers back to the evaluator and the
+        // next search fills them: stale samples must not leak into it, so a
+        // second search on the same evaluator answers bit for bit as the
+        // first, and as one on a fresh evaluator (compliant roadway: two
+        // kept runs and a quadratic; a tire-force limit: combined metrics).
+        use crate::scenario::Scenario;
+        let case = Scenario {
+            roadway_stiffness_n_m: Some(6e6),
+            ..crate::paper::case_two_slab()
+        }
+        .resolve()
+        .unwrap();
+        let criteria = [
+            Criteria::default(),
+            Criteria {
+                max_tire_force_n: Some(70e3),
+                ..Criteria::default()
+            },
+        ];
+        for cr in &criteria {
+            let mut ev = case.evaluator(false).unwrap();
+            let first = allowable(&case, cr, &mut ev, SearchOptions::default()).unwrap();
+            assert_eq!(first.method, "superposition");
+            assert!(ev.spare_buffers() >= 8, "{}", ev.spare_buffers());
+            let again = allowable(&case, cr, &mut ev, SearchOptions::default()).unwrap();
+            let mut fresh = case.evaluator(false).unwrap();
+            let other = allowable(&case, cr, &mut fresh, SearchOptions::default()).unwrap();
+            assert_eq!(first, again);
+            assert_eq!(first, other);
         }
     }
 
