@@ -278,9 +278,20 @@ impl Observer for Collector {
     }
 
     fn block(&mut self, b: &Block<'_>) {
-        // Column by column: exact-size extends.
         let n = b.n_out;
         let nt = self.forces.len();
+        // Rider, two tires and one filter (the five-dof and the half-car
+        // with a weighting): four steps at a time as a 4×4 transpose.
+        #[cfg(target_arch = "x86_64")]
+        if let ([front, rear], [filtered]) = (&mut self.forces[..], &mut self.filtered[..])
+            && n == 4
+            && crate::solver::discrete::has_avx2_fma()
+        {
+            // SAFETY: AVX2 was detected.
+            unsafe { extend_columns4(b.outs, [&mut self.rider, front, rear, filtered]) };
+            return;
+        }
+        // Column by column: exact-size extends.
         extend_column(&mut self.rider, b.outs, n, 0);
         for (j, f) in self.filtered.iter_mut().enumerate() {
             extend_column(f, b.outs, n, 1 + nt + j);
@@ -330,6 +341,60 @@ fn extend_column(dst: &mut Vec<f64>, outs: &[f64], n: usize, c: usize) {
         6 => rows::<6>(dst, outs, c),
         7 => rows::<7>(dst, outs, c),
         _ => dst.extend(outs.chunks_exact(n).map(|r| r[c])),
+    }
+}
+
+/// Appends the four columns of the rows of 4 values in `outs` to `cols`:
+/// [`extend_column`] for each, in one pass, four rows at a time transposed
+/// in registers (two unpacks and two lane swaps a column of four).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn extend_columns4(outs: &[f64], cols: [&mut Vec<f64>; 4]) {
+    use std::arch::x86_64::*;
+    let (rows, _) = outs.as_chunks::<4>();
+    let (quads, rest) = rows.as_chunks::<4>();
+    let [c0, c1, c2, c3] = cols;
+    for c in [&mut *c0, &mut *c1, &mut *c2, &mut *c3] {
+        c.reserve(rows.len());
+    }
+    let start = [c0.len(), c1.len(), c2.len(), c3.len()];
+    {
+        let mut dst = [
+            c0.spare_capacity_mut(),
+            c1.spare_capacity_mut(),
+            c2.spare_capacity_mut(),
+            c3.spare_capacity_mut(),
+        ];
+        for (k, q) in quads.iter().enumerate() {
+            // SAFETY: a quad is 16 contiguous f64 ([[f64; 4]; 4]).
+            let r: [__m256d; 4] =
+                std::array::from_fn(|i| unsafe { _mm256_loadu_pd(q[i].as_ptr()) });
+            let t0 = _mm256_unpacklo_pd(r[0], r[1]);
+            let t1 = _mm256_unpackhi_pd(r[0], r[1]);
+            let t2 = _mm256_unpacklo_pd(r[2], r[3]);
+            let t3 = _mm256_unpackhi_pd(r[2], r[3]);
+            let col = [
+                _mm256_permute2f128_pd(t0, t2, 0x20),
+                _mm256_permute2f128_pd(t1, t3, 0x20),
+                _mm256_permute2f128_pd(t0, t2, 0x31),
+                _mm256_permute2f128_pd(t1, t3, 0x31),
+            ];
+            for (d, v) in dst.iter_mut().zip(col) {
+                let d = &mut d[4 * k..4 * k + 4];
+                // SAFETY: `d` is 4 reserved slots; MaybeUninit<f64> has
+                // f64's layout.
+                unsafe { _mm256_storeu_pd(d.as_mut_ptr().cast::<f64>(), v) };
+            }
+        }
+        for (j, row) in rest.iter().enumerate() {
+            for (d, v) in dst.iter_mut().zip(row) {
+                d[4 * quads.len() + j].write(*v);
+            }
+        }
+    }
+    for (c, s) in [c0, c1, c2, c3].into_iter().zip(start) {
+        // SAFETY: the `rows.len()` slots past `s` were written above.
+        unsafe { c.set_len(s + rows.len()) };
     }
 }
 
@@ -920,6 +985,31 @@ impl Evaluator {
 
 #[cfg(test)]
 mod tests {
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn four_columns_at_once_are_the_columns() {
+        // The transposing copy against column-by-column extends: every
+        // length of block (whole quads of rows and a remainder), appended to
+        // columns that already hold samples.
+        if !crate::solver::discrete::has_avx2_fma() {
+            return;
+        }
+        for rows in 0..=11 {
+            let outs: Vec<f64> = (0..4 * rows).map(|i| i as f64 * 0.5 - 3.0).collect();
+            let mut got: Vec<Vec<f64>> = (0..4).map(|c| vec![-1.0 - c as f64; c]).collect();
+            let mut want = got.clone();
+            for (c, w) in want.iter_mut().enumerate() {
+                super::extend_column(w, &outs, 4, c);
+            }
+            let [a, b, c, d] = &mut got[..] else {
+                unreachable!()
+            };
+            // SAFETY: AVX2 was detected above.
+            unsafe { super::extend_columns4(&outs, [a, b, c, d]) };
+            assert_eq!(got, want, "{rows} rows");
+        }
+    }
+
     /// Every number of `a` equals `b`'s to `rel` of its size (or of 1e-9
     /// absolute), every other value exactly.
     fn assert_close(a: &serde_json::Value, b: &serde_json::Value, rel: f64, at: &str) {
