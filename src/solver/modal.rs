@@ -6,6 +6,9 @@
 //! `ζ ← α⊙ζ + β⊙swap(ζ) + s` with `swap` exchanging the two members of each
 //! pair and `s` the input term. Pairs sit at even indices, and the state is
 //! padded with inert zeros to a multiple of 4 (one AVX register per 4 states).
+//! In a cascade (a vehicle with the rider filters appended) the trailing
+//! block's modes come last with exactly zero leading components, so that
+//! outputs of the leading states skip their registers (docs/model.md §3).
 //!
 //! The basis is built only when it is well conditioned (distinct eigenvalues,
 //! `‖V‖·‖V⁻¹‖` below 1e8, and `V⁻¹AV` block-diagonal to 1e-9); otherwise
@@ -47,14 +50,45 @@ pub struct Modal {
     pub vinv: DMatrix<f64>,
     /// The exact block-diagonal modal state matrix (np × np).
     pub lambda: DMatrix<f64>,
-    /// Complex pairs (σ, ω), at indices (2i, 2i + 1).
+    /// Complex pairs (σ, ω), in the order of `slots`.
     pub pairs: Vec<(f64, f64)>,
     /// Number of Jordan blocks `[[0, 1], [0, 0]]` of a double zero
     /// eigenvalue (a free rigid-body motion: a vehicle on one axle pitches
-    /// freely, a vehicle in the air translates), after the pairs.
+    /// freely, a vehicle in the air translates).
     pub jordan: usize,
-    /// Real eigenvalues, after the Jordan blocks.
+    /// Real eigenvalues, in the order of `slots`.
     pub reals: Vec<f64>,
+    /// The blocks in the order of the modal coordinates: a pair or a Jordan
+    /// block takes two coordinates at an even index, a real mode one.
+    pub slots: Vec<Slot>,
+}
+
+/// One block of the modal state matrix, at its place in the coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Slot {
+    /// A complex pair σ ± jω: `[[σ, ω], [−ω, σ]]`.
+    Pair(f64, f64),
+    /// A Jordan block `[[0, 1], [0, 0]]`.
+    Jordan,
+    /// A real eigenvalue.
+    Real(f64),
+}
+
+/// The blocks of `slots` with the index of their first coordinate.
+fn placed(slots: &[Slot]) -> impl Iterator<Item = (usize, Slot)> + '_ {
+    slots.iter().scan(0usize, |at, &sl| {
+        let p = *at;
+        *at += if matches!(sl, Slot::Real(_)) { 1 } else { 2 };
+        Some((p, sl))
+    })
+}
+
+/// The smallest k (0 < k < n) with `a[i][j] = 0` for every i < k ≤ j: the
+/// first k states evolve without the others (a cascade, as a vehicle with
+/// the rider filters appended), or `None`.
+fn cascade_split(a: &DMatrix<f64>) -> Option<usize> {
+    let n = a.nrows();
+    (1..n).find(|&k| (0..k).all(|i| (k..n).all(|j| a[(i, j)] == 0.0)))
 }
 
 impl Modal {
@@ -92,15 +126,37 @@ impl Modal {
             }
         }
         let is_real = |l: &Complex<f64>| l.im.abs() <= 1e-10 * scale;
-        let mut cols: Vec<nalgebra::DVector<f64>> = Vec::new();
-        let mut blocks: Vec<(f64, f64)> = Vec::new(); // (σ, ω); ω = 0: real
+        // In a cascade the trailing block's modes have exactly zero leading
+        // components (they are set so), and outputs of the leading states
+        // alone exactly zero coefficients on them: those modes go last, so
+        // that the kernel skips the zeros ([`run`]).
+        let lead = cascade_split(a);
+        let trailing = |v: &mut DVector<Complex<f64>>| -> bool {
+            let Some(k) = lead else { return false };
+            if v.rows(0, k).norm() > 1e-12 * v.norm() {
+                return false;
+            }
+            v.rows_mut(0, k).fill(Complex::new(0.0, 0.0));
+            true
+        };
+        // (block, its columns of V), leading and trailing.
+        type Part = Vec<(Slot, Vec<DVector<f64>>)>;
+        let (mut pairs_l, mut pairs_t, mut reals_l, mut reals_t): (Part, Part, Part, Part) =
+            Default::default();
         for l in eig.iter().filter(|l| !is_real(l) && l.im > 0.0) {
-            let v = eigenvector(a, *l);
-            cols.push(v.map(|c| c.re));
-            cols.push(v.map(|c| c.im));
-            blocks.push((l.re, l.im));
+            let mut v = eigenvector(a, *l);
+            let part = if trailing(&mut v) {
+                &mut pairs_t
+            } else {
+                &mut pairs_l
+            };
+            part.push((
+                Slot::Pair(l.re, l.im),
+                vec![v.map(|c| c.re), v.map(|c| c.im)],
+            ));
         }
         let jordan = n_zero / 2;
+        let mut jordans: Part = Vec::new();
         if jordan > 0 {
             let svd = a.clone().svd(true, true);
             let vt = svd.v_t.as_ref()?;
@@ -119,18 +175,31 @@ impl Modal {
                 if (a * &x - &nv).norm() > 1e-8 * nv.norm() {
                     return None;
                 }
-                cols.push(nv);
-                cols.push(x);
+                jordans.push((Slot::Jordan, vec![nv, x]));
             }
         }
-        let reals: Vec<f64> = eig.iter().filter(|l| is_real(l)).map(|l| l.re).collect();
-        for &r in &reals {
-            let v = eigenvector(a, Complex::new(r, 0.0));
+        for r in eig.iter().filter(|l| is_real(l)).map(|l| l.re) {
+            let mut v = eigenvector(a, Complex::new(r, 0.0));
+            let last = trailing(&mut v);
             // Rotate the complex vector to be real: divide by its largest entry's phase.
             let k = (0..n).max_by(|&i, &j| v[i].norm().total_cmp(&v[j].norm()))?;
             let ph = v[k] / v[k].norm();
-            cols.push(v.map(|c| (c / ph).re));
+            let part = if last { &mut reals_t } else { &mut reals_l };
+            part.push((Slot::Real(r), vec![v.map(|c| (c / ph).re)]));
         }
+        // Leading pairs, Jordan blocks and real modes first, then the
+        // trailing ones; pairs stay at even indices (an odd count of leading
+        // real modes takes a trailing one along, or goes last).
+        if reals_l.len() % 2 == 1 {
+            if reals_t.is_empty() {
+                reals_t = std::mem::take(&mut reals_l);
+            } else {
+                reals_l.push(reals_t.remove(0));
+            }
+        }
+        let blocks: Part = [pairs_l, jordans, reals_l, pairs_t, reals_t].concat();
+        let cols: Vec<DVector<f64>> = blocks.iter().flat_map(|(_, c)| c.iter().cloned()).collect();
+        let slots: Vec<Slot> = blocks.iter().map(|(sl, _)| *sl).collect();
         if cols.len() != n {
             return None;
         }
@@ -147,23 +216,33 @@ impl Modal {
         }
         // Exact block-diagonal Λ, checked against V⁻¹AV.
         let mut lambda = DMatrix::zeros(np, np);
-        let mut i = 0;
-        for &(s, w) in &blocks {
-            lambda[(i, i)] = s;
-            lambda[(i, i + 1)] = w;
-            lambda[(i + 1, i)] = -w;
-            lambda[(i + 1, i + 1)] = s;
-            i += 2;
+        for (i, sl) in placed(&slots) {
+            match sl {
+                Slot::Pair(s, w) => {
+                    lambda[(i, i)] = s;
+                    lambda[(i, i + 1)] = w;
+                    lambda[(i + 1, i)] = -w;
+                    lambda[(i + 1, i + 1)] = s;
+                }
+                // A·n = 0, A·x = n: ζ̇_n = ζ_x, ζ̇_x = 0.
+                Slot::Jordan => lambda[(i, i + 1)] = 1.0,
+                Slot::Real(r) => lambda[(i, i)] = r,
+            }
         }
-        for _ in 0..jordan {
-            // A·n = 0, A·x = n: ζ̇_n = ζ_x, ζ̇_x = 0.
-            lambda[(i, i + 1)] = 1.0;
-            i += 2;
-        }
-        for &r in &reals {
-            lambda[(i, i)] = r;
-            i += 1;
-        }
+        let pairs: Vec<(f64, f64)> = slots
+            .iter()
+            .filter_map(|sl| match sl {
+                Slot::Pair(s, w) => Some((*s, *w)),
+                _ => None,
+            })
+            .collect();
+        let reals: Vec<f64> = slots
+            .iter()
+            .filter_map(|sl| match sl {
+                Slot::Real(r) => Some(*r),
+                _ => None,
+            })
+            .collect();
         let check = &vinv_sq * a * &vsq;
         let err = (&check - lambda.view((0, 0), (n, n))).norm();
         if err.is_nan() || err > 1e-9 * check.norm().max(1e-300) {
@@ -188,9 +267,10 @@ impl Modal {
             v: vm,
             vinv,
             lambda,
-            pairs: blocks,
+            pairs,
             jordan,
             reals,
+            slots,
         })
     }
 }
@@ -311,38 +391,37 @@ struct BlockStep {
 /// `e^{μh}`, `φ1(μh)·h`, `φ2(μh)·h²`; a Jordan block `[[0, 1], [0, 0]]` gives
 /// `[[1, h], [0, 1]]`, `[[h, h²/2], [0, h]]`, `[[h²/2, h³/6], [0, h²/2]]`).
 fn block_steps(m: &Modal, h_s: f64) -> impl Iterator<Item = BlockStep> + '_ {
-    let pairs = m.pairs.iter().enumerate().map(move |(i, &(s, w))| {
-        let (ez, p1, p2) = phis(Complex::new(s, -w) * h_s);
-        BlockStep {
-            p: 2 * i,
-            q: Some(2 * i + 1),
-            phi: complex_m2(ez),
-            g0: complex_m2(p1 * h_s),
-            g1: complex_m2(p2 * (h_s * h_s)),
-        }
-    });
-    let np = m.pairs.len();
     let (h, h2, h3) = (h_s, h_s * h_s, h_s * h_s * h_s);
-    let jordan = (0..m.jordan).map(move |j| BlockStep {
-        p: 2 * (np + j),
-        q: Some(2 * (np + j) + 1),
-        phi: [[1.0, h], [0.0, 1.0]],
-        g0: [[h, 0.5 * h2], [0.0, h]],
-        g1: [[0.5 * h2, h3 / 6.0], [0.0, 0.5 * h2]],
-    });
-    let first_real = 2 * (np + m.jordan);
-    let reals = m.reals.iter().enumerate().map(move |(k, &r)| {
-        let (ez, p1, p2) = phis(Complex::new(r * h_s, 0.0));
-        let one = |v: f64| [[v, 0.0], [0.0, 0.0]];
-        BlockStep {
-            p: first_real + k,
-            q: None,
-            phi: one(ez.re),
-            g0: one(p1.re * h_s),
-            g1: one(p2.re * h_s * h_s),
+    placed(&m.slots).map(move |(p, sl)| match sl {
+        Slot::Pair(s, w) => {
+            let (ez, p1, p2) = phis(Complex::new(s, -w) * h_s);
+            BlockStep {
+                p,
+                q: Some(p + 1),
+                phi: complex_m2(ez),
+                g0: complex_m2(p1 * h_s),
+                g1: complex_m2(p2 * (h_s * h_s)),
+            }
         }
-    });
-    pairs.chain(jordan).chain(reals)
+        Slot::Jordan => BlockStep {
+            p,
+            q: Some(p + 1),
+            phi: [[1.0, h], [0.0, 1.0]],
+            g0: [[h, 0.5 * h2], [0.0, h]],
+            g1: [[0.5 * h2, h3 / 6.0], [0.0, 0.5 * h2]],
+        },
+        Slot::Real(r) => {
+            let (ez, p1, p2) = phis(Complex::new(r * h_s, 0.0));
+            let one = |v: f64| [[v, 0.0], [0.0, 0.0]];
+            BlockStep {
+                p,
+                q: None,
+                phi: one(ez.re),
+                g0: one(p1.re * h_s),
+                g1: one(p2.re * h_s * h_s),
+            }
+        }
+    })
 }
 
 /// Advances modal coordinates `zeta` in place by the exact step of length
@@ -507,34 +586,69 @@ pub fn run(
                 // SAFETY: the features were detected; sizes are checked inside.
                 match np / 4 {
                     1 => unsafe {
-                        avx_run::<1, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
+                        avx_run::<1, $og, 1, 0>(
+                            st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y,
+                        )
                     },
                     2 => unsafe {
-                        avx_run::<2, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
+                        avx_run::<2, $og, 2, 0>(
+                            st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y,
+                        )
                     },
                     3 => unsafe {
-                        avx_run::<3, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
+                        avx_run::<3, $og, 3, 0>(
+                            st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y,
+                        )
                     },
                     4 => unsafe {
-                        avx_run::<4, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
+                        avx_run::<4, $og, 4, 0>(
+                            st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y,
+                        )
                     },
                     5 => unsafe {
-                        avx_run::<5, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
+                        avx_run::<5, $og, 5, 0>(
+                            st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y,
+                        )
                     },
                     6 => unsafe {
-                        avx_run::<6, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
+                        avx_run::<6, $og, 6, 0>(
+                            st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y,
+                        )
                     },
                     7 => unsafe {
-                        avx_run::<7, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
+                        avx_run::<7, $og, 7, 0>(
+                            st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y,
+                        )
                     },
                     _ => unsafe {
-                        avx_run::<8, $og>(st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y)
+                        avx_run::<8, $og, 8, 0>(
+                            st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y,
+                        )
                     },
                 }
             };
         }
+        // Rows of the leading states of a cascade alone (the rider and the
+        // tires, not the filters: [`Modal`] puts the filters' modes last)
+        // have exact zeros past their first registers: those are skipped.
         if n_out <= 4 {
-            dispatch!(1);
+            macro_rules! short {
+                ($g:literal, $gs:literal, $full:literal) => {
+                    // SAFETY: as above; the rows skipped past $gs registers
+                    // are zero there (checked by `short_rows`).
+                    unsafe {
+                        avx_run::<$g, 1, $gs, $full>(
+                            st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y,
+                        )
+                    }
+                };
+            }
+            match outs.short {
+                (5, 3, 0b1000) => short!(5, 3, 0b1000),
+                (4, 2, 0b1000) => short!(4, 2, 0b1000),
+                (3, 1, 0b0100) => short!(3, 1, 0b0100),
+                _ => dispatch!(1),
+            }
         } else {
             dispatch!(2);
         }
@@ -554,13 +668,39 @@ pub fn run(
     }
 }
 
+/// `(G, GS, FULL)` of output rows (`n_out` rows of `np` coefficients): G
+/// registers of 4 states; the rows in the bit mask FULL need all of them,
+/// the others only the first GS (their coefficients past are exact zeros);
+/// GS = G and FULL = 0 when no row ends early.
+fn short_rows(rows: &[f64], np: usize, n_out: usize) -> (usize, usize, u8) {
+    let g = np / 4;
+    let need: Vec<usize> = rows
+        .chunks_exact(np)
+        .take(n_out)
+        .map(|r| r.iter().rposition(|&c| c != 0.0).map_or(0, |i| i / 4 + 1))
+        .collect();
+    let gs = need
+        .iter()
+        .copied()
+        .filter(|&k| k < g)
+        .max()
+        .unwrap_or(g)
+        .max(1);
+    let full = need
+        .iter()
+        .enumerate()
+        .filter(|&(_, &k)| k > gs)
+        .fold(0u8, |m, (r, _)| m | 1 << r);
+    if full == 0 { (g, g, 0) } else { (g, gs, full) }
+}
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 #[allow(clippy::too_many_arguments)]
 /// `G` groups of 4 states, `OG` groups of 4 outputs: the outputs of a step
 /// are 4·OG dot products reduced together (two horizontal adds and a lane
 /// swap per group of four) instead of one horizontal sum each.
-fn avx_run<const G: usize, const OG: usize>(
+fn avx_run<const G: usize, const OG: usize, const GS: usize, const FULL: u8>(
     st: &ModalStep,
     rows: &[f64],
     zeta: &mut [f64],
@@ -619,8 +759,14 @@ fn avx_run<const G: usize, const OG: usize>(
         }
         for (og, cg) in c.iter().enumerate() {
             let dot = |r: usize| {
+                let row = og * 4 + r;
+                let groups = if row < 8 && FULL >> row & 1 == 1 {
+                    G
+                } else {
+                    GS
+                };
                 let mut acc = _mm256_mul_pd(cg[r][0], z[0]);
-                for g in 1..G {
+                for g in 1..groups {
                     acc = _mm256_fmadd_pd(cg[r][g], z[g], acc);
                 }
                 acc
@@ -655,6 +801,8 @@ fn avx_run<const G: usize, const OG: usize>(
 pub struct ModalOutputs {
     np: usize,
     rows: Vec<f64>,
+    /// [`short_rows`] of the rows.
+    short: (usize, usize, u8),
 }
 
 impl ModalOutputs {
@@ -664,9 +812,11 @@ impl ModalOutputs {
         for r in 0..m.nrows() {
             rows.extend(m.row(r).iter());
         }
+        let short = short_rows(&rows, m.ncols().max(1), m.nrows());
         ModalOutputs {
             np: m.ncols(),
             rows,
+            short,
         }
     }
 
@@ -990,6 +1140,104 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_cascades_trailing_modes_come_last_with_zero_leading_parts() {
+        // Leading: an oscillator coupled to an overdamped pair (two real
+        // modes); trailing: a lightly damped filter driven by state 0.
+        #[rustfmt::skip]
+        let a = DMatrix::from_row_slice(6, 6, &[
+            0.0, 1.0, 0.0, 0.0, 0.0, 0.0,
+            -40.0, -0.8, 3.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 1.0, 0.0, 0.0,
+            2.0, 0.0, -2.0, -5.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+            7.0, 0.0, 0.0, 0.0, -900.0, -6.0,
+        ]);
+        assert_eq!(cascade_split(&a), Some(4));
+        let m = Modal::new(&a).expect("well conditioned");
+        assert!(
+            matches!(m.slots[..], [Slot::Pair(..), Slot::Real(_), Slot::Real(_), Slot::Pair(_, w)] if (w - 29.85).abs() < 0.1),
+            "{:?}",
+            m.slots
+        );
+        for j in 4..6 {
+            assert!((0..4).all(|i| m.v[(i, j)] == 0.0), "column {j}");
+        }
+        // Outputs of the leading states: exact zeros on the filter's modes,
+        // one register of four; the filter's output needs both.
+        let mut c = DMatrix::zeros(2, 6);
+        c[(0, 1)] = 1.0;
+        c[(1, 5)] = 1.0;
+        let rows = &c * &m.v;
+        assert!(rows[(0, 4)] == 0.0 && rows[(0, 5)] == 0.0);
+        assert_eq!(ModalOutputs::new(&rows).short, (2, 1, 0b10));
+        // The basis is still exact: V·Λ·V⁻¹ = A.
+        let back = m.v.columns(0, 6) * m.lambda.view((0, 0), (6, 6)) * m.vinv.rows(0, 6);
+        assert!((back - &a).norm() < 1e-10 * a.norm());
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn skipping_the_structural_zeros_changes_no_bit() {
+        // The paper's Case II with Wk: the rider and tire rows end after 3
+        // of 5 registers; the kernel that skips the rest against the one
+        // that multiplies the zeros, on arbitrary states and inputs.
+        if !super::super::discrete::has_avx2_fma() {
+            return;
+        }
+        let case = crate::paper::case_two_slab().resolve().unwrap();
+        let ev = case.evaluator(false).unwrap();
+        let md = ev.model.config(0).modal.as_ref().expect("a modal basis");
+        assert_eq!(md.out_z.short, (5, 3, 0b1000));
+        let np = md.basis.np;
+        let wave = |k: usize, f: f64| -> Vec<f64> {
+            (0..np).map(|i| ((i + k) as f64 * f).sin()).collect()
+        };
+        let (a, d) = ([0.3, -1.0, 2.0, 0.5], [1e-3, 2e-3, -1e-3, 4e-4]);
+        let steps = 301;
+        let mut runs = Vec::new();
+        for skip in [true, false] {
+            let (mut zeta, mut s, ds) = (wave(1, 0.7), wave(2, 1.3), wave(3, 0.1));
+            let mut y = vec![0.0; steps * 4 + 8];
+            let affine = AffineOutputs {
+                a: &a,
+                d: &d,
+                j0: 5.0,
+            };
+            // SAFETY: AVX2 and FMA were detected.
+            unsafe {
+                if skip {
+                    avx_run::<5, 1, 3, 0b1000>(
+                        &md.step,
+                        &md.out_z.rows,
+                        &mut zeta,
+                        &mut s,
+                        &ds,
+                        affine,
+                        4,
+                        steps,
+                        &mut y,
+                    );
+                } else {
+                    avx_run::<5, 1, 5, 0>(
+                        &md.step,
+                        &md.out_z.rows,
+                        &mut zeta,
+                        &mut s,
+                        &ds,
+                        affine,
+                        4,
+                        steps,
+                        &mut y,
+                    );
+                }
+            }
+            runs.push((y, zeta, s));
+        }
+        assert!(runs[0].0.iter().any(|v| *v != 0.0));
+        assert_eq!(runs[0], runs[1]);
     }
 
     #[test]
