@@ -631,26 +631,30 @@ pub fn run(
         // Rows of the leading states of a cascade alone (the rider and the
         // tires, not the filters: [`Modal`] puts the filters' modes last)
         // have exact zeros past their first registers: those are skipped.
-        if n_out <= 4 {
-            macro_rules! short {
-                ($g:literal, $gs:literal, $full:literal) => {
-                    // SAFETY: as above; the rows skipped past $gs registers
-                    // are zero there (checked by `short_rows`).
-                    unsafe {
-                        avx_run::<$g, 1, $gs, $full>(
-                            st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y,
-                        )
-                    }
-                };
-            }
-            match outs.short {
-                (5, 3, 0b1000) => short!(5, 3, 0b1000),
-                (4, 2, 0b1000) => short!(4, 2, 0b1000),
-                (3, 1, 0b0100) => short!(3, 1, 0b0100),
-                _ => dispatch!(1),
-            }
-        } else {
-            dispatch!(2);
+        macro_rules! short {
+            ($g:literal, $og:literal, $gs:literal, $full:literal) => {
+                // SAFETY: as above; the rows skipped past $gs registers are
+                // zero there (found so by `short_rows`).
+                unsafe {
+                    avx_run::<$g, $og, $gs, $full>(
+                        st, &outs.rows, zeta, s, ds, affine, n_out, n_steps, y,
+                    )
+                }
+            };
+        }
+        // The shapes of the vehicles with Wk (and Wf): five-dof, half-car,
+        // three-dof, quarter-car.
+        match (n_out <= 4, outs.short) {
+            (true, (5, 3, 0b1000)) => short!(5, 1, 3, 0b1000),
+            (true, (4, 2, 0b1000)) => short!(4, 1, 2, 0b1000),
+            (true, (4, 2, 0b0100)) => short!(4, 1, 2, 0b0100),
+            (true, (3, 1, 0b0100)) => short!(3, 1, 1, 0b0100),
+            (true, (6, 2, 0b1100)) => short!(6, 1, 2, 0b1100),
+            (true, (5, 1, 0b1100)) => short!(5, 1, 1, 0b1100),
+            (false, (7, 3, 0b11000)) => short!(7, 2, 3, 0b11000),
+            (false, (6, 2, 0b11000)) => short!(6, 2, 2, 0b11000),
+            (true, _) => dispatch!(1),
+            (false, _) => dispatch!(2),
         }
         return;
     }
@@ -1178,66 +1182,58 @@ mod tests {
         assert!((back - &a).norm() < 1e-10 * a.norm());
     }
 
-    #[cfg(target_arch = "x86_64")]
     #[test]
     fn skipping_the_structural_zeros_changes_no_bit() {
-        // The paper's Case II with Wk: the rider and tire rows end after 3
-        // of 5 registers; the kernel that skips the rest against the one
-        // that multiplies the zeros, on arbitrary states and inputs.
-        if !super::super::discrete::has_avx2_fma() {
-            return;
-        }
-        let case = crate::paper::case_two_slab().resolve().unwrap();
-        let ev = case.evaluator(false).unwrap();
-        let md = ev.model.config(0).modal.as_ref().expect("a modal basis");
-        assert_eq!(md.out_z.short, (5, 3, 0b1000));
-        let np = md.basis.np;
-        let wave = |k: usize, f: f64| -> Vec<f64> {
-            (0..np).map(|i| ((i + k) as f64 * f).sin()).collect()
-        };
-        let (a, d) = ([0.3, -1.0, 2.0, 0.5], [1e-3, 2e-3, -1e-3, 4e-4]);
-        let steps = 301;
-        let mut runs = Vec::new();
-        for skip in [true, false] {
-            let (mut zeta, mut s, ds) = (wave(1, 0.7), wave(2, 1.3), wave(3, 0.1));
-            let mut y = vec![0.0; steps * 4 + 8];
-            let affine = AffineOutputs {
-                a: &a,
-                d: &d,
-                j0: 5.0,
-            };
-            // SAFETY: AVX2 and FMA were detected.
-            unsafe {
-                if skip {
-                    avx_run::<5, 1, 3, 0b1000>(
-                        &md.step,
-                        &md.out_z.rows,
-                        &mut zeta,
-                        &mut s,
-                        &ds,
-                        affine,
-                        4,
-                        steps,
-                        &mut y,
-                    );
-                } else {
-                    avx_run::<5, 1, 5, 0>(
-                        &md.step,
-                        &md.out_z.rows,
-                        &mut zeta,
-                        &mut s,
-                        &ds,
-                        affine,
-                        4,
-                        steps,
-                        &mut y,
-                    );
+        // Every vehicle with Wk, and with Wf too: the rider and tire rows
+        // end registers early (five-dof: 3 of 5), and `run` skipping the
+        // rest gives the same bits as `run` multiplying the zeros, on
+        // arbitrary states and inputs.
+        for vehicle in ["five-dof", "half-car", "three-dof", "quarter-car"] {
+            for msdv in [false, true] {
+                let sc = crate::scenario::Scenario {
+                    vehicle: Some(vehicle.into()),
+                    ..crate::paper::case_two_slab()
+                };
+                let ev = sc.resolve().unwrap().evaluator(msdv).unwrap();
+                let md = ev.model.config(0).modal.as_ref().expect("a modal basis");
+                let (np, n_out) = (md.basis.np, md.out_z.rows.len() / md.basis.np);
+                let (g, gs, full) = md.out_z.short;
+                assert!(
+                    gs < g && full != 0,
+                    "{vehicle} {msdv}: {:?}",
+                    md.out_z.short
+                );
+                if vehicle == "five-dof" && !msdv {
+                    assert_eq!(md.out_z.short, (5, 3, 0b1000));
                 }
+                let mut general = md.out_z.clone();
+                general.short = (g, g, 0);
+                let wave = |k: usize, f: f64| -> Vec<f64> {
+                    (0..np).map(|i| ((i + k) as f64 * f).sin()).collect()
+                };
+                let a: Vec<f64> = (0..n_out).map(|r| 0.3 - r as f64).collect();
+                let d: Vec<f64> = (0..n_out).map(|r| 1e-3 * (r as f64 - 1.5)).collect();
+                let steps = 301;
+                let runs: Vec<_> = [&md.out_z, &general]
+                    .into_iter()
+                    .map(|outs| {
+                        let (mut zeta, mut s, ds) = (wave(1, 0.7), wave(2, 1.3), wave(3, 0.1));
+                        let mut y = vec![0.0; steps * n_out + 8];
+                        let affine = AffineOutputs {
+                            a: &a,
+                            d: &d,
+                            j0: 5.0,
+                        };
+                        run(
+                            &md.step, outs, &mut zeta, &mut s, &ds, affine, n_out, steps, &mut y,
+                        );
+                        (y, zeta, s)
+                    })
+                    .collect();
+                assert!(runs[0].0.iter().any(|v| *v != 0.0));
+                assert_eq!(runs[0], runs[1], "{vehicle} {msdv}");
             }
-            runs.push((y, zeta, s));
         }
-        assert!(runs[0].0.iter().any(|v| *v != 0.0));
-        assert_eq!(runs[0], runs[1]);
     }
 
     #[test]
