@@ -253,7 +253,7 @@ pub struct Allowable {
     pub method: String,
 }
 
-/// Relative tolerance of the root on superposed trials (docs/model.md §5.2):
+/// Relative tolerance of the root on superposed trials (docs/model.md §5.1):
 /// each costs post-processing only, so the root is located far inside the
 /// search's own tolerance.
 pub const SUPERPOSED_REL_TOL: f64 = 1e-9;
