@@ -98,27 +98,16 @@ fn run_step_50mm(bencher: divan::Bencher, contact: &str) {
     bencher.bench_local(|| divan::black_box(ev.evaluate(&drive).unwrap().mtvv_m_s2));
 }
 
-/// The modal kernel alone (`modal::run`): 8 000 steps of Case II's size
-/// (20 modal states, 4 outputs) in blocks of 256 as the solver runs them, on
-/// a stable synthetic step (complex pairs of modulus 0.999).
+/// The modal kernel alone (`modal::run`): 8 000 steps of Case II with Wk
+/// (20 modal states, 4 outputs, the rider and tire rows skipping Wk's
+/// registers) in blocks of 256 as the solver runs them.
 #[divan::bench]
 fn modal_kernel_8000_steps(bencher: divan::Bencher) {
-    use bridgebump::solver::modal::{self, AffineOutputs, ModalOutputs, ModalStep};
-    use nalgebra::DMatrix;
-    let np = 20;
-    let (mut alpha, mut beta) = (vec![0.0; np], vec![0.0; np]);
-    for p in (0..np).step_by(2) {
-        let th = 0.01 * (p + 1) as f64;
-        (alpha[p], alpha[p + 1]) = (0.999 * th.cos(), 0.999 * th.cos());
-        (beta[p], beta[p + 1]) = (-0.999 * th.sin(), 0.999 * th.sin());
-    }
-    let step = ModalStep {
-        alpha,
-        beta,
-        g0: DMatrix::zeros(np, 2),
-        g1: DMatrix::zeros(np, 2),
-    };
-    let outs = ModalOutputs::new(&DMatrix::from_fn(4, np, |r, c| (r + c) as f64 * 0.1));
+    use bridgebump::solver::modal::{self, AffineOutputs};
+    let case = paper::case_two_slab().resolve().unwrap();
+    let ev = case.evaluator(false).unwrap();
+    let md = ev.model.config(0).modal.as_ref().expect("a modal basis");
+    let np = md.basis.np;
     let (a, d) = ([0.1; 4], [1e-3; 4]);
     let ds = vec![1e-6; np];
     let block = 256;
@@ -133,7 +122,9 @@ fn modal_kernel_8000_steps(bencher: divan::Bencher) {
                 d: &d,
                 j0: 1.0,
             };
-            modal::run(&step, &outs, &mut zeta, &mut s, &ds, affine, 4, m, &mut y);
+            modal::run(
+                &md.step, &md.out_z, &mut zeta, &mut s, &ds, affine, 4, m, &mut y,
+            );
         }
         divan::black_box(y[5])
     });

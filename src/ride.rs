@@ -398,58 +398,51 @@ fn extend_columns4(outs: &[f64], cols: [&mut Vec<f64>; 4]) {
     }
 }
 
-/// Sample buffers of runs and quadratics a search is done with, reused by
-/// the next ([`Evaluator::recycle`]): a search keeps ~0.3–1 MB of signals,
-/// and handing them back to the allocator let it return the pages to the
+/// Buffers of runs and quadratics a search is done with, reused by the next
+/// ([`Evaluator::recycle`]): a search keeps ~0.3–1 MB of signals, and
+/// handing them back to the allocator let it return the pages to the
 /// system, so the next search faulted them in again (~14 % of a search's
 /// time in the kernel).
-#[derive(Debug, Default)]
-struct Spare {
-    reals: Vec<Vec<f64>>,
-    spectra: Vec<Vec<realfft::num_complex::Complex<f64>>>,
-}
+#[derive(Debug)]
+struct Pool<T>(Vec<Vec<T>>);
 
-impl Spare {
-    /// The most buffers of each kind kept (two runs of four signals, a
-    /// quadratic of three, with room for Wf).
+impl<T: Copy> Pool<T> {
+    /// The most buffers kept (two runs of five signals with Wf, a quadratic
+    /// of three, the difference of two records).
     const MOST: usize = 24;
 
-    /// A copy of `x` in a spare buffer.
-    fn copy(&mut self, x: &[f64]) -> Vec<f64> {
-        let mut v = self.reals.pop().unwrap_or_default();
-        v.clear();
-        v.extend_from_slice(x);
-        v
-    }
-
     /// An empty buffer (a spare one when there is one).
-    fn take(&mut self) -> Vec<f64> {
-        let mut v = self.reals.pop().unwrap_or_default();
+    fn take(&mut self) -> Vec<T> {
+        let mut v = self.0.pop().unwrap_or_default();
         v.clear();
         v
     }
 
-    fn give(&mut self, v: Vec<f64>) {
-        if v.capacity() > 0 && self.reals.len() < Self::MOST {
-            self.reals.push(v);
-        }
-    }
-
-    fn copy_spectrum(
-        &mut self,
-        x: &[realfft::num_complex::Complex<f64>],
-    ) -> Vec<realfft::num_complex::Complex<f64>> {
-        let mut v = self.spectra.pop().unwrap_or_default();
-        v.clear();
+    /// A copy of `x` in a spare buffer.
+    fn copy(&mut self, x: &[T]) -> Vec<T> {
+        let mut v = self.take();
         v.extend_from_slice(x);
         v
     }
 
-    fn give_spectrum(&mut self, v: Vec<realfft::num_complex::Complex<f64>>) {
-        if v.capacity() > 0 && self.spectra.len() < Self::MOST {
-            self.spectra.push(v);
+    fn give(&mut self, v: Vec<T>) {
+        if v.capacity() > 0 && self.0.len() < Self::MOST {
+            self.0.push(v);
         }
     }
+}
+
+impl<T> Default for Pool<T> {
+    fn default() -> Self {
+        Pool(Vec::new())
+    }
+}
+
+/// The spare sample and spectrum buffers of an evaluator.
+#[derive(Debug, Default)]
+struct Spare {
+    reals: Pool<f64>,
+    spectra: Pool<realfft::num_complex::Complex<f64>>,
 }
 
 /// The signals of one run kept for superposition ([`Evaluator::combine`]).
@@ -678,10 +671,10 @@ impl Evaluator {
             .all(|x| crate::reduce::max_abs(x) == 0.0);
         let mut kept = Kept {
             n,
-            rider: spare.copy(&c.rider),
-            filtered: c.filtered.iter().map(|x| spare.copy(x)).collect(),
-            forces: c.forces.iter().map(|x| spare.copy(x)).collect(),
-            event_outs: spare.copy(&c.event_outs),
+            rider: spare.reals.copy(&c.rider),
+            filtered: c.filtered.iter().map(|x| spare.reals.copy(x)).collect(),
+            forces: c.forces.iter().map(|x| spare.reals.copy(x)).collect(),
+            event_outs: spare.reals.copy(&c.event_outs),
             events_s: c.events_s.clone(),
             unilateral: c.f_lin_min.is_some(),
             zero,
@@ -692,14 +685,14 @@ impl Evaluator {
         };
         let m = self.metrics(n, None)?;
         kept.metrics = Some(Box::new(m.clone()));
-        kept.spectrum = self.spare.copy_spectrum(self.analyser.spectrum());
+        kept.spectrum = self.spare.spectra.copy(self.analyser.spectrum());
         Ok((m, kept))
     }
 
     /// The sample buffers held for reuse ([`Evaluator::recycle`]).
     #[cfg(test)]
     pub(crate) fn spare_buffers(&self) -> usize {
-        self.spare.reals.len() + self.spare.spectra.len()
+        self.spare.reals.0.len() + self.spare.spectra.0.len()
     }
 
     /// Takes back the buffers of runs and quadratics a search is done with,
@@ -713,12 +706,12 @@ impl Evaluator {
                 .chain(k.filtered)
                 .chain(k.forces)
             {
-                self.spare.give(v);
+                self.spare.reals.give(v);
             }
-            self.spare.give_spectrum(k.spectrum);
+            self.spare.spectra.give(k.spectrum);
         }
         for v in q.into_iter().flat_map(QuadraticRms::into_buffers) {
-            self.spare.give(v);
+            self.spare.reals.give(v);
         }
     }
 
@@ -851,10 +844,10 @@ impl Evaluator {
             return QuadraticRms::scaling(b.metric(|m| m.mtvv_m_s2));
         }
         let (wa, wb) = (pick(a, self.weighted_at), pick(b, self.weighted_at));
-        let mut d = self.spare.take();
+        let mut d = self.spare.reals.take();
         d.extend(wb.iter().zip(wa).map(|(y, x)| y - x));
         let q = self.quadratic_of(wa, &d);
-        self.spare.give(d);
+        self.spare.reals.give(d);
         q
     }
 
@@ -862,7 +855,7 @@ impl Evaluator {
     /// [`Evaluator::weighted_acceleration`] (docs/model.md §5.1), in spare
     /// buffers ([`Evaluator::recycle`]).
     pub fn quadratic_of(&mut self, a: &[f64], d: &[f64]) -> QuadraticRms {
-        let buffers = [self.spare.take(), self.spare.take(), self.spare.take()];
+        let buffers = [(); 3].map(|_| self.spare.reals.take());
         QuadraticRms::in_buffers(
             a,
             d,

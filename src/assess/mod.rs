@@ -951,7 +951,7 @@ fn respond_mtvv(
             .rel_tol
             .min(crate::design::allowable::SUPERPOSED_REL_TOL),
     );
-    match solved {
+    let answer = match solved {
         Ok(x) => {
             let predicted_margin = g(x)?.0;
             Ok(Some(Answer::Solved(Box::new(Solution {
@@ -969,7 +969,10 @@ fn respond_mtvv(
             Ok(Some(Answer::None(Box::new(m0), fails)))
         }
         Err(e) => Err(e),
-    }
+    };
+    // The quadratic's buffers serve the next speed's.
+    ev.recycle([], Some(q));
+    answer
 }
 
 fn response_row(v: VehicleKind, speed: f64, a: Answer) -> (Response, bool) {

@@ -838,10 +838,11 @@ mod tests {
     #[test]
     fn recycled_buffers_give_the_same_answer() {
         // A search hands its runs' buffers back to the evaluator and the
-        // next search fills them: stale samples must not leak into it, so a
-        // second search on the same evaluator answers bit for bit as the
-        // first, and as one on a fresh evaluator (compliant roadway: two
-        // kept runs and a quadratic; a tire-force limit: combined metrics).
+        // next search fills them: stale samples of the last search must not
+        // leak into it, so searches in turn on one evaluator (a constant
+        // limit, then a tire-force limit — combined metrics —, then both
+        // again) answer bit for bit as each on a fresh evaluator (compliant
+        // roadway: two kept runs and a quadratic).
         use crate::scenario::Scenario;
         let case = Scenario {
             roadway_stiffness_n_m: Some(6e6),
@@ -856,16 +857,14 @@ mod tests {
                 ..Criteria::default()
             },
         ];
-        for cr in &criteria {
-            let mut ev = case.evaluator(false).unwrap();
-            let first = allowable(&case, cr, &mut ev, SearchOptions::default()).unwrap();
-            assert_eq!(first.method, "superposition");
-            assert!(ev.spare_buffers() >= 8, "{}", ev.spare_buffers());
-            let again = allowable(&case, cr, &mut ev, SearchOptions::default()).unwrap();
+        let mut reused = case.evaluator(false).unwrap();
+        for cr in criteria.iter().cycle().take(4) {
+            let got = allowable(&case, cr, &mut reused, SearchOptions::default()).unwrap();
+            assert_eq!(got.method, "superposition");
+            assert!(reused.spare_buffers() >= 8, "{}", reused.spare_buffers());
             let mut fresh = case.evaluator(false).unwrap();
-            let other = allowable(&case, cr, &mut fresh, SearchOptions::default()).unwrap();
-            assert_eq!(first, again);
-            assert_eq!(first, other);
+            let want = allowable(&case, cr, &mut fresh, SearchOptions::default()).unwrap();
+            assert_eq!(got, want);
         }
     }
 

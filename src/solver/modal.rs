@@ -50,14 +50,6 @@ pub struct Modal {
     pub vinv: DMatrix<f64>,
     /// The exact block-diagonal modal state matrix (np × np).
     pub lambda: DMatrix<f64>,
-    /// Complex pairs (σ, ω), in the order of `slots`.
-    pub pairs: Vec<(f64, f64)>,
-    /// Number of Jordan blocks `[[0, 1], [0, 0]]` of a double zero
-    /// eigenvalue (a free rigid-body motion: a vehicle on one axle pitches
-    /// freely, a vehicle in the air translates).
-    pub jordan: usize,
-    /// Real eigenvalues, in the order of `slots`.
-    pub reals: Vec<f64>,
     /// The blocks in the order of the modal coordinates: a pair or a Jordan
     /// block takes two coordinates at an even index, a real mode one.
     pub slots: Vec<Slot>,
@@ -68,7 +60,9 @@ pub struct Modal {
 pub enum Slot {
     /// A complex pair σ ± jω: `[[σ, ω], [−ω, σ]]`.
     Pair(f64, f64),
-    /// A Jordan block `[[0, 1], [0, 0]]`.
+    /// A Jordan block `[[0, 1], [0, 0]]` of a double zero eigenvalue (a
+    /// free rigid-body motion: a vehicle on one axle pitches freely, a
+    /// vehicle in the air translates).
     Jordan,
     /// A real eigenvalue.
     Real(f64),
@@ -229,20 +223,6 @@ impl Modal {
                 Slot::Real(r) => lambda[(i, i)] = r,
             }
         }
-        let pairs: Vec<(f64, f64)> = slots
-            .iter()
-            .filter_map(|sl| match sl {
-                Slot::Pair(s, w) => Some((*s, *w)),
-                _ => None,
-            })
-            .collect();
-        let reals: Vec<f64> = slots
-            .iter()
-            .filter_map(|sl| match sl {
-                Slot::Real(r) => Some(*r),
-                _ => None,
-            })
-            .collect();
         let check = &vinv_sq * a * &vsq;
         let err = (&check - lambda.view((0, 0), (n, n))).norm();
         if err.is_nan() || err > 1e-9 * check.norm().max(1e-300) {
@@ -267,9 +247,6 @@ impl Modal {
             v: vm,
             vinv,
             lambda,
-            pairs,
-            jordan,
-            reals,
             slots,
         })
     }
@@ -678,6 +655,9 @@ pub fn run(
 /// GS = G and FULL = 0 when no row ends early.
 fn short_rows(rows: &[f64], np: usize, n_out: usize) -> (usize, usize, u8) {
     let g = np / 4;
+    if n_out > 8 {
+        return (g, g, 0);
+    }
     let need: Vec<usize> = rows
         .chunks_exact(np)
         .take(n_out)
@@ -1088,7 +1068,7 @@ mod tests {
         );
         let b = DMatrix::from_row_slice(4, 1, &[0.0, 0.0, 1.0, 0.0]);
         let m = Modal::new(&a).expect("a Jordan block for the free motion");
-        assert_eq!(m.jordan, 1);
+        assert_eq!(m.slots.iter().filter(|&&b| b == Slot::Jordan).count(), 1);
         for h in [1e-4, 0.01, 0.7] {
             let ms = ModalStep::new(&m, &b, h);
             let dense = Step::from_matrices(&a, &b, h);
