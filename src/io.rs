@@ -61,6 +61,22 @@ pub fn check_output_path(flag: &str, path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Checks an output path as [`check_output_path`] does, and that its
+/// extension is one of `kinds` (`csv`, `html`): a CSV written to
+/// `out.xlsx` would not open in the program its name promises. A target
+/// that exists and is not a regular file (`/dev/null`) is accepted.
+pub fn check_output_kind(flag: &str, path: &Path, kinds: &[&str]) -> Result<()> {
+    check_output_path(flag, path)?;
+    let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file());
+    if !special && !kinds.contains(&extension(path).as_str()) {
+        return Err(Error::invalid(
+            flag,
+            format!("{}: write a .{} file", path.display(), kinds.join(" or .")),
+        ));
+    }
+    Ok(())
+}
+
 /// Writes `path` atomically with what `fill` writes. A target that exists
 /// and is not a regular file (`/dev/null`, a pipe) is written in place.
 pub fn write_atomic(

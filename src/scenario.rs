@@ -55,6 +55,12 @@ pub struct Scenario {
     pub left_track: Option<String>,
     /// The track of a measured profile that is the right wheel path.
     pub right_track: Option<String>,
+    /// Resample a measured profile linearly to this interval, m, before
+    /// anything else (unevenly spaced files).
+    #[serde(default, deserialize_with = "crate::units::de::length")]
+    pub resample_m: Option<f64>,
+    /// The columns of a header-less CSV or text profile, `"station_m,left_mm"`.
+    pub columns: Option<String>,
     /// Station of the bridge joint on a measured profile (x = 0), m.
     #[serde(default, deserialize_with = "crate::units::de::station")]
     pub joint_m: Option<f64>,
@@ -163,7 +169,7 @@ impl CriteriaSettings {
 }
 
 /// The TOML keys a scenario accepts.
-pub const SCENARIO_KEYS: [&str; 35] = [
+pub const SCENARIO_KEYS: [&str; 37] = [
     "criteria",
     "vehicle",
     "set",
@@ -176,6 +182,8 @@ pub const SCENARIO_KEYS: [&str; 35] = [
     "track",
     "left_track",
     "right_track",
+    "resample_m",
+    "columns",
     "joint_m",
     "from_m",
     "to_m",
@@ -234,7 +242,7 @@ impl Scenario {
     /// `self` with every setting of `over` that is set replacing it.
     pub fn merged(mut self, over: &Scenario) -> Scenario {
         merge_fields!(self, over; vehicle, approach, step_m, slab_slope, slab_length_m,
-            deck_slope, profile, track, left_track, right_track, joint_m, from_m, to_m, roughness, roughness_gd_m3, seed,
+            deck_slope, profile, track, left_track, right_track, resample_m, columns, joint_m, from_m, to_m, roughness, roughness_gd_m3, seed,
             roadway_stiffness_n_m, roadway_damping_n_s_m, compliance,
             step_impulse, tire_contact, tire_envelope, footprint_length_m, tire_radius_m,
             speed_m_s, speed_kmh, direction, lead_in_m, duration_s, dt_s,
@@ -252,6 +260,22 @@ impl Scenario {
         self
     }
 
+    /// How far the front wheel can travel over a measured profile in the
+    /// record, plus a margin for the tire envelope, m: `None` without a
+    /// `duration_s` (the record then runs past the profile's end) or with
+    /// values that the checks below refuse.
+    fn reach_m(&self) -> Option<f64> {
+        let t = self.duration_s?;
+        let v = self
+            .speed_m_s
+            .or(self.speed_kmh.map(|k| k / 3.6))
+            .unwrap_or(33.33);
+        let lengths =
+            self.footprint_length_m.unwrap_or(0.0).abs() + self.tire_radius_m.unwrap_or(0.0).abs();
+        let r = v * t - self.lead_in_m.unwrap_or(0.0) + 20.0 + 2.0 * lengths;
+        (r.is_finite() && t > 0.0 && v > 0.0).then_some(r.max(20.0))
+    }
+
     /// Resolves defaults and checks every value.
     pub fn resolve(&self) -> Result<Case> {
         let vehicle = match &self.vehicle {
@@ -262,9 +286,41 @@ impl Scenario {
         for (k, v) in &self.set {
             params.set(&format!("--set {k}"), k, *v)?;
         }
-        params.validate(vehicle)?;
+        params.validate(vehicle).map_err(|e| match e {
+            // A value the user set is named as they set it.
+            Error::Invalid { name, message } if self.set.contains_key(&name) => {
+                Error::invalid(format!("--set {name}"), message)
+            }
+            other => other,
+        })?;
+        // Values given for the approach are checked even where the approach
+        // does not use them (a NaN slope beside a step is still a mistake).
+        for (flag, v) in [("--step", self.step_m), ("--slab-slope", self.slab_slope)] {
+            if let Some(v) = v {
+                crate::error::finite(flag, v)?;
+            }
+        }
+        if let Some(l) = self.slab_length_m {
+            positive("--slab-length", l)?;
+        }
         let deck_slope = crate::error::finite("--deck-slope", self.deck_slope.unwrap_or(0.0))?;
         let mut measured_track = None;
+        let mut profile_reading = None;
+        if self.profile.is_some() {
+            for (flag, set) in [
+                ("--approach", self.approach.is_some()),
+                ("--step", self.step_m.is_some()),
+                ("--slab-slope", self.slab_slope.is_some()),
+                ("--slab-length", self.slab_length_m.is_some()),
+            ] {
+                if set {
+                    return Err(Error::invalid(
+                        flag,
+                        "is for the idealised approach; with --profile the profile is the road (drop one of them)",
+                    ));
+                }
+            }
+        }
         let approach = if let Some(p) = &self.profile {
             if is_breakpoint_csv(p) {
                 let mut prof = Profile::read_csv(p)?;
@@ -273,14 +329,36 @@ impl Scenario {
                 }
                 Approach::Profile(p.clone(), prof)
             } else {
-                let mut m = crate::measured::MeasuredProfile::read(p)?;
+                let opts = crate::measured::ReadOptions {
+                    resample_m: self.resample_m,
+                    columns: self.columns.as_deref().map(crate::measured::split_columns),
+                };
+                let (mut m, read) = crate::measured::MeasuredProfile::read_with(p, &opts)?;
+                profile_reading = Some(read);
+                if let Some(j) = self.joint_m {
+                    let (first, last) = (m.start_m, m.start_m + m.length_m());
+                    if !(j >= first - 1e-9 && j <= last + 1e-9) {
+                        return Err(Error::invalid(
+                            "--joint",
+                            format!(
+                                "station {j} m is outside the profile ({first} m to {last} m); give the joint's station on the profile"
+                            ),
+                        ));
+                    }
+                }
                 m.name_wheel_paths(self.left_track.as_deref(), self.right_track.as_deref())?;
+                let (from_m, to_m) = crate::measured::driven_stretch(
+                    &m,
+                    (self.from_m, self.to_m),
+                    self.reach_m(),
+                    self.direction.as_deref() == Some("up"),
+                );
                 let (name, prof) = crate::measured::drive_profile(
                     &m,
                     self.track.as_deref(),
                     self.joint_m.unwrap_or(0.0),
-                    self.from_m,
-                    self.to_m,
+                    from_m,
+                    to_m,
                 )
                 .map_err(|e| match e {
                     Error::Invalid { .. } => e,
@@ -378,11 +456,15 @@ impl Scenario {
                 ));
             }
             (Some(c), None) => Some(crate::roughness::synth::Roughness::class("--roughness", c)?),
-            (None, Some(g)) => Some(crate::roughness::synth::Roughness {
-                gd_n0_m3: positive("--roughness-gd", g)?,
-                waviness: 2.0,
-                band_cycles_m: crate::roughness::spectrum::BAND_CYCLES_M,
-            }),
+            (None, Some(g)) => {
+                let r = crate::roughness::synth::Roughness {
+                    gd_n0_m3: positive("--roughness-gd", g)?,
+                    waviness: 2.0,
+                    band_cycles_m: crate::roughness::spectrum::BAND_CYCLES_M,
+                };
+                r.validate("--roughness-gd")?;
+                Some(r)
+            }
             (None, None) => None,
         };
         if roughness.is_some() && matches!(approach, Approach::Profile(..)) {
@@ -403,6 +485,7 @@ impl Scenario {
             params,
             approach,
             measured_track,
+            profile_reading,
             joint_m: self.joint_m,
             background,
             tire_contact: match &self.tire_contact {
@@ -507,6 +590,9 @@ pub struct Case {
     pub approach: Approach,
     /// The track driven, for a measured profile.
     pub measured_track: Option<String>,
+    /// What reading a measured profile did to its samples (rounded
+    /// stations, resampling).
+    pub profile_reading: Option<crate::measured::Provenance>,
     /// The station of the joint on a measured profile, m.
     pub joint_m: Option<f64>,
     /// Background roughness on the idealised approach, and its seed.
@@ -867,6 +953,13 @@ impl Case {
         });
         if let (Some(obj), Some(ex)) = (v.as_object_mut(), extra.as_object()) {
             for (k, val) in ex {
+                obj.insert(k.clone(), val.clone());
+            }
+        }
+        if let (Some(obj), Some(read)) = (v.as_object_mut(), &self.profile_reading)
+            && let Some(r) = read.to_json().as_object()
+        {
+            for (k, val) in r {
                 obj.insert(k.clone(), val.clone());
             }
         }

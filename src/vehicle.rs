@@ -112,6 +112,19 @@ pub struct VehicleParams {
     pub d: f64,
 }
 
+/// The largest magnitude a stiffness or damping may be given (far beyond
+/// any road vehicle — a 1e10 N/m tire on a 500 kg axle is a 700 Hz mode —
+/// and well inside what the solver resolves: at 1e30 N/m its modes lose
+/// every digit, at 1e100 the search for them does not end): 1e10 N/m,
+/// 1e9 N·s/m. Masses, inertia and lengths overflow detectably instead.
+pub fn param_max(unit: &str) -> Option<f64> {
+    match unit {
+        "N/m" => Some(1e10),
+        "N·s/m" => Some(1e9),
+        _ => None,
+    }
+}
+
 /// Parameter names as users type them, with their units, in paper order.
 pub const PARAM_NAMES: [(&str, &str); 18] = [
     ("m1", "kg"),
@@ -220,6 +233,21 @@ impl VehicleParams {
             return Err(Error::invalid(
                 what,
                 format!("{name} must be finite, got {value}"),
+            ));
+        }
+        let unit = PARAM_NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or("", |(_, u)| *u);
+        if let Some(max) = param_max(unit)
+            && value.abs() > max
+        {
+            return Err(Error::invalid(
+                what,
+                format!(
+                    "{name} = {value:e} {unit} is beyond any road vehicle (at most {max:e} {unit}; \
+                     beyond it the modes are not finite or not resolved)"
+                ),
             ));
         }
         *slot = value;

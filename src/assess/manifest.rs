@@ -19,6 +19,69 @@ pub const CRITERIA_COLUMNS: [&str; 5] = [
     "no_lift_off",
 ];
 
+/// The result columns of a joint and direction that a manifest's results
+/// add after its own columns (SI, names with units), before `error`; a
+/// manifest may not have them itself.
+pub const RESULT_COLUMNS: [&str; 24] = [
+    "station_m",
+    "deck_side",
+    "direction",
+    "track_driven",
+    "step_m",
+    "slab_settlement_m",
+    "slab_length_m",
+    "residual_class",
+    "peak_continuous_iri_m_km",
+    "peak_at_m",
+    "localized_roughness_areas",
+    "straightedge_max_m",
+    "moving_average_deviation_max_m",
+    "max_mtvv_m_s2",
+    "max_tire_force_n",
+    "lift_off",
+    "remaining_allowable_settlement_m",
+    "already_fails",
+    "method",
+    "governing_criterion",
+    "governing_speed_m_s",
+    "governing_vehicle",
+    "years_to_limit",
+    "verdict",
+];
+
+/// A row's error in the manifest's words: the command-line flags that a
+/// manifest column sets for the row (`--joint` → `joint_m`, `--mtvv-limit`
+/// → `mtvv_limit_m_s2`, …) renamed to that column.
+pub fn in_column_words(message: &str) -> String {
+    const NAMES: [(&str, &str); 8] = [
+        ("--mtvv-limit-curve", "mtvv_limit_curve"),
+        ("--mtvv-limit", "mtvv_limit_m_s2"),
+        ("--max-tire-force-n", "max_tire_force_n"),
+        ("--max-dynamic-load-factor", "max_dynamic_load_factor"),
+        ("--no-lift-off", "no_lift_off"),
+        ("--joint", "joint_m"),
+        ("--track", "track"),
+        ("--bridge", "bridge"),
+    ];
+    let mut out = message.to_string();
+    for (flag, column) in NAMES {
+        let mut at = 0;
+        while let Some(i) = out[at..].find(flag) {
+            let i = at + i;
+            let end = i + flag.len();
+            // Whole flags only (`--mtvv-limit` is not `--mtvv-limit-curve`).
+            let next = out[end..].chars().next();
+            if next.is_some_and(|c| c.is_ascii_alphanumeric() || c == '-') {
+                at = end;
+                continue;
+            }
+            out.replace_range(i..end, &format!("column {column}"));
+            at = i + column.len();
+        }
+    }
+    out
+}
+
 /// One row of a manifest, as read.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
@@ -55,6 +118,22 @@ impl Manifest {
             .iter()
             .map(|h| h.trim_start_matches('\u{feff}').to_string())
             .collect();
+        for (i, h) in header.iter().enumerate() {
+            if header[..i].contains(h) {
+                return Err(Error::file(
+                    path,
+                    format!("line 1: column '{h}' appears twice; give each column once"),
+                ));
+            }
+            if RESULT_COLUMNS.contains(&h.as_str()) || h == "error" {
+                return Err(Error::file(
+                    path,
+                    format!(
+                        "line 1: column '{h}' is one that the results add; rename it (e.g. {h}_input)"
+                    ),
+                ));
+            }
+        }
         for need in ["file", "joint_m"] {
             if !header.iter().any(|h| h == need) {
                 return Err(Error::file(
@@ -185,7 +264,7 @@ pub fn assess_end(
     case: &Case,
     o: &Options,
 ) -> Result<Vec<JointAssessment>> {
-    let mut m = crate::measured::MeasuredProfile::read(&end.file)?;
+    let (mut m, _) = crate::measured::MeasuredProfile::read_with(&end.file, &o.read)?;
     m.name_wheel_paths(wheel_paths.0, wheel_paths.1)?;
     let o = Options {
         track: end.track.clone().or_else(|| o.track.clone()),
@@ -223,7 +302,7 @@ pub fn run(
                 .map(|row| {
                     resolve(m, row, criteria, side)
                         .and_then(|end| assess_end(&end, wheel_paths, case, o))
-                        .map_err(|e| e.to_string())
+                        .map_err(|e| in_column_words(&e.to_string()))
                 })
                 .collect()
         });

@@ -127,6 +127,8 @@ pub struct Options {
     pub track: Option<String>,
     /// The root search.
     pub search: SearchOptions,
+    /// How each profile file is read (resampling, header-less columns).
+    pub read: crate::measured::ReadOptions,
 }
 
 /// 25 ft, m: the continuous-IRI base length and the moving-average base of
@@ -154,6 +156,7 @@ impl Default for Options {
             settlement_rate_m_yr: None,
             track: None,
             search: SearchOptions::default(),
+            read: Default::default(),
         }
     }
 }
@@ -414,7 +417,9 @@ pub fn equivalent(s: &Stretch, range_m: (f64, f64)) -> Result<(ShapeFit, Equival
         .collect();
     let dx = (s.x_m[s.x_m.len() - 1] - s.x_m[0]) / (s.x_m.len() - 1) as f64;
     let sp = spectrum::welch(&r, dx, spectrum::default_segment_samples(r.len()))?;
-    let gd = spectrum::fit(&sp, spectrum::BAND_CYCLES_M, Some(2.0))?.gd_n0_m3;
+    // A residual with no energy in the band (a perfectly smooth road, a
+    // synthetic shape) is of the smoothest class.
+    let gd = spectrum::fit(&sp, spectrum::BAND_CYCLES_M, Some(2.0)).map_or(0.0, |f| f.gd_n0_m3);
     Ok((
         f,
         Equivalent {

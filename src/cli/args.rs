@@ -75,6 +75,31 @@ impl WheelPathArgs {
     }
 }
 
+/// How a measured profile file is read (`run`, `sweep`, `report`,
+/// `allowable`, `iri`, `assess`, `profile convert`/`psd`).
+#[derive(Args, Clone, Default)]
+pub(crate) struct ReadArgs {
+    /// Resample a measured profile linearly to this interval before anything else (for unevenly spaced files, e.g. 25mm or 0.1ft)
+    #[arg(long, value_name = "DX", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
+    pub(crate) resample: Option<f64>,
+    /// Columns of a CSV or text profile without a header, named as a header would: station_m,left_mm[,right_mm…] (units m, mm, cm, km, ft, in, mils, mi)
+    #[arg(long, value_name = "NAME_UNIT,…")]
+    pub(crate) columns: Option<String>,
+}
+
+impl ReadArgs {
+    /// The options for `MeasuredProfile::read_with`.
+    pub(crate) fn options(&self) -> bridgebump::measured::ReadOptions {
+        bridgebump::measured::ReadOptions {
+            resample_m: self.resample,
+            columns: self
+                .columns
+                .as_deref()
+                .map(bridgebump::measured::split_columns),
+        }
+    }
+}
+
 /// Vehicle flags shared by every command that builds a vehicle.
 #[derive(Args, Clone, Default)]
 pub(crate) struct VehicleArgs {
@@ -115,6 +140,8 @@ pub(crate) struct RoadArgs {
     pub(crate) track: Option<String>,
     #[command(flatten)]
     pub(crate) wheel_paths: WheelPathArgs,
+    #[command(flatten)]
+    pub(crate) read: ReadArgs,
     /// Station of the bridge joint on the profile (x = 0): metres, 1234ft or 12+34.50 [default: 0]
     #[arg(long, value_name = "STATION", value_parser = units::station_parser, allow_hyphen_values = true)]
     pub(crate) joint: Option<f64>,
@@ -128,10 +155,10 @@ pub(crate) struct RoadArgs {
     #[arg(long, value_name = "CLASS")]
     pub(crate) roughness: Option<String>,
     /// Background roughness as Gd(n0) at 0.1 cycles/m, m³ (w = 2), instead of a class
-    #[arg(long, value_name = "M3", value_parser = units::clap_parser(Kind::Number))]
+    #[arg(long, value_name = "M3", value_parser = units::clap_parser(Kind::Number), allow_hyphen_values = true)]
     pub(crate) roughness_gd: Option<f64>,
     /// Seed of the background roughness (the same seed, the same road on every machine) [default: 1]
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub(crate) seed: Option<u64>,
     /// Approach roadway stiffness k, N/m (default: rigid)
     #[arg(long, value_name = "N/M", value_parser = units::clap_parser(Kind::Stiffness), allow_hyphen_values = true)]
@@ -198,7 +225,7 @@ pub(crate) struct CriteriaArgs {
     #[arg(long, value_name = "M/S2", value_parser = units::clap_parser(Kind::Acceleration), allow_hyphen_values = true)]
     pub(crate) mtvv_limit: Option<f64>,
     /// Frequency-dependent MTVV limit "f1:a1,f2:a2,…" (Hz:m/s², log–log interpolation, flat outside)
-    #[arg(long, value_name = "F:A,…")]
+    #[arg(long, value_name = "F:A,…", allow_hyphen_values = true)]
     pub(crate) mtvv_limit_curve: Option<String>,
     /// Limit on the largest tire force F_max, N
     #[arg(long, value_name = "N", value_parser = units::clap_parser(Kind::Force), allow_hyphen_values = true)]
@@ -209,6 +236,22 @@ pub(crate) struct CriteriaArgs {
     /// Require that no wheel lifts off (every tire force ≥ 0)
     #[arg(long)]
     pub(crate) no_lift_off: bool,
+}
+
+/// The most worker threads `--threads` may ask for (a thread costs a stack
+/// and a scheduler slot: 100 000 of them exhaust the machine).
+pub(crate) const MAX_THREADS: usize = 1024;
+
+/// Checks `--threads`: 1 to [`MAX_THREADS`].
+pub(crate) fn check_threads(threads: Option<usize>) -> Result<()> {
+    match threads {
+        Some(0) => bail!("--threads: must be at least 1"),
+        Some(n) if n > MAX_THREADS => bail!(
+            "--threads: {n} is more than {MAX_THREADS}; this machine has {} core(s)",
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        ),
+        _ => Ok(()),
+    }
 }
 
 pub(crate) fn parse_set(items: &[String]) -> Result<std::collections::BTreeMap<String, f64>> {
@@ -241,6 +284,8 @@ pub(crate) fn scenario(v: &VehicleArgs, r: &RoadArgs, c: &ComfortArgs) -> Result
         track: r.track.clone(),
         left_track: r.wheel_paths.left.clone(),
         right_track: r.wheel_paths.right.clone(),
+        resample_m: r.read.resample,
+        columns: r.read.columns.clone(),
         joint_m: r.joint,
         from_m: r.from,
         to_m: r.to,

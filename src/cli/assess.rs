@@ -46,6 +46,8 @@ pub(crate) struct AssessCmd {
     pub(crate) track: Option<String>,
     #[command(flatten)]
     pub(crate) wheel_paths: WheelPathArgs,
+    #[command(flatten)]
+    pub(crate) read: ReadArgs,
     /// Speeds, m/s: START:STOP:COUNT or a,b,c
     #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
     pub(crate) speeds: Option<String>,
@@ -53,37 +55,37 @@ pub(crate) struct AssessCmd {
     #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
     pub(crate) speeds_kmh: Option<String>,
     /// Vehicles, comma-separated (five-dof,half-car,three-dof,quarter-car) [default: five-dof]
-    #[arg(long, value_name = "LIST")]
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
     pub(crate) vehicles: Option<String>,
     /// Shape of the additional settlement: slab (the fitted slab settling further) or step (at the joint) [default: slab]
     #[arg(long, value_name = "SHAPE")]
     pub(crate) shape: Option<String>,
     /// Rate of further settlement (e.g. 5mm/yr, 0.2in/yr; a plain number is m/year): the years until the limit
-    #[arg(long, value_name = "RATE", value_parser = units::clap_parser(Kind::SettlementRate))]
+    #[arg(long, value_name = "RATE", value_parser = units::clap_parser(Kind::SettlementRate), allow_hyphen_values = true)]
     pub(crate) settlement_rate: Option<f64>,
     /// Half-width of the stretch about the joint that is fitted, indexed and driven (clipped at the profile's ends and other joints) [default: 40m]
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) window: Option<f64>,
     /// Slab lengths the fit searches, MIN:MAX in m [default: 2:30]
-    #[arg(long, value_name = "MIN:MAX")]
+    #[arg(long, value_name = "MIN:MAX", allow_hyphen_values = true)]
     pub(crate) slab_length_range: Option<String>,
     /// Base length of the continuous IRI [default: 25ft = 7.62 m]
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) base_length: Option<f64>,
     /// Threshold of localized roughness on the continuous IRI (e.g. 125in/mi, 2m/km) [default: none]
-    #[arg(long, value_name = "THRESHOLD", value_parser = units::clap_parser(Kind::Roughness))]
+    #[arg(long, value_name = "THRESHOLD", value_parser = units::clap_parser(Kind::Roughness), allow_hyphen_values = true)]
     pub(crate) alr: Option<f64>,
     /// Rolling straightedge length [default: 10ft = 3.048 m]
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) straightedge: Option<f64>,
     /// Deviation limit of the straightedge [default: 1/4 in = 6.35 mm, the common 10 ft straightedge rule]
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) straightedge_limit: Option<f64>,
     /// Moving-average base of the deviation check [default: 25ft]
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) moving_average: Option<f64>,
     /// Deviation limit of the moving-average check [default: 150 mils = 3.81 mm, TxDOT Tex-1001-S]
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) moving_average_limit: Option<f64>,
     #[command(flatten)]
     pub(crate) criteria: CriteriaArgs,
@@ -100,16 +102,16 @@ pub(crate) struct AssessCmd {
     #[arg(long, value_name = "ENVELOPE")]
     pub(crate) tire_envelope: Option<String>,
     /// Footprint length [default: 0.3 m]
-    #[arg(long, value_name = "M", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "M", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) footprint_length: Option<f64>,
     /// Approach roadway stiffness from the joint on, N/m [default: rigid]
-    #[arg(long, value_name = "N/M", value_parser = units::clap_parser(Kind::Stiffness))]
+    #[arg(long, value_name = "N/M", value_parser = units::clap_parser(Kind::Stiffness), allow_hyphen_values = true)]
     pub(crate) roadway_stiffness: Option<f64>,
     /// Approach roadway damping, N·s/m
-    #[arg(long, value_name = "N·S/M", value_parser = units::clap_parser(Kind::Damping))]
+    #[arg(long, value_name = "N·S/M", value_parser = units::clap_parser(Kind::Damping), allow_hyphen_values = true)]
     pub(crate) roadway_damping: Option<f64>,
     /// Sampling interval [default: 1 ms]
-    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Time))]
+    #[arg(long, value_name = "S", value_parser = units::clap_parser(Kind::Time), allow_hyphen_values = true)]
     pub(crate) dt: Option<f64>,
     #[command(flatten)]
     pub(crate) comfort: ComfortArgs,
@@ -122,7 +124,7 @@ pub(crate) struct AssessCmd {
     #[arg(long, value_name = "FILE.csv|FILE.html|DIR/")]
     pub(crate) output: Option<PathBuf>,
     /// Worker threads for a manifest [default: all cores]
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub(crate) threads: Option<usize>,
 }
 
@@ -232,8 +234,9 @@ fn plan(c: &AssessCmd) -> Result<Plan> {
         }
         o.settlement_rate_m_yr = Some(r);
     }
+    use bridgebump::error::positive;
     if let Some(w) = c.window {
-        o.window_m = w;
+        o.window_m = positive("--window", w)?;
     }
     if let Some(s) = &c.slab_length_range {
         let v = s
@@ -245,25 +248,30 @@ fn plan(c: &AssessCmd) -> Result<Plan> {
                 )
             })
             .context("--slab-length-range: expected MIN:MAX, e.g. 2:30")?;
-        o.slab_length_range_m = (v.0?, v.1?);
+        let (lo, hi) = (v.0?, v.1?);
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+            bail!("--slab-length-range: {lo}:{hi} m: give 0 < MIN < MAX, e.g. 2:30");
+        }
+        o.slab_length_range_m = (lo, hi);
     }
     if let Some(b) = c.base_length {
-        o.base_length_m = b;
+        o.base_length_m = positive("--base-length", b)?;
     }
-    o.alr_threshold_m_km = c.alr;
+    o.alr_threshold_m_km = c.alr.map(|a| positive("--alr", a)).transpose()?;
     if let Some(s) = c.straightedge {
-        o.straightedge_m = s;
+        o.straightedge_m = positive("--straightedge", s)?;
     }
     if let Some(s) = c.straightedge_limit {
-        o.straightedge_limit_m = s;
+        o.straightedge_limit_m = positive("--straightedge-limit", s)?;
     }
     if let Some(s) = c.moving_average {
-        o.moving_average_m = s;
+        o.moving_average_m = positive("--moving-average", s)?;
     }
     if let Some(s) = c.moving_average_limit {
-        o.moving_average_limit_m = s;
+        o.moving_average_limit_m = positive("--moving-average-limit", s)?;
     }
     o.track = c.track.clone();
+    o.read = c.read.options();
     let default_side = match &c.bridge {
         Some(s) => Side::parse("--bridge", s)?,
         None => Side::Before,
@@ -276,13 +284,19 @@ fn plan(c: &AssessCmd) -> Result<Plan> {
     })
 }
 
-fn read_profile(path: &Path, left: Option<&str>, right: Option<&str>) -> Result<MeasuredProfile> {
-    let mut m = MeasuredProfile::read(path)?;
+fn read_profile(
+    path: &Path,
+    read: &bridgebump::measured::ReadOptions,
+    left: Option<&str>,
+    right: Option<&str>,
+) -> Result<(MeasuredProfile, bridgebump::measured::Provenance)> {
+    let (mut m, provenance) = MeasuredProfile::read_with(path, read)?;
     m.name_wheel_paths(left, right)?;
-    Ok(m)
+    Ok((m, provenance))
 }
 
 pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
+    check_threads(c.threads)?;
     let out = output_kind(&c.output)?;
     let p = plan(&c)?;
     if let Some(man) = &c.manifest {
@@ -306,7 +320,7 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
         .map(|s| parse_joint("--joint", s, p.default_side))
         .collect::<Result<Vec<_>>>()?;
     let (l, r) = c.wheel_paths.names();
-    let m = read_profile(input, l, r)?;
+    let (m, provenance) = read_profile(input, &p.options.read, l, r)?;
     let cr = criteria(&c.criteria, &p.criteria_file)?;
     let results = assess::assess(&m, &joints, &p.template, &cr, &p.options)?;
     let u = c.units.system()?;
@@ -315,7 +329,7 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
             "input": input.display().to_string(),
             "joints": results,
             "criteria": bridgebump::report::html::criteria_summary(&cr),
-            "inputs": inputs_json(&p),
+            "inputs": with_reading(inputs_json(&p), &provenance),
         });
         outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
@@ -366,6 +380,19 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
 /// The resolved inputs for JSON: the vehicle, contact, timing and comfort
 /// of the template (not its idealised approach, speed or direction, which
 /// the assessment replaces) and the assessment's own settings.
+/// `inputs` with what reading the profile did (rounded stations, resampling).
+fn with_reading(
+    mut v: serde_json::Value,
+    read: &bridgebump::measured::Provenance,
+) -> serde_json::Value {
+    if let (Some(o), Some(r)) = (v.as_object_mut(), read.to_json().as_object()) {
+        for (k, val) in r {
+            o.insert(k.clone(), val.clone());
+        }
+    }
+    v
+}
+
 fn inputs_json(p: &Plan) -> serde_json::Value {
     let mut v = p.template.inputs_json();
     if let Some(o) = v.as_object_mut() {

@@ -13,33 +13,7 @@ use std::path::Path;
 
 use super::assess::{AssessCmd, Output, Plan};
 
-/// The result columns of a joint and direction (SI, names with units).
-pub(crate) const RESULT_COLUMNS: [&str; 24] = [
-    "station_m",
-    "deck_side",
-    "direction",
-    "track_driven",
-    "step_m",
-    "slab_settlement_m",
-    "slab_length_m",
-    "residual_class",
-    "peak_continuous_iri_m_km",
-    "peak_at_m",
-    "localized_roughness_areas",
-    "straightedge_max_m",
-    "moving_average_deviation_max_m",
-    "max_mtvv_m_s2",
-    "max_tire_force_n",
-    "lift_off",
-    "remaining_allowable_settlement_m",
-    "already_fails",
-    "method",
-    "governing_criterion",
-    "governing_speed_m_s",
-    "governing_vehicle",
-    "years_to_limit",
-    "verdict",
-];
+pub(crate) use bridgebump::assess::manifest::RESULT_COLUMNS;
 
 /// The cells of [`RESULT_COLUMNS`] for `a`.
 pub(crate) fn result_cells(a: &JointAssessment) -> Vec<String> {
@@ -327,7 +301,7 @@ fn write_page(
     path: &Path,
 ) -> Result<()> {
     let end = manifest::resolve(man, row, criteria, p.default_side)?;
-    let mut m = MeasuredProfile::read(&end.file)?;
+    let (mut m, _) = MeasuredProfile::read_with(&end.file, &p.options.read)?;
     let (l, r) = c.wheel_paths.names();
     m.name_wheel_paths(l, r)?;
     let o = bridgebump::assess::Options {

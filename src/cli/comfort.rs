@@ -27,6 +27,9 @@ pub(crate) struct ComfortCmd {
 }
 
 pub(crate) fn cmd_comfort(c: ComfortCmd) -> Result<()> {
+    if let Some(f) = c.fs {
+        bridgebump::error::positive("--fs", f)?;
+    }
     let rec = comfort::record::read_record(&c.input, c.column.as_deref(), c.fs)?;
     let weighting = match &c.comfort.weighting {
         Some(w) => Weighting::parse("--weighting", w)?,

@@ -16,27 +16,29 @@ pub(crate) struct IriCmd {
     #[arg(long, value_name = "FILE")]
     pub(crate) input: PathBuf,
     /// Fixed-segment length (e.g. 20m, 0.1mi, 528ft); the last, shorter segment is marked partial
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) segment: Option<f64>,
     /// Continuous IRI over this base length (e.g. 25ft = 7.62 m)
-    #[arg(long, value_name = "BASE", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "BASE", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) continuous: Option<f64>,
     /// Areas of localized roughness above this continuous index (e.g. 125in/mi, 2m/km); needs --continuous
-    #[arg(long, value_name = "THRESHOLD", value_parser = units::clap_parser(Kind::Roughness))]
+    #[arg(long, value_name = "THRESHOLD", value_parser = units::clap_parser(Kind::Roughness), allow_hyphen_values = true)]
     pub(crate) alr: Option<f64>,
     /// Rolling straightedge length (e.g. 10ft): the largest midpoint deviation from the chord
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) straightedge: Option<f64>,
     #[command(flatten)]
     pub(crate) wheel_paths: WheelPathArgs,
+    #[command(flatten)]
+    pub(crate) read: ReadArgs,
     /// TxDOT-style check: the mean of the wheel paths minus its moving average over --txdot-base, defects above --txdot-limit
     #[arg(long)]
     pub(crate) txdot: bool,
     /// Moving-average base of --txdot [default: 25ft]
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) txdot_base: Option<f64>,
     /// Deviation limit of --txdot (e.g. 150mils = 3.81 mm) [default: 150 mils]
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) txdot_limit: Option<f64>,
     /// Chart (.svg or .png) of the continuous index against station with the --alr threshold; the profile goes to NAME_profile.svg|png beside it
     #[arg(long, value_name = "FILE.svg|png")]
@@ -154,16 +156,22 @@ fn stretch_json(s: &Stretch, segment: bool) -> serde_json::Value {
 
 pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
     if let Some(p) = &c.output {
-        bridgebump::io::check_output_path("--output", p)?;
+        bridgebump::io::check_output_kind("--output", p, &["csv", "txt"])?;
     }
     if let Some(p) = &c.plot {
         bridgebump::report::plot::check_chart_path("--plot", p)?;
     }
     let u = c.units.system()?;
-    let mut p = MeasuredProfile::read(&c.input)?;
+    let (mut p, provenance) = MeasuredProfile::read_with(&c.input, &c.read.options())?;
     let (l, r) = c.wheel_paths.names();
     p.name_wheel_paths(l, r)?;
     let ix = indices(&p, c.segment, c.continuous, c.alr)?;
+    let warnings: Vec<String> = bridgebump::roughness::iri::spacing_warning(p.dx_m)
+        .into_iter()
+        .collect();
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
     let se = match c.straightedge {
         Some(l) => Some(bridgebump::roughness::indices::straightedge(&p, l)?),
         None => None,
@@ -228,6 +236,8 @@ pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
             "overall": stretch_json(&ix.overall, false),
             "segments": ix.segments.iter().map(|s| stretch_json(s, true)).collect::<Vec<_>>(),
             "gaps": p.gaps().into_iter().map(|(t, n)| serde_json::json!({"track": t, "missing_samples": n})).collect::<Vec<_>>(),
+            "inputs": provenance.to_json(),
+            "warnings": warnings,
         });
         let o = v.as_object_mut().expect("an object");
         if let Some(cont) = &ix.continuous {
@@ -284,6 +294,9 @@ pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
         u.length(p.start_m, 2),
         u.length(p.length_m(), 1)
     );
+    if let Some(s) = provenance.sentence() {
+        outln!("  {s}");
+    }
     let line = |label: &str, s: &Stretch| {
         let mut parts: Vec<String> = ix
             .tracks

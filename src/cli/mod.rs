@@ -175,6 +175,22 @@ pub fn main() {
             // One line: clap's first line, its suggestion if any, a pointer to --help.
             let text = e.render().to_string();
             let first = text.lines().next().unwrap_or("error: invalid arguments");
+            // Missing arguments are listed on the lines after the first.
+            let missing: Vec<&str> = if e.kind() == K::MissingRequiredArgument {
+                text.lines()
+                    .skip(1)
+                    .map(str::trim)
+                    .take_while(|l| !l.is_empty())
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            let first = if missing.is_empty() {
+                first.to_string()
+            } else {
+                format!("{} {}", first.trim_end_matches(':'), missing.join(", "))
+            };
+            let first = first.as_str();
             let tip = text
                 .lines()
                 .find_map(|l| l.trim().strip_prefix("tip: "))

@@ -47,6 +47,8 @@ pub(crate) struct ConvertArgs {
     /// Write a binary ERD (the data in NAME.bin beside NAME.erd)
     #[arg(long)]
     binary: bool,
+    #[command(flatten)]
+    read: super::args::ReadArgs,
 }
 
 #[derive(Args)]
@@ -55,22 +57,22 @@ pub(crate) struct SynthArgs {
     #[arg(long, value_name = "CLASS")]
     class: Option<String>,
     /// Gd(n0) at n0 = 0.1 cycles/m, m³ (instead of --class)
-    #[arg(long, value_name = "M3", value_parser = units::clap_parser(Kind::Number))]
+    #[arg(long, value_name = "M3", value_parser = units::clap_parser(Kind::Number), allow_hyphen_values = true)]
     gd: Option<f64>,
-    /// Waviness w of Gd(n) = Gd(n0)·(n/n0)^−w [default: 2]
-    #[arg(long, value_name = "W", value_parser = units::clap_parser(Kind::Number))]
+    /// Waviness w of Gd(n) = Gd(n0)·(n/n0)^−w, 0 to 10 [default: 2]
+    #[arg(long, value_name = "W", value_parser = units::clap_parser(Kind::Number), allow_hyphen_values = true)]
     waviness: Option<f64>,
     /// Profile length (e.g. 1000m, 0.5mi)
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     length: f64,
     /// Sample interval (e.g. 0.05m, 1in) [default: 0.05 m]
-    #[arg(long, value_name = "DX", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "DX", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     dx: Option<f64>,
     /// Seed of the random phases: the same seed gives the same profile on every machine [default: 1]
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     seed: Option<u64>,
     /// 1 track (`z`) or 2 (`left`, `right`, independent phases) [default: 1]
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     tracks: Option<usize>,
     /// Output: .csv or .erd
     #[arg(long, value_name = "FILE")]
@@ -79,7 +81,7 @@ pub(crate) struct SynthArgs {
     #[arg(long)]
     binary: bool,
     /// Station of a bridge joint: add the idealised bridge end (--step, --slab-settlement over --slab-length) there
-    #[arg(long, value_name = "STATION", value_parser = units::station_parser)]
+    #[arg(long, value_name = "STATION", value_parser = units::station_parser, allow_hyphen_values = true)]
     joint: Option<f64>,
     /// Side of the deck at --joint, in station order: before or after [default: before]
     #[arg(long, value_name = "SIDE")]
@@ -91,7 +93,7 @@ pub(crate) struct SynthArgs {
     #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     slab_settlement: Option<f64>,
     /// Approach slab length [default: 10 m]
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     slab_length: Option<f64>,
 }
 
@@ -104,10 +106,10 @@ pub(crate) struct PsdArgs {
     #[arg(long, value_name = "NAME")]
     track: Option<String>,
     /// Fitting band LOW:HIGH, cycles/m [default: 0.011:2.83]
-    #[arg(long, value_name = "LOW:HIGH")]
+    #[arg(long, value_name = "LOW:HIGH", allow_hyphen_values = true)]
     band: Option<String>,
     /// Welch segment length [default: the largest power of two of samples up to half the record]
-    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length))]
+    #[arg(long, value_name = "LENGTH", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     segment: Option<f64>,
     /// Print one JSON object
     #[arg(long)]
@@ -118,13 +120,18 @@ pub(crate) struct PsdArgs {
     /// Chart (.svg or .png, log–log): the spectrum, both fits and the class's bounds
     #[arg(long, value_name = "FILE.svg|png")]
     plot: Option<PathBuf>,
+    #[command(flatten)]
+    read: super::args::ReadArgs,
 }
 
 pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
     match c.action {
         ProfileAction::Convert(a) => {
             bridgebump::io::check_output_path("--output", &a.output)?;
-            let p = MeasuredProfile::read(&a.input)?;
+            if a.binary && bridgebump::io::extension(&a.output) != "erd" {
+                bail!("--binary: a binary profile is an ERD file; give an --output ending in .erd");
+            }
+            let (p, provenance) = MeasuredProfile::read_with(&a.input, &a.read.options())?;
             p.write(&a.output, a.binary)?;
             outln!(
                 "{} track(s), {} samples every {} m written to {}",
@@ -133,6 +140,9 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
                 p.dx_m,
                 a.output.display()
             );
+            if let Some(s) = provenance.sentence() {
+                outln!("  {s}");
+            }
         }
         ProfileAction::Synth(a) => {
             bridgebump::io::check_output_path("--output", &a.output)?;
@@ -149,9 +159,32 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
             if let Some(w) = a.waviness {
                 r.waviness = bridgebump::error::finite("--waviness", w)?;
             }
+            if a.binary && bridgebump::io::extension(&a.output) != "erd" {
+                bail!("--binary: a binary profile is an ERD file; give an --output ending in .erd");
+            }
+            r.validate("--gd")?;
             let dx = bridgebump::error::positive("--dx", a.dx.unwrap_or(0.05))?;
             let length = bridgebump::error::positive("--length", a.length)?;
-            let n = (length / dx).round() as usize + 1;
+            if dx > length {
+                bail!(
+                    "--dx: {dx} m is longer than --length {length} m; a profile needs at least two samples"
+                );
+            }
+            if dx < bridgebump::measured::spacing::MIN_DX_M {
+                bail!("--dx: {dx} m is below 1 µm");
+            }
+            let count = (length / dx).round() + 1.0;
+            if count > bridgebump::roughness::synth::MAX_SAMPLES as f64 {
+                bail!(
+                    "--length: {length} m at {dx} m is {count:e} samples, over the limit of 1e8; lengthen --dx or shorten --length"
+                );
+            }
+            let n = count as usize;
+            if let Some(j) = a.joint
+                && !(0.0..=length).contains(&j)
+            {
+                bail!("--joint: station {j} m is outside the profile (0 m to {length} m)");
+            }
             let seed = a.seed.unwrap_or(1);
             let names: &[&str] = match a.tracks.unwrap_or(1) {
                 1 => &["z"],
@@ -252,12 +285,12 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
         }
         ProfileAction::Psd(a) => {
             if let Some(o) = &a.output {
-                bridgebump::io::check_output_path("--output", o)?;
+                bridgebump::io::check_output_kind("--output", o, &["csv", "txt"])?;
             }
             if let Some(o) = &a.plot {
                 bridgebump::report::plot::check_chart_path("--plot", o)?;
             }
-            let p = MeasuredProfile::read(&a.input)?;
+            let (p, _) = MeasuredProfile::read_with(&a.input, &a.read.options())?;
             p.validate("--input")?;
             let t = match &a.track {
                 Some(n) => p.track(n)?,
@@ -271,14 +304,30 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
                             anyhow::anyhow!("--band: '{s}' is not a number (cycles/m)")
                         })
                     };
-                    match b.split_once(':') {
+                    let (lo, hi) = match b.split_once(':') {
                         Some((lo, hi)) => (parse(lo)?, parse(hi)?),
                         None => bail!("--band: expected LOW:HIGH in cycles/m, got '{b}'"),
+                    };
+                    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+                        bail!(
+                            "--band: {lo}:{hi} cycles/m: give 0 < LOW < HIGH, e.g. 0.011:2.83 (ISO 8608)"
+                        );
                     }
+                    (lo, hi)
                 }
             };
             let seg = match a.segment {
-                Some(l) => (bridgebump::error::positive("--segment", l)? / p.dx_m).round() as usize,
+                Some(l) => {
+                    let k = (bridgebump::error::positive("--segment", l)? / p.dx_m).round();
+                    if !(16.0..=p.len() as f64).contains(&k) {
+                        bail!(
+                            "--segment: {l} m is {k} samples; give between 16 samples ({} m) and the profile's length ({} m)",
+                            16.0 * p.dx_m,
+                            p.length_m()
+                        );
+                    }
+                    k as usize
+                }
                 None => spectrum::default_segment_samples(p.len()),
             };
             let s = spectrum::welch(&t.z_m, p.dx_m, seg)?;

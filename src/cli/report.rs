@@ -30,7 +30,7 @@ pub(crate) struct ReportCmd {
     #[arg(long, value_name = "TEXT")]
     pub(crate) author: Option<String>,
     /// Date in the header, YYYY-MM-DD [default: today, or SOURCE_DATE_EPOCH's date]
-    #[arg(long, value_name = "YYYY-MM-DD")]
+    #[arg(long, value_name = "YYYY-MM-DD", allow_hyphen_values = true)]
     pub(crate) date: Option<String>,
     /// Also write each figure as a PNG into this folder (station.png, road.png,
     /// rider_acceleration.png, tire_forces.png, wheel_hop_*.png when a wheel hops)
@@ -39,11 +39,9 @@ pub(crate) struct ReportCmd {
 }
 
 pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
-    bridgebump::io::check_output_path("--output", &c.out)?;
-    if let Some(d) = &c.date
-        && d.is_empty()
-    {
-        anyhow::bail!("--date: expected YYYY-MM-DD");
+    bridgebump::io::check_output_kind("--output", &c.out, &["html", "htm"])?;
+    if let Some(d) = &c.date {
+        check_date(d)?;
     }
     let sc = c.case.scenario()?;
     let case = sc.resolve()?;
@@ -80,20 +78,7 @@ pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
         )
     });
     let date = match &c.date {
-        Some(d) => {
-            let ok = d.len() == 10
-                && d.chars().enumerate().all(|(i, ch)| {
-                    if i == 4 || i == 7 {
-                        ch == '-'
-                    } else {
-                        ch.is_ascii_digit()
-                    }
-                });
-            if !ok {
-                anyhow::bail!("--date: expected YYYY-MM-DD, got '{d}'");
-            }
-            d.clone()
-        }
+        Some(d) => check_date(d)?,
         None => bridgebump::report::html::today(),
     };
     let meta = bridgebump::report::html::ReportMeta {
@@ -134,4 +119,34 @@ pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// A calendar date YYYY-MM-DD (the month 1–12, the day within its month,
+/// 29 February in leap years only).
+fn check_date(d: &str) -> Result<String> {
+    let parts: Vec<&str> = d.split('-').collect();
+    let num = |s: &str, len: usize| -> Option<u32> {
+        (s.len() == len && s.chars().all(|c| c.is_ascii_digit()))
+            .then(|| s.parse().ok())
+            .flatten()
+    };
+    let ymd = match parts.as_slice() {
+        [y, m, day] => num(y, 4).zip(num(m, 2)).zip(num(day, 2)),
+        _ => None,
+    };
+    let Some(((y, m), day)) = ymd else {
+        anyhow::bail!("--date: expected YYYY-MM-DD, got '{d}'");
+    };
+    let leap = y % 4 == 0 && (y % 100 != 0 || y % 400 == 0);
+    let days = match m {
+        1 | 3 | 5 | 7 | 8 | 10 | 12 => 31,
+        4 | 6 | 9 | 11 => 30,
+        2 if leap => 29,
+        2 => 28,
+        _ => anyhow::bail!("--date: '{d}' has no month {m} (01–12)"),
+    };
+    if day == 0 || day > days {
+        anyhow::bail!("--date: '{d}' has no day {day} (month {m} has {days} days)");
+    }
+    Ok(d.to_string())
 }

@@ -39,7 +39,7 @@ pub(crate) struct SweepCmd {
     #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
     pub(crate) slab_lengths: Option<String>,
     /// Vehicles, comma-separated (five-dof,half-car,three-dof,quarter-car)
-    #[arg(long, value_name = "LIST")]
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
     pub(crate) vehicles: Option<String>,
     /// Solve each grid point for its allowable value instead of simulating it
     #[arg(long)]
@@ -57,11 +57,12 @@ pub(crate) struct SweepCmd {
     #[arg(long, value_name = "FILE")]
     pub(crate) plot: Option<PathBuf>,
     /// Worker threads [default: all cores]
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub(crate) threads: Option<usize>,
 }
 
 pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
+    check_threads(c.threads)?;
     let u = c.units.system()?;
     use bridgebump::design::sweep::{header, row};
     use std::io::IsTerminal;
@@ -69,7 +70,7 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
         bridgebump::report::plot::check_chart_path("--plot", p)?;
     }
     if let Some(p) = &c.output {
-        bridgebump::io::check_output_path("--output", p)?;
+        bridgebump::io::check_output_kind("--output", p, &["csv", "txt"])?;
     }
     let sc = c.case.scenario()?;
     let base = sc.resolve()?;

@@ -200,9 +200,27 @@ fn spectrum_into(x: &[f64], ws: &mut SpectrumWorkspace) -> Option<f64> {
     Some(mean)
 }
 
+/// Bins whose amplitude is within this fraction of the largest bin's are
+/// searched on a grid four times finer: the zero-padded FFT samples the
+/// DTFT about once per 1/T, and a peak half-way between two bins shows at
+/// no less than 0.64 of its height (the rectangular window's scalloping).
+pub const SEARCH_FRACTION: f64 = 0.6;
+
+/// Local maxima of the fine grid within this fraction of its largest are
+/// each refined on the exact DTFT, and the largest refined one is the peak
+/// (two modes a few per cent apart in height can swap places between the
+/// grid and the exact spectrum).
+pub const CANDIDATE_FRACTION: f64 = 0.8;
+
+/// At most this many bins are searched on the fine grid (the largest).
+const MAX_SEARCH_BINS: usize = 48;
+
 /// The frequency of the largest peak of the spectrum in `ws.output` (of
 /// `x − mean`, zero-padded to `x.len().next_power_of_two()`), refined on
-/// the exact DTFT of `x − mean`.
+/// the exact DTFT of `x − mean`: the bins within [`SEARCH_FRACTION`] of the
+/// largest are searched at quarter-bin spacing, every local maximum there
+/// within [`CANDIDATE_FRACTION`] of the largest is refined, and the one of
+/// largest exact amplitude taken (docs/model.md §4).
 fn peak_hz(x: &[f64], mean: f64, dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
     let nfft = x.len().next_power_of_two();
     // The largest bin above 0 Hz (the FFT's input is free scratch now).
@@ -212,24 +230,73 @@ fn peak_hz(x: &[f64], mean: f64, dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
     let Some(top) = crate::reduce::extremes(&ws.input) else {
         return 0.0;
     };
-    let (kmax, mag) = (top.at_max + 1, top.max);
-    if mag <= 0.0 {
+    if top.max <= 0.0 {
         return 0.0;
     }
     let df = 1.0 / (nfft as f64 * dt_s);
-    // Parabolic interpolation on the FFT bins; then the exact DTFT on four
-    // points df/8 apart around it, moved by two points towards the larger
-    // end until the largest is inside (at most 4 moves: ±1 bin), and a
-    // parabola through it and its neighbours; then one pass at ±df/64: the
-    // location error falls far below 1e-3 Hz.
-    let mag = |k: usize| ws.output.get(k).map_or(0.0, |c| c.norm());
-    let mut f0 = if kmax >= 1 && kmax + 1 < ws.output.len() {
-        (kmax as f64 + vertex(mag(kmax - 1), mag(kmax), mag(kmax + 1))) * df
-    } else {
-        kmax as f64 * df
-    };
-    let h = df / 8.0;
     let seg = interleave(x, mean, &mut ws.lanes);
+    let fine = fine_grid(ws, seg, top.max, df, dt_s);
+    let best_amp = fine.iter().map(|p| p.1).fold(0.0, f64::max);
+    let mut best = (f64::NEG_INFINITY, 0.0);
+    for (i, &(f, a)) in fine.iter().enumerate() {
+        let left = i == 0 || fine[i - 1].1 <= a;
+        let right = fine.get(i + 1).is_none_or(|q| q.1 <= a);
+        if !(left && right && a >= CANDIDATE_FRACTION * best_amp) {
+            continue;
+        }
+        let f = refine(ws, seg, f, df, dt_s);
+        let [amp] = dtft_mag(&ws.lanes, seg, [f], dt_s);
+        if amp > best.0 {
+            best = (amp, f);
+        }
+    }
+    best.1
+}
+
+/// The exact amplitude at quarter-bin spacing about every bin within
+/// [`SEARCH_FRACTION`] of the largest (`max_power`, of `ws.input`, which
+/// holds the bins' powers from bin 1): `(frequency, amplitude)` sorted by
+/// frequency (the bins themselves are DTFT samples: the FFT of the
+/// zero-padded record).
+fn fine_grid(
+    ws: &SpectrumWorkspace,
+    seg: usize,
+    max_power: f64,
+    df: f64,
+    dt_s: f64,
+) -> Vec<(f64, f64)> {
+    let floor = SEARCH_FRACTION * SEARCH_FRACTION * max_power;
+    let mut bins: Vec<(f64, usize)> = ws
+        .input
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| **p >= floor)
+        .map(|(i, &p)| (p, i + 1))
+        .collect();
+    if bins.len() > MAX_SEARCH_BINS {
+        bins.sort_by(|a, b| b.0.total_cmp(&a.0));
+        bins.truncate(MAX_SEARCH_BINS);
+    }
+    let mut pts: Vec<(f64, f64)> = Vec::with_capacity(bins.len() * 4);
+    for &(p, k) in &bins {
+        pts.push((k as f64 * df, p.sqrt()));
+        let f: [f64; 3] = std::array::from_fn(|j| (k as f64 + [-0.25, 0.25, 0.5][j]) * df);
+        let a = dtft_mag(&ws.lanes, seg, f, dt_s);
+        pts.extend(f.into_iter().zip(a));
+    }
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pts.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-9 * df);
+    pts
+}
+
+/// The peak near `start_hz` (a point of the fine grid) located on the
+/// exact DTFT: four points df/8 apart around it, moved by two points
+/// towards the larger end until the largest is inside (at most 4 moves: ±1
+/// bin), and a parabola through it and its neighbours; then one pass at
+/// ±df/64: the location error falls far below 1e-3 Hz.
+fn refine(ws: &SpectrumWorkspace, seg: usize, start_hz: f64, df: f64, dt_s: f64) -> f64 {
+    let mut f0 = start_hz;
+    let h = df / 8.0;
     let mut centre = f0;
     for moves in 0..=4 {
         let grid: [f64; 4] = std::array::from_fn(|i| (centre + (i as f64 - 1.5) * h).max(0.0));
@@ -244,8 +311,7 @@ fn peak_hz(x: &[f64], mean: f64, dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
     }
     let h = df / 64.0;
     let [ym, y0, yp] = dtft_mag(&ws.lanes, seg, [(f0 - h).max(0.0), f0, f0 + h], dt_s);
-    f0 = (f0 + vertex(ym, y0, yp) * h).max(0.0);
-    f0
+    (f0 + vertex(ym, y0, yp) * h).max(0.0)
 }
 
 #[cfg(test)]
@@ -344,6 +410,73 @@ mod tests {
             let got = vibration_frequency_hz(&x, dt, &mut SpectrumWorkspace::default());
             assert!((got - want).abs() < 1e-4, "{a1}, {a2}: {got} vs {want} Hz");
         }
+    }
+
+    /// Two sines whose peaks are 1–15 % apart in height and 2–10 % apart in
+    /// frequency, the larger below or above: the frequency is that of the
+    /// largest peak of the exact spectrum (a brute-force search of the
+    /// directly summed DTFT), not of the largest FFT bin's neighbourhood.
+    #[test]
+    fn the_largest_of_two_close_peaks_is_found() {
+        let dt = 1e-3;
+        let n = 8001;
+        let mut ws = SpectrumWorkspace::default();
+        let mut cases = 0;
+        for f1 in [1.37, 4.1, 9.7] {
+            for d in [0.02, 0.05, 0.1] {
+                for r in [0.01, 0.05, 0.15] {
+                    for larger_above in [false, true] {
+                        let f2 = f1 * (1.0 + d);
+                        let (a1, a2) = if larger_above {
+                            (1.0 - r, 1.0)
+                        } else {
+                            (1.0, 1.0 - r)
+                        };
+                        let x: Vec<f64> = (0..n)
+                            .map(|k| {
+                                let t = k as f64 * dt;
+                                a1 * (2.0 * PI * f1 * t).sin()
+                                    + a2 * (2.0 * PI * f2 * t + 0.7).sin()
+                            })
+                            .collect();
+                        let want = brute_force_peak(&x, dt, 0.8 * f1, 1.2 * f2);
+                        let got = vibration_frequency_hz(&x, dt, &mut ws);
+                        assert!(
+                            (got - want).abs() < 1e-4,
+                            "f1 {f1}, +{d}, heights {a1}/{a2}: {got} vs {want} Hz"
+                        );
+                        cases += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(cases, 54);
+    }
+
+    /// The largest |DTFT| over [lo, hi] Hz: a grid of 1/64 of the record's
+    /// resolution, then golden section about the best point.
+    fn brute_force_peak(x: &[f64], dt: f64, lo: f64, hi: f64) -> f64 {
+        let step = 1.0 / (x.len() as f64 * dt) / 64.0;
+        let (mut best, mut fb) = (0.0, lo);
+        let mut f = lo;
+        while f <= hi {
+            let m = direct_mag(x, f, dt);
+            if m > best {
+                (best, fb) = (m, f);
+            }
+            f += step;
+        }
+        let (mut a, mut b) = (fb - step, fb + step);
+        let g = (5f64.sqrt() - 1.0) / 2.0;
+        for _ in 0..40 {
+            let (c, d) = (b - g * (b - a), a + g * (b - a));
+            if direct_mag(x, c, dt) > direct_mag(x, d, dt) {
+                b = d;
+            } else {
+                a = c;
+            }
+        }
+        0.5 * (a + b)
     }
 
     /// The frequency of a sum from the records' spectra equals the

@@ -126,7 +126,16 @@ impl Criteria {
                 .transpose()?,
             max_dynamic_load_factor: c
                 .max_dynamic_load_factor
-                .map(|v| positive("--max-dynamic-load-factor", v))
+                .map(|v| {
+                    if v.is_finite() && v <= 1.0 {
+                        // At rest F = P: the factor is never below 1.
+                        return Err(Error::invalid(
+                            "--max-dynamic-load-factor",
+                            format!("{v} must be above 1 (F_max/P_static is 1 at rest), e.g. 1.3"),
+                        ));
+                    }
+                    positive("--max-dynamic-load-factor", v)
+                })
                 .transpose()?,
             no_lift_off: c.no_lift_off.unwrap_or(false),
         })

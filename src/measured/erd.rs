@@ -84,6 +84,12 @@ pub fn read(path: &Path) -> Result<MeasuredProfile> {
         return Err(Error::file(path, format!("line 2: {nchan} channels")));
     }
     let nchan = nchan as usize;
+    if nrec.is_nan() || (nrec != -1.0 && (nrec < 0.0 || nrec.fract() != 0.0)) {
+        return Err(Error::file(
+            path,
+            format!("line 2: field 2 (records) {nrec} is not a whole number of records (or -1)"),
+        ));
+    }
     if !dx.is_finite() || dx <= 0.0 {
         return Err(Error::file(
             path,
@@ -99,6 +105,7 @@ pub fn read(path: &Path) -> Result<MeasuredProfile> {
         0.0,
     );
     let mut metadata = Vec::new();
+    let mut long_names: Vec<String> = Vec::new();
     let mut data_start = None;
     for (i, line) in lines.by_ref() {
         let key: String = line
@@ -116,6 +123,15 @@ pub fn read(path: &Path) -> Result<MeasuredProfile> {
             "TITLE" => title = rest.trim().to_string(),
             "UNITSNAM" => units = columns(&rest, nchan),
             "SHORTNAM" => names = columns(&rest, nchan),
+            // Full track names where a SHORTNAM column (8 characters) cut
+            // them, tab-separated (written by bridgebump).
+            "LONGNAME" => {
+                long_names = rest
+                    .trim()
+                    .split('\t')
+                    .map(|n| n.trim().to_string())
+                    .collect()
+            }
             "XUNITS" => xunits = rest.trim().to_string(),
             "XSTART" => {
                 xstart = rest.trim().parse().map_err(|_| {
@@ -180,8 +196,18 @@ pub fn read(path: &Path) -> Result<MeasuredProfile> {
         }
         for r in data.chunks_exact(rec) {
             for (j, b) in r.chunks_exact(4).enumerate() {
-                let v = f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64;
-                cols[j].push(v * scale[j]);
+                let v = f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64 * scale[j];
+                if v.is_infinite() {
+                    return Err(Error::file(
+                        &bp,
+                        format!(
+                            "record {}: channel {} is not finite",
+                            cols[j].len() + 1,
+                            j + 1
+                        ),
+                    ));
+                }
+                cols[j].push(v);
             }
         }
     } else {
@@ -198,10 +224,20 @@ pub fn read(path: &Path) -> Result<MeasuredProfile> {
                 ));
             }
             for (j, v) in vals.iter().enumerate() {
-                let x: f64 = v.parse().map_err(|_| {
+                let x: f64 = v.parse::<f64>().map_err(|_| {
                     Error::file(path, format!("line {}: '{v}' is not a number", i + 1))
-                })?;
-                cols[j].push(x * scale[j]);
+                })? * scale[j];
+                if x.is_infinite() {
+                    return Err(Error::file(
+                        path,
+                        format!(
+                            "line {}: channel {} '{v}' is not finite (or overflows in metres)",
+                            i + 1,
+                            j + 1
+                        ),
+                    ));
+                }
+                cols[j].push(x);
             }
         }
         if nrec >= 0.0 && nrec as usize != cols[0].len() {
@@ -213,6 +249,9 @@ pub fn read(path: &Path) -> Result<MeasuredProfile> {
     }
     if names.iter().all(|n| n.is_empty()) {
         names = (1..=nchan).map(|k| format!("ch{k}")).collect();
+    }
+    if long_names.len() == nchan {
+        names = long_names;
     }
     let p = MeasuredProfile {
         start_m: xstart * xf,
@@ -233,7 +272,31 @@ pub fn read(path: &Path) -> Result<MeasuredProfile> {
         metadata,
     };
     p.validate(&path.display().to_string())?;
+    super::spacing::check_dx(path, p.dx_m)?;
     Ok(p)
+}
+
+/// SHORTNAM columns (8 characters, no spaces) that keep every track
+/// distinct: a name cut to 8 characters that meets another gets a `~N`
+/// suffix; the full names go in a `LONGNAME` line the reader restores.
+fn short_names(p: &MeasuredProfile) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for t in &p.tracks {
+        let base: String = t
+            .name
+            .chars()
+            .map(|c| if c.is_whitespace() { '_' } else { c })
+            .collect();
+        let mut name: String = base.chars().take(8).collect();
+        let mut k = 1;
+        while out.iter().any(|o| o.eq_ignore_ascii_case(&name)) {
+            let suffix = format!("~{k}");
+            name = base.chars().take(8 - suffix.len()).collect::<String>() + &suffix;
+            k += 1;
+        }
+        out.push(name);
+    }
+    out
 }
 
 fn pad8(s: &str) -> String {
@@ -257,11 +320,16 @@ pub fn write(p: &MeasuredProfile, path: &Path, binary: bool) -> Result<()> {
         pad8("UNITSNAM"),
         p.tracks.iter().map(|_| pad8("m")).collect::<String>()
     );
+    let short = short_names(p);
     head += &format!(
         "{}{}\n",
         pad8("SHORTNAM"),
-        p.tracks.iter().map(|t| pad8(&t.name)).collect::<String>()
+        short.iter().map(|n| pad8(n)).collect::<String>()
     );
+    if short.iter().zip(&p.tracks).any(|(s, t)| *s != t.name) {
+        let names: Vec<&str> = p.tracks.iter().map(|t| t.name.as_str()).collect();
+        head += &format!("{}{}\n", pad8("LONGNAME"), names.join("\t"));
+    }
     head += &format!("{}m\n", pad8("XUNITS"));
     head += &format!("{}{}\n", pad8("XSTART"), p.start_m);
     for (k, v) in &p.metadata {

@@ -6,6 +6,7 @@
 
 pub mod csv_format;
 pub mod erd;
+pub mod spacing;
 
 use crate::error::{Error, Result};
 
@@ -55,6 +56,33 @@ pub fn drive_profile(
     Ok((name, p))
 }
 
+/// The stretch `(from, to)` (stations, m; `None`: the profile's end) cut
+/// to the part a vehicle can reach in its record: `reach_m` from the end
+/// it starts at (the first station driving down, the last driving up). A
+/// 10 km profile driven for 3 s is then read whole but enveloped and
+/// simplified only over ~120 m; the road within reach is the same to the
+/// simplification's tolerance (docs/profiles.md "Huge files").
+pub fn driven_stretch(
+    m: &MeasuredProfile,
+    (from, to): (Option<f64>, Option<f64>),
+    reach_m: Option<f64>,
+    up: bool,
+) -> (Option<f64>, Option<f64>) {
+    let Some(reach) = reach_m else {
+        return (from, to);
+    };
+    let first = from.unwrap_or(m.start_m);
+    let last = to.unwrap_or(m.start_m + m.length_m());
+    if last - first <= reach {
+        return (from, to);
+    }
+    if up {
+        (Some(last - reach), to)
+    } else {
+        (from, Some(first + reach))
+    }
+}
+
 /// The heights of the track a vehicle drives: `track` (a name, `left`,
 /// `right` or `mean` of the two; default the mean of left and right when
 /// both exist, else the first track). Returns its name and heights, m.
@@ -82,6 +110,91 @@ pub fn track_heights(m: &MeasuredProfile, track: Option<&str>) -> Result<(String
         }
         (None, None) => (m.tracks[0].name.clone(), m.tracks[0].z_m.clone()),
     })
+}
+
+/// How a profile file is read: the options of every command that reads
+/// one (`--resample`, `--columns`; TOML `resample_m`, `columns`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ReadOptions {
+    /// Resample linearly to this interval, m, before anything else (for an
+    /// unevenly spaced file; docs/profiles.md "Resampling").
+    pub resample_m: Option<f64>,
+    /// The columns of a CSV or text file without a header, as a header
+    /// would name them (`station_m`, `left_mm`, `right_mm`).
+    pub columns: Option<Vec<String>>,
+}
+
+/// The names of `--columns` (`station_m,left_mm`; commas, semicolons or
+/// spaces between them).
+pub fn split_columns(list: &str) -> Vec<String> {
+    list.split([',', ';', ' ', '\t'])
+        .map(str::trim)
+        .filter(|c| !c.is_empty())
+        .map(String::from)
+        .collect()
+}
+
+/// What reading did to the file's samples (listed in `inputs`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Provenance {
+    /// The stations were printed rounded: the largest distance of a printed
+    /// station from start + k·dx, m (`None`: exact to floating point).
+    pub stations_rounded_max_m: Option<f64>,
+    /// The file was resampled (`--resample`).
+    pub resampled: Option<Resampled>,
+}
+
+/// A linear resampling of an unevenly spaced file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Resampled {
+    /// The new interval, m.
+    pub dx_m: f64,
+    /// Samples in the file.
+    pub from_samples: usize,
+    /// The file's smallest station step, m.
+    pub min_spacing_m: f64,
+    /// The file's largest station step, m.
+    pub max_spacing_m: f64,
+}
+
+impl Provenance {
+    /// As JSON for `inputs` (`stations_rounded`, `stations_rounded_max_m`,
+    /// `resampled`).
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "stations_rounded": self.stations_rounded_max_m.is_some(),
+            "stations_rounded_max_m": self.stations_rounded_max_m,
+            "resampled": self.resampled.as_ref().map(|r| serde_json::json!({
+                "dx_m": r.dx_m,
+                "from_samples": r.from_samples,
+                "min_spacing_m": r.min_spacing_m,
+                "max_spacing_m": r.max_spacing_m,
+            })),
+        })
+    }
+
+    /// One sentence for text outputs, or `None` when nothing was done.
+    pub fn sentence(&self) -> Option<String> {
+        match (&self.resampled, self.stations_rounded_max_m) {
+            (Some(r), _) => Some(format!(
+                "resampled linearly to {} m from {} samples {}–{} m apart",
+                r.dx_m,
+                r.from_samples,
+                fmt_short(r.min_spacing_m),
+                fmt_short(r.max_spacing_m)
+            )),
+            (None, Some(d)) => Some(format!(
+                "stations were printed rounded (up to {} mm off the even grid)",
+                fmt_short(d * 1e3)
+            )),
+            (None, None) => None,
+        }
+    }
+}
+
+fn fmt_short(v: f64) -> String {
+    let s = format!("{v:.4}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 /// A length unit as profile files name it, with its size in metres.
@@ -198,6 +311,15 @@ impl MeasuredProfile {
     pub fn validate(&self, what: &str) -> Result<()> {
         crate::error::positive(what, self.dx_m)?;
         crate::error::finite(what, self.start_m)?;
+        if self.dx_m < spacing::MIN_DX_M {
+            return Err(Error::invalid(
+                what,
+                format!(
+                    "sample interval {} m is below 1 µm; check the distance unit",
+                    self.dx_m
+                ),
+            ));
+        }
         if self.tracks.is_empty() || self.len() < 2 {
             return Err(Error::invalid(
                 what,
@@ -218,13 +340,101 @@ impl MeasuredProfile {
         Ok(())
     }
 
-    /// Reads a profile, by extension: `.erd` (text or binary ERD) or `.csv`.
+    /// Reads a profile, by extension: `.erd` (text or binary ERD) or `.csv`
+    /// (`.txt`, `.dat`: the same reader, any separator).
     pub fn read(path: &std::path::Path) -> Result<MeasuredProfile> {
-        match crate::io::extension(path).as_str() {
-            "erd" => erd::read(path),
-            "csv" | "txt" => csv_format::read(path),
-            _ => Err(Error::file(path, "a profile is read from .erd or .csv")),
+        Ok(MeasuredProfile::read_with(path, &ReadOptions::default())?.0)
+    }
+
+    /// Reads a profile with [`ReadOptions`] (resampling, header-less
+    /// columns), and what reading did to its samples.
+    pub fn read_with(
+        path: &std::path::Path,
+        opts: &ReadOptions,
+    ) -> Result<(MeasuredProfile, Provenance)> {
+        if let Some(dx) = opts.resample_m
+            && !(dx.is_finite() && dx >= spacing::MIN_DX_M)
+        {
+            return Err(Error::invalid(
+                "--resample",
+                format!("{dx} m: give a positive interval of at least 1 µm, e.g. 25mm"),
+            ));
         }
+        let p = match crate::io::extension(path).as_str() {
+            "erd" => {
+                if opts.columns.is_some() {
+                    return Err(Error::invalid(
+                        "--columns",
+                        "is for CSV and text files without a header; an ERD file names its channels",
+                    ));
+                }
+                let p = erd::read(path)?;
+                match opts.resample_m {
+                    Some(dx) => p.resampled(dx)?,
+                    None => (p, Provenance::default()),
+                }
+            }
+            "csv" | "txt" | "dat" | "tsv" => csv_format::read_with(path, opts)?,
+            _ => {
+                return Err(Error::file(
+                    path,
+                    "a profile is read from .erd, .csv, .txt, .dat or .tsv",
+                ));
+            }
+        };
+        p.0.check_names(path)?;
+        Ok(p)
+    }
+
+    /// Refuses two tracks of the same name (case-insensitive): one would
+    /// hide the other.
+    fn check_names(&self, path: &std::path::Path) -> Result<()> {
+        for (i, a) in self.tracks.iter().enumerate() {
+            if let Some(j) = self.tracks[..i]
+                .iter()
+                .position(|b| b.name.eq_ignore_ascii_case(&a.name))
+            {
+                return Err(Error::file(
+                    path,
+                    format!(
+                        "tracks {} and {} are both named '{}'; give each track its own name",
+                        j + 1,
+                        i + 1,
+                        a.name
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The profile resampled linearly at `dx_m` (an even file read with
+    /// `--resample`).
+    pub fn resampled(self, dx_m: f64) -> Result<(MeasuredProfile, Provenance)> {
+        let st = spacing::Stations {
+            values: (0..self.len())
+                .map(|k| self.start_m + k as f64 * self.dx_m)
+                .collect(),
+            half_digit: vec![0.0; self.len()],
+            lines: vec![0; self.len()],
+            unit: "m".into(),
+            unit_m: 1.0,
+        };
+        let (start_m, dx_m, tracks, provenance) = spacing::even_grid(
+            std::path::Path::new("profile"),
+            &st,
+            self.tracks,
+            Some(dx_m),
+        )?;
+        Ok((
+            MeasuredProfile {
+                start_m,
+                dx_m,
+                tracks,
+                ..self
+            },
+            provenance,
+        ))
     }
 
     /// Writes a profile, by extension: `.erd` (text ERD, with `.bin` for

@@ -72,6 +72,13 @@ impl Direction {
     }
 }
 
+/// The largest road height a profile may have, m (10 km: absolute
+/// elevations of any road, in metres above sea level, fit; beyond it the
+/// arithmetic of a vehicle riding on it loses its millimetres).
+pub const MAX_HEIGHT_M: f64 = 1e4;
+/// The largest distance along a profile, m (10 000 km).
+pub const MAX_STATION_M: f64 = 1e7;
+
 impl Profile {
     /// Case I (Fig. 1): deck at `u − θ1·x` for x < 0, approach pavement at 0
     /// for x ≥ 0. `step_m` = u, `deck_slope` = θ1.
@@ -120,6 +127,17 @@ impl Profile {
         }
         let mut breaks: Vec<Break> = Vec::new();
         for (i, &(x, z)) in points.iter().enumerate() {
+            if !x.is_finite() || !z.is_finite() || z.abs() > MAX_HEIGHT_M || x.abs() > MAX_STATION_M
+            {
+                return Err(Error::invalid(
+                    what,
+                    format!(
+                        "point {}: x = {x} m, z = {z} m is not a road (heights within ±{MAX_HEIGHT_M} m, \
+                         distances within ±{MAX_STATION_M} m)",
+                        i + 1
+                    ),
+                ));
+            }
             if let Some(last) = breaks.last_mut() {
                 if x < last.x_m {
                     return Err(Error::invalid(
@@ -218,6 +236,16 @@ impl Profile {
                 ));
             }
             points.push((x, z));
+        }
+        if points.is_empty()
+            && text
+                .lines()
+                .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#'))
+        {
+            return Err(Error::file(
+                path,
+                "is empty: expected a header (x_m,z_m; or station_m,left_mm for a measured profile) and data rows",
+            ));
         }
         if points.len() < 2 {
             return Err(Error::file(path, "needs at least two data rows (x_m,z_m)"));

@@ -118,6 +118,38 @@ pub struct Indices {
     pub continuous_series: Option<Vec<ContinuousSeries>>,
 }
 
+/// The fewest samples a fixed segment or a continuous base may hold.
+pub const MIN_SAMPLES_PER_LENGTH: f64 = 10.0;
+
+/// Refuses a segment or base of fewer than [`MIN_SAMPLES_PER_LENGTH`]
+/// samples (an index per sample is noise, and a 10 km profile would make
+/// millions of segments) and a threshold that is not positive.
+fn check_lengths(
+    dx: f64,
+    segment_m: Option<f64>,
+    base_m: Option<f64>,
+    threshold_m_km: Option<f64>,
+) -> Result<()> {
+    for (flag, v) in [("--segment", segment_m), ("--continuous", base_m)] {
+        if let Some(l) = v {
+            crate::error::positive(flag, l)?;
+            if l < MIN_SAMPLES_PER_LENGTH * dx * (1.0 - 1e-9) {
+                return Err(Error::invalid(
+                    flag,
+                    format!(
+                        "{l} m is fewer than {MIN_SAMPLES_PER_LENGTH} samples of {dx} m; give at least {} m",
+                        MIN_SAMPLES_PER_LENGTH * dx
+                    ),
+                ));
+            }
+        }
+    }
+    if let Some(t) = threshold_m_km {
+        crate::error::positive("--alr", t)?;
+    }
+    Ok(())
+}
+
 /// Computes the indices of `p`: segments of `segment_m` (none if `None`),
 /// a continuous index over `base_m`, areas above `threshold_m_km`.
 pub fn indices(
@@ -128,6 +160,9 @@ pub fn indices(
 ) -> Result<Indices> {
     p.validate("--input")?;
     let dx = p.dx_m;
+    check_lengths(dx, segment_m, base_m, threshold_m_km)?;
+    // The sample interval the Golden Car needs (ASTM E1926).
+    super::iri::GoldenCar::new(dx).map_err(|e| Error::invalid("--input", e.to_string()))?;
     let mut series: Vec<(String, Vec<f64>)> = Vec::new();
     for t in &p.tracks {
         series.push((t.name.clone(), rectified_slope_with_gaps(&t.z_m, dx)?));

@@ -25,6 +25,25 @@ pub const MOVING_AVERAGE_M: f64 = 0.25;
 /// The initialisation length, m.
 pub const INIT_LENGTH_M: f64 = 11.0;
 
+/// Sample intervals above this are flagged, m: ASTM E1926 asks for 0.3 m or
+/// less (shorter where the moving average applies, ≤ 0.25 m recommended).
+pub const PLAUSIBLE_DX_M: f64 = 0.3;
+/// Sample intervals above this are refused, m: at 1 m and beyond the Golden
+/// Car (tire hop near 10 Hz, 2.2 m at 80 km/h) cannot be resolved and the
+/// index comes out far too low (5 m spacing gives a small fraction of the
+/// true IRI).
+pub const MAX_DX_M: f64 = 1.0;
+
+/// A warning for an interval above [`PLAUSIBLE_DX_M`] (and within
+/// [`MAX_DX_M`]), or `None`.
+pub fn spacing_warning(dx_m: f64) -> Option<String> {
+    (dx_m > PLAUSIBLE_DX_M && dx_m <= MAX_DX_M).then(|| {
+        format!(
+            "the sample interval {dx_m} m is above the 0.3 m that ASTM E1926 asks for the IRI; the index may be low (resample the profile only if it was measured finer)"
+        )
+    })
+}
+
 /// The state-transition matrices of the Golden Car for a sample interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GoldenCar {
@@ -51,6 +70,20 @@ impl GoldenCar {
     /// The matrices for samples `dx_m` apart (ASTM E1926 eqs. for ST, PR).
     pub fn new(dx_m: f64) -> Result<GoldenCar> {
         crate::error::positive("sample interval", dx_m)?;
+        if dx_m > MAX_DX_M {
+            return Err(Error::invalid(
+                "sample interval",
+                format!(
+                    "{dx_m} m is too coarse for the IRI (ASTM E1926 asks for 0.3 m or less; above {MAX_DX_M} m the Golden Car is not resolved)"
+                ),
+            ));
+        }
+        if dx_m < crate::measured::spacing::MIN_DX_M {
+            return Err(Error::invalid(
+                "sample interval",
+                format!("{dx_m} m is below 1 µm; check the profile's distance unit"),
+            ));
+        }
         let dt = dx_m / SPEED_M_S;
         let (a, b) = state_space();
         let st = (a * dt).exp();

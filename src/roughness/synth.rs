@@ -57,11 +57,46 @@ impl Roughness {
 /// The most samples [`synthesize`] makes (10⁸: 5000 km at 0.05 m).
 pub const MAX_SAMPLES: usize = 100_000_000;
 
+/// The largest Gd(n0) synthesised, m³: 4× the upper bound of ISO 8608's
+/// roughest class H (0.262 m³ is its centre; ISO 8608:2016 Table 1).
+pub const MAX_GD_M3: f64 = 1.0;
+/// The largest waviness w synthesised (ISO 8608 uses w = 2; measured
+/// roads fit w between about 1.5 and 3.5).
+pub const MAX_WAVINESS: f64 = 10.0;
+
+impl Roughness {
+    /// Checks Gd(n0) (0 < Gd ≤ [`MAX_GD_M3`]) and the waviness
+    /// (0 ≤ w ≤ [`MAX_WAVINESS`]).
+    /// `gd_name` names Gd(n0) in messages (`--gd`, `--roughness-gd`).
+    pub fn validate(&self, gd_name: &str) -> Result<()> {
+        crate::error::positive(gd_name, self.gd_n0_m3)?;
+        if self.gd_n0_m3 > MAX_GD_M3 {
+            return Err(Error::invalid(
+                gd_name,
+                format!(
+                    "Gd(n0) = {:e} m³ is beyond any road (ISO 8608's roughest class H is centred on 0.262 m³); at most {MAX_GD_M3} m³",
+                    self.gd_n0_m3
+                ),
+            ));
+        }
+        if !(0.0..=MAX_WAVINESS).contains(&self.waviness) {
+            return Err(Error::invalid(
+                "--waviness",
+                format!(
+                    "w = {} must be between 0 and {MAX_WAVINESS} (ISO 8608: 2)",
+                    self.waviness
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// `n` samples at `dx_m` of a random profile of `r`, from `seed` (mean zero;
 /// periodic over n·dx).
 pub fn synthesize(r: &Roughness, n: usize, dx_m: f64, seed: u64) -> Result<Vec<f64>> {
     crate::error::positive("--dx", dx_m)?;
-    crate::error::positive("--roughness-gd", r.gd_n0_m3)?;
+    r.validate("--roughness-gd")?;
     if n < 2 {
         return Err(Error::invalid(
             "--length",

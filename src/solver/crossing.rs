@@ -695,6 +695,11 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
                 for i in 0..nt {
                     road_a[i] = xi[i] + rate[i] * (t - t0);
                 }
+                // A configuration whose modal basis was built after the
+                // buffers were sized (an extreme model) widens them here.
+                if sj.len() < np {
+                    sj.resize(np, 0.0);
+                }
                 sj[..np].copy_from_slice(&s_a);
                 // The samples left in the interval, in closed form (then the
                 // boundary checked exactly against `inside`).
