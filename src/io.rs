@@ -27,6 +27,23 @@ pub fn remove_temporaries() {
     }
 }
 
+/// What an interruption leaves that the user may want (a manifest's
+/// finished rows), said by the signal handler.
+static INTERRUPT_NOTE: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
+
+/// Sets the sentence the signal handler adds (see [`interrupt_note`]).
+pub fn set_interrupt_note(note: String) {
+    *INTERRUPT_NOTE.lock().unwrap_or_else(|e| e.into_inner()) = Some(note);
+}
+
+/// The sentence set by [`set_interrupt_note`], if any.
+pub fn interrupt_note() -> Option<String> {
+    INTERRUPT_NOTE
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .clone()
+}
+
 /// The extension of `path`, lower case (empty without one).
 pub fn extension(path: &Path) -> String {
     path.extension()

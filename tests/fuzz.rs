@@ -149,3 +149,81 @@ fn comfort_records_never_panic() {
         },
     );
 }
+
+/// What a measured profile that was read must allow: its indices and a
+/// short drive, within bounded work.
+fn use_measured(m: &bridgebump::measured::MeasuredProfile) {
+    assert!(m.validate("fuzz").is_ok(), "a profile read must be valid");
+    assert!(m.dx_m >= bridgebump::measured::spacing::MIN_DX_M);
+    if m.len() > 20_000 {
+        return;
+    }
+    let _ = bridgebump::roughness::indices::indices(m, Some(10.0), Some(7.62), Some(2.0));
+    if let Ok((_, p)) = bridgebump::measured::drive_profile(m, None, m.start_m, None, None) {
+        drive_over(&p);
+    }
+}
+
+#[test]
+fn measured_profile_csvs_never_panic() {
+    use bridgebump::measured::{ReadOptions, csv_format::parse_with};
+    fuzz(
+        "measured-csv",
+        (
+            text_or_bytes(
+                r"((station_m|station_ft|Distance \(m\)|x_mm),(left_mm|right_in|z \[mm\]|left_mm)(,right_mm)?\n)?(#[a-z ]{0,5}\n)?([-+0-9.,;eEinfa\t ]{1,10}[,;\t ][-+0-9.eEinfa]{0,8}([,;\t ][0-9.]{0,3})?\n){0,16}",
+            ),
+            proptest::option::of(prop_oneof![Just(-1.0), 1e-7..2.0f64, Just(f64::NAN)]),
+            any::<bool>(),
+        ),
+        |(s, resample_m, columns)| {
+            let opts = ReadOptions {
+                resample_m,
+                columns: columns.then(|| vec!["station_m".into(), "left_mm".into()]),
+            };
+            if let Ok((m, _)) = parse_with(&s, Path::new("fuzz.csv"), &opts) {
+                use_measured(&m);
+            }
+        },
+    );
+}
+
+#[test]
+fn erd_files_never_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("fuzz.erd");
+    fuzz(
+        "erd",
+        text_or_bytes(
+            r"ERDFILEV2\.00\n[-0-9.e]{1,4}, ?[-0-9.e]{1,5}, ?-1, ?1, ?5, ?[-0-9.e]{1,6}(, ?-1,)?\n((TITLE   |UNITSNAM|SHORTNAM|XUNITS  |XSTART  |LONGNAME)[a-z0-9. \t]{0,20}\n){0,5}(END\n)?([-+0-9.eEinfa]{1,6}( [-+0-9.eEinfa]{1,6})?\n){0,12}",
+        ),
+        |s| {
+            std::fs::write(&path, s.as_bytes()).unwrap();
+            if let Ok(m) = bridgebump::measured::MeasuredProfile::read(&path) {
+                use_measured(&m);
+            }
+        },
+    );
+}
+
+#[test]
+fn manifests_never_panic() {
+    use bridgebump::assess::Side;
+    use bridgebump::assess::manifest::{Manifest, resolve};
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("m.csv");
+    fuzz(
+        "manifest",
+        text_or_bytes(
+            r"((file|joint_m|track|bridge|mtvv_limit_m_s2|no_lift_off|name|verdict),){0,4}(file|joint_m)\n(([a-z.]{0,6}|[-+0-9.e:]{1,8}|true|before),{0,4}[-+0-9.e]{0,6}\n){0,8}",
+        ),
+        |s| {
+            std::fs::write(&path, s.as_bytes()).unwrap();
+            if let Ok(m) = Manifest::read(&path) {
+                for row in &m.rows {
+                    let _ = resolve(&m, row, &Default::default(), Side::Before);
+                }
+            }
+        },
+    );
+}

@@ -123,6 +123,9 @@ pub(crate) struct AssessCmd {
     /// Output: FILE.csv (one row per joint and direction, SI), FILE.html (the assessment report) or DIR/ (one page per bridge end and an index.html)
     #[arg(long, value_name = "FILE.csv|FILE.html|DIR/")]
     pub(crate) output: Option<PathBuf>,
+    /// Go on with an interrupted manifest run: keep the rows already in --output's NAME.partial and assess the rest (the same final file as a run that was not interrupted)
+    #[arg(long)]
+    pub(crate) resume: bool,
     /// Worker threads for a manifest [default: all cores]
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub(crate) threads: Option<usize>,

@@ -12,6 +12,7 @@ use std::io::Write;
 use std::path::Path;
 
 use super::assess::{AssessCmd, Output, Plan};
+use super::manifest_results::{Results, Resumed, partial_path};
 
 pub(crate) use bridgebump::assess::manifest::RESULT_COLUMNS;
 
@@ -125,18 +126,6 @@ pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<(
     let man = Manifest::read(path)?;
     let file_criteria = p.criteria_file.clone().merged(&c.criteria.settings());
     let threads = c.threads.unwrap_or_else(rayon::current_num_threads).max(1);
-    let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(man.rows.len() as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} bridge ends, {elapsed} elapsed, ETA {eta}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        Some(b)
-    } else {
-        None
-    };
     // The CSV: the manifest's columns, the results, the error.
     let mut header: Vec<String> = man.header.clone();
     header.extend(RESULT_COLUMNS.iter().map(|s| s.to_string()));
@@ -159,12 +148,45 @@ pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<(
         Output::Html(f) => Some(f.clone()),
         _ => None,
     };
+    let ndir = p.options.directions.len();
+    let (results, resumed) = Results::open(csv_path.as_deref(), &header, c.resume, ndir)?;
+    if let Some(f) = &csv_path {
+        bridgebump::io::set_interrupt_note(format!(
+            "the finished rows are in {}; run the same command with --resume to go on",
+            partial_path(f).display()
+        ));
+    }
     let mut failed: Vec<(u64, String)> = Vec::new();
     let mut summary: Vec<SummaryEntry> = Vec::new();
-    let ndir = p.options.directions.len();
-    let mut write_rows = |wr: &mut dyn FnMut(Vec<String>) -> Result<()>| -> Result<()> {
+    resumed_rows(
+        &man,
+        &resumed,
+        ndir,
+        dir.as_deref(),
+        &mut failed,
+        &mut summary,
+    );
+    let todo = Manifest {
+        rows: man.rows[resumed.rows_done..].to_vec(),
+        ..man.clone()
+    };
+    let bar = if std::io::stderr().is_terminal() && !todo.rows.is_empty() {
+        let b = indicatif::ProgressBar::new(todo.rows.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} bridge ends, {elapsed} elapsed, ETA {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    if let Some(mut results) = results {
+        let out_err = |e: anyhow::Error| bridgebump::Error::invalid("--output", e.to_string());
+        let sink = std::cell::RefCell::new(&mut results);
         manifest::run(
-            &man,
+            &todo,
             &file_criteria,
             p.default_side,
             c.wheel_paths.names(),
@@ -180,9 +202,7 @@ pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<(
                             let mut r = cells.clone();
                             r.extend(result_cells(a));
                             r.push(String::new());
-                            wr(r).map_err(|e| {
-                                bridgebump::Error::invalid("--output", e.to_string())
-                            })?;
+                            sink.borrow_mut().write(&r).map_err(out_err)?;
                         }
                         if dir.is_some() || html.is_some() {
                             let file = man.cell(row, "file").unwrap_or("").to_string();
@@ -216,53 +236,28 @@ pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<(
                     Err(e) => {
                         eprintln!("line {}: {e}", row.line);
                         if dir.is_some() || html.is_some() {
-                            summary.push(SummaryEntry {
-                                page: None,
-                                label: label(&man, row),
-                                results: Vec::new(),
-                                error: Some(format!("line {}: {e}", row.line)),
-                            });
+                            summary.push(failed_entry(&man, row, &e));
                         }
                         failed.push((row.line, e.clone()));
                         for _ in 0..ndir {
                             let mut r = cells.clone();
                             r.extend(std::iter::repeat_n(String::new(), RESULT_COLUMNS.len()));
                             r.push(e.clone());
-                            wr(r).map_err(|e| {
-                                bridgebump::Error::invalid("--output", e.to_string())
-                            })?;
+                            sink.borrow_mut().write(&r).map_err(out_err)?;
                         }
                     }
                 }
                 Ok(())
             },
             |done| {
+                // A block is done: its rows reach the file.
+                let _ = sink.borrow_mut().flush();
                 if let Some(b) = &bar {
                     b.set_position(done as u64);
                 }
             },
         )?;
-        Ok(())
-    };
-    match &csv_path {
-        Some(f) => {
-            let mut result = Ok(());
-            bridgebump::io::write_atomic(f, |w| {
-                let mut wr = csv::Writer::from_writer(w);
-                wr.write_record(&header)?;
-                result = write_rows(&mut |r| Ok(wr.write_record(&r)?));
-                wr.flush()
-            })?;
-            result?;
-        }
-        None => {
-            // Without a CSV file the rows go to stdout as CSV.
-            let stdout = std::io::stdout();
-            let mut wr = csv::Writer::from_writer(stdout.lock());
-            wr.write_record(&header)?;
-            write_rows(&mut |r| Ok(wr.write_record(&r)?))?;
-            wr.flush()?;
-        }
+        results.finish(man.rows.len())?;
     }
     if let Some(b) = bar {
         b.finish_and_clear();
@@ -287,6 +282,69 @@ pub(crate) fn run(c: &AssessCmd, p: &Plan, path: &Path, out: Output) -> Result<(
         std::process::exit(1);
     }
     Ok(())
+}
+
+/// The summary entry of a row that could not be assessed.
+fn failed_entry(man: &Manifest, row: &manifest::Row, e: &str) -> SummaryEntry {
+    SummaryEntry {
+        page: None,
+        label: label(man, row),
+        results: Vec::new(),
+        error: Some(format!("line {}: {e}", row.line)),
+    }
+}
+
+/// The failures and summary entries of the rows an earlier run finished
+/// (`--resume`), read back from their CSV records (numbers are written in
+/// their shortest exact form, so they read back to the same values).
+fn resumed_rows(
+    man: &Manifest,
+    resumed: &Resumed,
+    per_row: usize,
+    dir: Option<&Path>,
+    failed: &mut Vec<(u64, String)>,
+    summary: &mut Vec<SummaryEntry>,
+) {
+    let base = man.header.len();
+    let col = |name: &str| base + RESULT_COLUMNS.iter().position(|c| *c == name).unwrap_or(0);
+    let num =
+        |r: &csv::StringRecord, name: &str| r.get(col(name)).and_then(|v| v.parse::<f64>().ok());
+    for (row, recs) in man
+        .rows
+        .iter()
+        .zip(resumed.records.chunks(per_row.max(1)))
+        .take(resumed.rows_done)
+    {
+        let error = recs[0].get(base + RESULT_COLUMNS.len()).unwrap_or("");
+        if !error.is_empty() {
+            failed.push((row.line, error.to_string()));
+            summary.push(failed_entry(man, row, error));
+            continue;
+        }
+        let file = man.cell(row, "file").unwrap_or("");
+        let name = page_name(Path::new(file), row.line);
+        let page = dir.filter(|d| d.join(&name).is_file()).map(|_| name);
+        let results = recs
+            .iter()
+            .map(|r| SummaryLine {
+                station_m: num(r, "station_m").unwrap_or(f64::NAN),
+                direction: r.get(col("direction")).unwrap_or("").to_string(),
+                remaining_allowable_settlement_m: num(r, "remaining_allowable_settlement_m"),
+                already_fails: r.get(col("already_fails")) == Some("true"),
+                governing_criterion: r
+                    .get(col("governing_criterion"))
+                    .and_then(bridgebump::design::Governing::from_name),
+                governing_speed_m_s: num(r, "governing_speed_m_s"),
+                verdict: r.get(col("verdict")).unwrap_or("").to_string(),
+            })
+            .collect();
+        summary.push(SummaryEntry {
+            page,
+            label: label(man, row),
+            results,
+            error: None,
+        });
+    }
 }
 
 /// One bridge end's page (its profile read again: pages are written as

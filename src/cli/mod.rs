@@ -23,6 +23,7 @@ mod assess;
 mod assess_manifest;
 mod comfort;
 mod iri;
+mod manifest_results;
 mod modes;
 mod paper;
 mod profile;
@@ -154,14 +155,38 @@ pub(crate) fn print_warnings(case: &Case) -> Vec<bridgebump::scenario::Warning> 
     ws
 }
 
+/// Ctrl-C, SIGTERM or SIGHUP: remove the temporary files of unfinished
+/// outputs, say what was kept, and exit with 128 + the signal's number
+/// (130 for Ctrl-C, 143 for SIGTERM), as a shell expects.
+fn interrupted(signal: i32) -> ! {
+    bridgebump::io::remove_temporaries();
+    match bridgebump::io::interrupt_note() {
+        Some(note) => eprintln!("interrupted; no output file was left half-written; {note}"),
+        None => eprintln!("interrupted; no output file was left half-written"),
+    }
+    std::process::exit(128 + signal);
+}
+
+#[cfg(unix)]
+fn on_signals() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    if let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) {
+        std::thread::spawn(move || {
+            if let Some(s) = signals.forever().next() {
+                interrupted(s);
+            }
+        });
+    }
+}
+
+#[cfg(not(unix))]
+fn on_signals() {
+    let _ = ctrlc::set_handler(|| interrupted(2));
+}
+
 /// Parses the arguments, runs the command, prints errors as one line.
 pub fn main() {
-    // Ctrl-C or SIGTERM: remove the temporary files of unfinished outputs.
-    let _ = ctrlc::set_handler(|| {
-        bridgebump::io::remove_temporaries();
-        eprintln!("interrupted; no output file was left half-written");
-        std::process::exit(130);
-    });
+    on_signals();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

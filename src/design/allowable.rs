@@ -181,6 +181,18 @@ pub enum Governing {
 }
 
 impl Governing {
+    /// The criterion of a name written in outputs ([`Governing::name`]).
+    pub fn from_name(name: &str) -> Option<Governing> {
+        [
+            Governing::Mtvv,
+            Governing::MaxTireForce,
+            Governing::DynamicLoadFactor,
+            Governing::LiftOff,
+        ]
+        .into_iter()
+        .find(|g| g.name() == name)
+    }
+
     /// The name written in outputs.
     pub fn name(self) -> &'static str {
         match self {
