@@ -102,3 +102,35 @@ fn assess_bridge_end(bencher: divan::Bencher) {
         divan::black_box(a[0].remaining_allowable_settlement_m)
     });
 }
+
+/// `run --profile` of a 10 M-sample CSV (10 km at 1 mm, two tracks) driven
+/// for 3 s at 120 km/h: reading the whole file, then enveloping and
+/// simplifying only the driven stretch (target ≤ 5 s, ≤ 1.2 GB; the issue
+/// "Real profiles in" measured 108 s and 2 GB before the stretch was cut).
+#[divan::bench(sample_count = 3, sample_size = 1)]
+fn run_10m_sample_csv_for_3s(bencher: divan::Bencher) {
+    use std::io::Write;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("big.csv");
+    {
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&path).unwrap());
+        writeln!(w, "station_m,left_mm,right_mm").unwrap();
+        let r = Roughness::class("--class", "B").unwrap();
+        let z = synthesize(&r, 1 << 20, 0.001, 3).unwrap();
+        for k in 0..10_000_001usize {
+            let h = z[k % z.len()] * 1e3;
+            writeln!(w, "{:.3},{h:.4},{:.4}", k as f64 * 0.001, -h).unwrap();
+        }
+    }
+    let sc = bridgebump::scenario::Scenario {
+        profile: Some(path),
+        joint_m: Some(5000.0),
+        duration_s: Some(3.0),
+        ..Default::default()
+    };
+    bencher.bench_local(|| {
+        let case = sc.resolve().unwrap();
+        let mut ev = case.evaluator(true).unwrap();
+        divan::black_box(ev.evaluate(&case.drive()).unwrap().mtvv_m_s2)
+    });
+}

@@ -7,7 +7,7 @@
 //! mark and `#` comment lines accepted; an empty or `NaN` cell is a gap.
 //! Stations printed rounded are accepted (see [`super::spacing`]).
 
-use super::spacing::{MAX_SAMPLES, Stations, even_grid, half_last_digit};
+use super::spacing::{MAX_SAMPLES, Stations, even_grid, last_digit_exponent};
 use super::{MeasuredProfile, Provenance, ReadOptions, Track, length_unit};
 use crate::error::{Error, Result};
 use std::path::Path;
@@ -115,20 +115,10 @@ pub fn read(path: &Path) -> Result<MeasuredProfile> {
 }
 
 /// Reads a profile CSV or text file with [`ReadOptions`], and what reading
-/// did to its samples. The file is read a line at a time (a 10 M-sample
-/// file is not held as text beside its samples).
+/// did to its samples.
 pub fn read_with(path: &Path, opts: &ReadOptions) -> Result<(MeasuredProfile, Provenance)> {
-    use std::io::BufRead;
-    let file = std::fs::File::open(path).map_err(|e| Error::file(path, e))?;
-    let mut reader = std::io::BufReader::with_capacity(1 << 16, file);
-    parse_lines(
-        |line: &mut String| {
-            line.clear();
-            Ok(reader.read_line(line).map_err(|e| Error::file(path, e))? > 0)
-        },
-        path,
-        opts,
-    )
+    let text = std::fs::read_to_string(path).map_err(|e| Error::file(path, e))?;
+    parse_with(&text, path, opts)
 }
 
 /// Parses the text of a profile CSV; `path` names it in messages.
@@ -188,42 +178,20 @@ pub fn parse_with(
     path: &Path,
     opts: &ReadOptions,
 ) -> Result<(MeasuredProfile, Provenance)> {
-    let mut lines = text.lines();
-    parse_lines(
-        |line: &mut String| {
-            line.clear();
-            Ok(lines.next().map(|l| line.push_str(l)).is_some())
-        },
-        path,
-        opts,
-    )
-}
-
-/// Parses the lines that `next` fills in (it returns `false` at the end).
-fn parse_lines(
-    mut next: impl FnMut(&mut String) -> Result<bool>,
-    path: &Path,
-    opts: &ReadOptions,
-) -> Result<(MeasuredProfile, Provenance)> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut metadata = Vec::new();
     let mut header: Option<(Vec<Column>, Sep)> = None;
     let mut st = Stations {
         values: Vec::new(),
-        half_digit: Vec::new(),
+        last_digit: Vec::new(),
         lines: Vec::new(),
         unit: String::new(),
         unit_m: 1.0,
     };
     let mut cols: Vec<Vec<f64>> = Vec::new();
-    let mut buf = String::new();
-    let mut ln = 0;
-    while next(&mut buf)? {
-        ln += 1;
-        let line = if ln == 1 {
-            buf.strip_prefix('\u{feff}').unwrap_or(&buf)
-        } else {
-            &buf
-        };
+    let mut cells: Vec<&str> = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let ln = i + 1;
         let t = line.trim();
         if t.is_empty() {
             continue;
@@ -245,7 +213,6 @@ fn parse_lines(
         }
         let (h, sep) = header.as_ref().expect("set above");
         let sep = *sep;
-        let mut cells: Vec<&str> = Vec::with_capacity(h.len());
         sep.split(t, &mut cells);
         if cells.len() != h.len() {
             let names = h
@@ -289,8 +256,8 @@ fn parse_lines(
             ));
         }
         st.values.push(x);
-        st.half_digit.push(half_last_digit(cells[0]));
-        st.lines.push(ln);
+        st.last_digit.push(last_digit_exponent(cells[0]));
+        st.lines.push(ln as u32);
         for (j, cell) in cells[1..].iter().enumerate() {
             let v = if cell.is_empty() || cell.eq_ignore_ascii_case("nan") {
                 f64::NAN

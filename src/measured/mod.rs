@@ -415,7 +415,7 @@ impl MeasuredProfile {
             values: (0..self.len())
                 .map(|k| self.start_m + k as f64 * self.dx_m)
                 .collect(),
-            half_digit: vec![0.0; self.len()],
+            last_digit: vec![-300; self.len()],
             lines: vec![0; self.len()],
             unit: "m".into(),
             unit_m: 1.0,

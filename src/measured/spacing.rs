@@ -16,18 +16,36 @@ pub const MIN_DX_M: f64 = 1e-6;
 /// memory); larger inputs are refused before anything is allocated.
 pub const MAX_SAMPLES: usize = 100_000_000;
 
-/// Half of the last printed digit of a number as written (`0.82` → 0.005,
-/// `12` → 0.5, `1.5e-3` → 0.00005), in the number's own unit.
-pub fn half_last_digit(text: &str) -> f64 {
-    let t = text.trim();
-    let (mantissa, exp) = match t.find(['e', 'E']) {
-        Some(i) => (&t[..i], t[i + 1..].parse::<i32>().unwrap_or(0)),
+/// The power of ten of the last printed digit of a number as written
+/// (`0.82` → −2, `12` → 0, `1.5e-3` → −4).
+pub fn last_digit_exponent(text: &str) -> i16 {
+    let t = text.as_bytes();
+    let (mantissa, exp) = match t.iter().position(|&b| b == b'e' || b == b'E') {
+        Some(i) => (
+            &t[..i],
+            std::str::from_utf8(&t[i + 1..])
+                .ok()
+                .and_then(|e| e.trim().parse::<i16>().ok())
+                .unwrap_or(0),
+        ),
         None => (t, 0),
     };
     let decimals = mantissa
-        .find(['.', ','])
-        .map_or(0, |i| mantissa.len() - i - 1) as i32;
-    0.5 * 10f64.powi(exp - decimals)
+        .iter()
+        .position(|&b| b == b'.' || b == b',')
+        .map_or(0, |i| mantissa.len() - i - 1);
+    exp.saturating_sub(decimals.min(400) as i16)
+}
+
+/// Half of the last printed digit of a number as written (`0.82` → 0.005,
+/// `12` → 0.5, `1.5e-3` → 0.00005), in the number's own unit.
+pub fn half_last_digit(text: &str) -> f64 {
+    half_digit_of(last_digit_exponent(text))
+}
+
+/// 0.5·10^e.
+fn half_digit_of(e: i16) -> f64 {
+    0.5 * 10f64.powi(i32::from(e))
 }
 
 /// A file's stations with the text each was printed as (for its rounding),
@@ -35,10 +53,11 @@ pub fn half_last_digit(text: &str) -> f64 {
 pub struct Stations {
     /// Stations in the file's unit.
     pub values: Vec<f64>,
-    /// Half of each station's last printed digit, in the file's unit.
-    pub half_digit: Vec<f64>,
+    /// The power of ten of each station's last printed digit (half of that
+    /// digit is the rounding accepted), in the file's unit.
+    pub last_digit: Vec<i16>,
     /// The file's line of each station (1-based).
-    pub lines: Vec<usize>,
+    pub lines: Vec<u32>,
     /// The unit's name as the file writes it (`ft`, `m`).
     pub unit: String,
     /// The unit's size, m.
@@ -78,10 +97,15 @@ pub fn even_grid(
     }
     let dx = span / (n - 1) as f64;
     let mut worst = 0.0f64;
+    // Rows share their number of decimals: 0.5·10^e once per change.
+    let mut half = (i16::MIN, 0.0);
     for k in 0..n {
+        if st.last_digit[k] != half.0 {
+            half = (st.last_digit[k], half_digit_of(st.last_digit[k]));
+        }
         let expected = start + k as f64 * dx;
         let off = (st.values[k] - expected).abs();
-        let tol = st.half_digit[k].max(0.01 * dx) + 1e-12 * expected.abs().max(dx);
+        let tol = half.1.max(0.01 * dx) + 1e-12 * expected.abs().max(dx);
         if off > tol {
             return Err(Error::file(
                 path,
