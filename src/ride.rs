@@ -188,10 +188,12 @@ struct Record<'a> {
 
 /// The largest (`sign` = 1) or smallest (−1) dynamic force of tire `i`:
 /// the sampled extreme refined by the parabola through it and its two
-/// neighbours (error O(dt⁴) for a smooth force; skipped where a
-/// breakpoint lies between the neighbours, whose one-sided limits are
-/// counted exactly instead), and the breakpoint limits. `sampled`: the
-/// extremes of the tire's samples ([`crate::reduce::extremes`]).
+/// neighbours (error O(dt⁴) for a smooth force), and the breakpoint limits.
+/// Where a breakpoint or contact event lies between the neighbours the
+/// force is smooth only on each side of it, so the neighbour across it is
+/// replaced by the event's one-sided limit on the sample's side (a
+/// parabola through three unevenly spaced points). `sampled`: the extremes
+/// of the tire's samples ([`crate::reduce::extremes`]).
 fn force_extreme(
     r: &Record<'_>,
     i: usize,
@@ -214,15 +216,65 @@ fn force_extreme(
         let (t0, t1) = ((k - 1) as f64 * r.dt_s, (k + 1) as f64 * r.dt_s);
         let kink = r.events_s.iter().any(|&t| t > t0 && t < t1);
         let (y0, y1, y2) = (sign * f[k - 1], sign * f[k], sign * f[k + 1]);
-        let curv = y0 - 2.0 * y1 + y2;
-        if !kink && curv < 0.0 {
-            let delta = 0.5 * (y0 - y2) / curv;
-            if delta.abs() <= 1.0 {
-                best = best.max(y1 - 0.25 * (y0 - y2) * delta);
+        if !kink {
+            let curv = y0 - 2.0 * y1 + y2;
+            if curv < 0.0 {
+                let delta = 0.5 * (y0 - y2) / curv;
+                if delta.abs() <= 1.0 {
+                    best = best.max(y1 - 0.25 * (y0 - y2) * delta);
+                }
             }
+        } else if let Some(v) = one_sided_vertex(r, i, sign, k) {
+            best = best.max(v);
         }
     }
     sign * best.max(at_events)
+}
+
+/// The vertex of the parabola through sample `k` of tire `i` and its
+/// nearest neighbours on the same smooth piece (a sample, or the limit at
+/// an event instant on `k`'s side), in `sign` units; `None` when the
+/// parabola is not concave there, its vertex lies outside the three points,
+/// or the sample is itself at an event. The events at a breakpoint instant
+/// are recorded left limit first, then the right one (the solver's
+/// `obs.event` calls).
+fn one_sided_vertex(r: &Record<'_>, i: usize, sign: f64, k: usize) -> Option<f64> {
+    let nt = r.forces.len();
+    let f = &r.forces[i];
+    let tk = k as f64 * r.dt_s;
+    let value = |j: usize| sign * r.event_outs[j * (1 + nt) + 1 + i];
+    // The events nearest tk on each side within a sample.
+    let mut left: Option<(f64, f64)> = None;
+    let mut right: Option<(f64, f64)> = None;
+    for (j, &t) in r.events_s.iter().enumerate() {
+        if t == tk {
+            return None;
+        }
+        if t > tk - r.dt_s && t < tk {
+            // The right limit: the last entry at the latest instant.
+            if left.is_none_or(|(tl, _)| t >= tl) {
+                left = Some((t, value(j)));
+            }
+        } else if t > tk && t < tk + r.dt_s && right.is_none_or(|(tr, _)| t < tr) {
+            // The left limit: the first entry at the earliest instant.
+            right = Some((t, value(j)));
+        }
+    }
+    let p0 = left.unwrap_or((tk - r.dt_s, sign * f[k - 1]));
+    let p2 = right.unwrap_or((tk + r.dt_s, sign * f[k + 1]));
+    let y1 = sign * f[k];
+    // The parabola through three points (Newton's divided differences):
+    // y = y1 + b·(t − tk) + a·(t − tk)², b the slope at tk.
+    let (h0, h2) = (tk - p0.0, p2.0 - tk);
+    let d01 = (y1 - p0.1) / h0;
+    let d12 = (p2.1 - y1) / h2;
+    let a = (d12 - d01) / (h0 + h2);
+    if !a.is_finite() || a >= 0.0 {
+        return None;
+    }
+    let b = d01 + a * h0;
+    let tv = -b / (2.0 * a);
+    (tv >= -h0 && tv <= h2).then(|| y1 + b * tv + a * tv * tv)
 }
 
 impl Collector {
@@ -978,6 +1030,52 @@ impl Evaluator {
 
 #[cfg(test)]
 mod tests {
+    /// A force smooth on either side of a kink at `te`, with its true
+    /// extreme `peak` at `tp` less than a sample from the kink: the refined
+    /// extreme equals it (the parabola through the two samples and the
+    /// kink's limit on the peak's side is exact for a quadratic piece),
+    /// where refining across the kink was skipped before (error up to
+    /// a·dt²/4). Both signs, the peak before and after the kink.
+    #[test]
+    fn extremes_next_to_a_breakpoint_are_refined() {
+        let dt = 1e-3;
+        let a = 2.0e8; // N/s²: 50 N over half a sample
+        for (tp, te, sign) in [
+            (0.10037, 0.10071, 1.0),
+            (0.10063, 0.10011, 1.0),
+            (0.20021, 0.20048, -1.0),
+            (0.20079, 0.20032, -1.0),
+        ] {
+            let peak = 20_000.0;
+            let force = |t: f64| {
+                let kink = if tp < te { t > te } else { t < te };
+                let slope = if kink { -3.0e6 * (t - te).abs() } else { 0.0 };
+                sign * (peak - a * (t - tp) * (t - tp) + slope)
+            };
+            let n = 400;
+            let f: Vec<f64> = (0..n).map(|k| force(k as f64 * dt)).collect();
+            // One tire; the rider column first (unused here); left then right limit.
+            let limit = force(te);
+            let event_outs = vec![0.0, limit, 0.0, limit];
+            let forces = vec![f.clone()];
+            let r = super::Record {
+                forces: &forces,
+                event_outs: &event_outs,
+                events_s: &[te, te],
+                dt_s: dt,
+            };
+            let got = super::force_extreme(&r, 0, sign, crate::reduce::extremes(&f));
+            let want = sign * peak;
+            assert!(
+                (got - want).abs() < 1e-6,
+                "peak at {tp}, kink at {te}: {got} vs {want}"
+            );
+            // Before: the largest sample alone, off by tens of N.
+            let sampled = f.iter().map(|v| sign * v).fold(f64::NEG_INFINITY, f64::max) * sign;
+            assert!((sampled - want).abs() > 1.0, "{sampled}");
+        }
+    }
+
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn four_columns_at_once_are_the_columns() {
