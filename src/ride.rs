@@ -290,12 +290,28 @@ impl Collector {
             max_landing_force_n: vec![None; nt],
         };
         let mut off_since: Vec<Option<f64>> = vec![None; nt];
-        for &(t, i, airborne) in &self.contacts {
+        let mut skip_landing = vec![false; nt];
+        for (j, &(t, i, airborne)) in self.contacts.iter().enumerate() {
+            // A take-off and a landing at the same instant (a force that
+            // touches zero and rises again) is no flight: neither counts.
+            let touch = |other: &(f64, usize, bool)| other.0 == t && other.1 == i;
             if airborne {
+                if self.contacts[j + 1..]
+                    .iter()
+                    .find(|o| o.1 == i)
+                    .is_some_and(|o| touch(o) && !o.2)
+                {
+                    skip_landing[i] = true;
+                    continue;
+                }
                 c.take_offs[i] += 1;
                 c.first_take_off_s[i].get_or_insert(t);
                 off_since[i] = Some(t);
             } else {
+                if std::mem::take(&mut skip_landing[i]) {
+                    // The landing of a skipped zero-length take-off.
+                    continue;
+                }
                 if let Some(t0) = off_since[i].take() {
                     c.airborne_time_s[i] += t - t0;
                 }
@@ -1030,6 +1046,43 @@ impl Evaluator {
 
 #[cfg(test)]
 mod tests {
+    /// A take-off and a landing at one instant (a force touching zero) is
+    /// no flight: not counted, no airborne time, no landing; a real flight
+    /// before and after it still is.
+    #[test]
+    fn a_zero_duration_take_off_is_not_counted() {
+        let n = 3000;
+        let c = super::Collector {
+            static_n: vec![30e3, 50e3],
+            rider: vec![0.0; n],
+            filtered: Vec::new(),
+            forces: vec![
+                vec![0.0; n],
+                (0..n).map(|k| (k as f64 * 0.01).sin()).collect(),
+            ],
+            dt_s: 1e-3,
+            events_s: Vec::new(),
+            contacts: vec![
+                (0.5, 1, true),
+                (0.52, 1, false),
+                (1.25, 1, true),
+                (1.25, 1, false),
+                (1.25, 0, true),
+                (1.3, 0, false),
+                (2.0, 1, true),
+                (2.01, 1, false),
+            ],
+            event_outs: Vec::new(),
+            f_lin_min: None,
+        };
+        let s = c.contact_summary(2.999);
+        assert_eq!(s.take_offs, vec![1, 2]);
+        assert!((s.airborne_time_s[1] - 0.03).abs() < 1e-12);
+        assert!((s.airborne_time_s[0] - 0.05).abs() < 1e-12);
+        assert_eq!(s.first_take_off_s, vec![Some(1.25), Some(0.5)]);
+        assert_eq!(s.last_landing_s, vec![Some(1.3), Some(2.01)]);
+    }
+
     /// A force smooth on either side of a kink at `te`, with its true
     /// extreme `peak` at `tp` less than a sample from the kink: the refined
     /// extreme equals it (the parabola through the two samples and the
