@@ -274,7 +274,7 @@ fn one_sided_vertex(r: &Record<'_>, i: usize, sign: f64, k: usize) -> Option<f64
     }
     let b = d01 + a * h0;
     let tv = -b / (2.0 * a);
-    (tv >= -h0 && tv <= h2).then(|| y1 + b * tv + a * tv * tv)
+    (tv >= -h0 && tv <= h2).then_some(y1 + b * tv + a * tv * tv)
 }
 
 impl Collector {
