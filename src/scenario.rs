@@ -341,7 +341,7 @@ impl Scenario {
                         return Err(Error::invalid(
                             "--joint",
                             format!(
-                                "station {j} m is outside the profile ({first} m to {last} m); give the joint's station on the profile"
+                                "station {j} m is outside the profile ({first:.3} m to {last:.3} m); give the joint's station on the profile"
                             ),
                         ));
                     }

@@ -213,7 +213,7 @@ pub fn main() {
             let first = if missing.is_empty() {
                 first.to_string()
             } else {
-                format!("{} {}", first.trim_end_matches(':'), missing.join(", "))
+                format!("{}: {}", first.trim_end_matches(':'), missing.join(", "))
             };
             let first = first.as_str();
             let tip = text

@@ -176,7 +176,7 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
             let count = (length / dx).round() + 1.0;
             if count > bridgebump::roughness::synth::MAX_SAMPLES as f64 {
                 bail!(
-                    "--length: {length} m at {dx} m is {count:e} samples, over the limit of 1e8; lengthen --dx or shorten --length"
+                    "--length: {length} m at {dx} m is {count:.2e} samples, over the limit of 1e8; lengthen --dx or shorten --length"
                 );
             }
             let n = count as usize;

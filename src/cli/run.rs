@@ -55,6 +55,9 @@ pub(crate) fn print_summary(case: &Case, m: &RunMetrics, u: units::System) {
         u.speed(case.speed_m_s),
         case.direction.name()
     );
+    if let Some(s) = case.profile_reading.as_ref().and_then(|r| r.sentence()) {
+        outln!("  profile file:                 {s}");
+    }
     outln!(
         "  MTVV ({}, τ = {} s, {}): {:.3} m/s² at t = {:.3} s — {}",
         m.weighting,

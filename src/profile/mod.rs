@@ -132,8 +132,8 @@ impl Profile {
                 return Err(Error::invalid(
                     what,
                     format!(
-                        "point {}: x = {x} m, z = {z} m is not a road (heights within ±{MAX_HEIGHT_M} m, \
-                         distances within ±{MAX_STATION_M} m)",
+                        "point {}: x = {x} m, z = {z:e} m is not a road (heights within ±{MAX_HEIGHT_M:e} m, \
+                         distances within ±{MAX_STATION_M:e} m)",
                         i + 1
                     ),
                 ));
