@@ -277,6 +277,22 @@ fn one_sided_vertex(r: &Record<'_>, i: usize, sign: f64, k: usize) -> Option<f64
     (tv >= -h0 && tv <= h2).then_some(y1 + b * tv + a * tv * tv)
 }
 
+/// The smallest linear tire force of each tire under unilateral contact:
+/// the solver's `f_lin_n` (sampled, and refined at contact windows), or the
+/// tire force's minimum refined between samples (`refined_n`, static load
+/// included) where that is lower and not negative — while a wheel is on
+/// the road its linear force is its force, so the refined minimum is the
+/// same quantity without the sampling error (docs/model.md §4); a negative
+/// refined force is a parabola dipping below a force that the contact
+/// watch saw stay at or above zero, not a lift-off.
+fn in_contact_minimum(f_lin_n: &[f64], refined_n: &[f64]) -> Vec<f64> {
+    f_lin_n
+        .iter()
+        .zip(refined_n)
+        .map(|(&f, &r)| if r >= 0.0 { f.min(r) } else { f })
+        .collect()
+}
+
 impl Collector {
     /// Airborne times, take-offs and landing peaks from the contact events
     /// of a record of `duration_s`.
@@ -804,7 +820,11 @@ impl Evaluator {
             m.tire_max_force_n[i] = p + w * r[hi];
             let tmin = p + w * r[lo];
             m.tire_min_force_n[i] = if unilateral { tmin.max(0.0) } else { tmin };
-            f_lin_min.push(if unilateral { p + w * q[lo] } else { tmin });
+            f_lin_min.push(if unilateral {
+                in_contact_minimum(&[p + w * q[lo]], &[tmin])[0]
+            } else {
+                tmin
+            });
         }
         m.max_tire_force_n = m
             .tire_max_force_n
@@ -989,7 +1009,7 @@ impl Evaluator {
         let duration_s = (n - 1) as f64 * dt;
         let cs = c.contact_summary(duration_s);
         let (tire_contact, f_lin_min) = match &c.f_lin_min {
-            Some(f) => ("unilateral", f.clone()),
+            Some(f) => ("unilateral", in_contact_minimum(f, &tmin)),
             None => ("linear", tmin.clone()),
         };
         let contact_margin = f_lin_min
