@@ -303,6 +303,19 @@ fn coarse_spacing_is_warned_then_refused_for_the_iri() {
                 "{err}"
             );
         }
+        // assess computes the same indices near the joint.
+        let o = bin()
+            .args(["assess", "--input", p.to_str().unwrap(), "--joint", "200"])
+            .args(["--speeds-kmh", "80", "--direction", "down"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.success(), ok, "assess {dx}: {err}");
+        assert_eq!(
+            err.contains("warning:") && err.contains("0.3 m"),
+            warned,
+            "assess {dx}: {err}"
+        );
     }
 }
 

@@ -324,6 +324,9 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
         .collect::<Result<Vec<_>>>()?;
     let (l, r) = c.wheel_paths.names();
     let (m, provenance) = read_profile(input, &p.options.read, l, r)?;
+    if let Some(w) = bridgebump::roughness::iri::spacing_warning(m.dx_m) {
+        eprintln!("warning: {w}");
+    }
     let cr = criteria(&c.criteria, &p.criteria_file)?;
     let results = assess::assess(&m, &joints, &p.template, &cr, &p.options)?;
     let u = c.units.system()?;
