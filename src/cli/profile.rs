@@ -128,9 +128,7 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
     match c.action {
         ProfileAction::Convert(a) => {
             bridgebump::io::check_output_path("--output", &a.output)?;
-            if a.binary && bridgebump::io::extension(&a.output) != "erd" {
-                bail!("--binary: a binary profile is an ERD file; give an --output ending in .erd");
-            }
+            check_binary(a.binary, &a.output)?;
             let (p, provenance) = MeasuredProfile::read_with(&a.input, &a.read.options())?;
             p.write(&a.output, a.binary)?;
             outln!(
@@ -159,9 +157,7 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
             if let Some(w) = a.waviness {
                 r.waviness = bridgebump::error::finite("--waviness", w)?;
             }
-            if a.binary && bridgebump::io::extension(&a.output) != "erd" {
-                bail!("--binary: a binary profile is an ERD file; give an --output ending in .erd");
-            }
+            check_binary(a.binary, &a.output)?;
             r.validate("--gd")?;
             let dx = bridgebump::error::positive("--dx", a.dx.unwrap_or(0.05))?;
             let length = bridgebump::error::positive("--length", a.length)?;
@@ -429,6 +425,14 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
                 );
             }
         }
+    }
+    Ok(())
+}
+
+/// `--binary` needs an ERD `--output` (its data go in NAME.bin beside it).
+fn check_binary(binary: bool, output: &std::path::Path) -> Result<()> {
+    if binary && bridgebump::io::extension(output) != "erd" {
+        bail!("--binary: a binary profile is an ERD file; give an --output ending in .erd");
     }
     Ok(())
 }

@@ -145,9 +145,7 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = c.threads {
-            if n == 0 {
-                bail!("--threads: must be at least 1");
-            }
+            // 1 to MAX_THREADS, checked on entry (`check_threads`).
             b = b.num_threads(n);
         }
         b.build()?

@@ -13,6 +13,11 @@ pub struct SpectrumWorkspace {
     scratch: Vec<Complex<f64>>,
     /// The record minus its mean in [`SEGMENTS`] interleaved segments.
     lanes: Vec<f64>,
+    /// The bins searched on the fine grid (power, bin) and the grid's
+    /// points (frequency, amplitude): kept so that an evaluation allocates
+    /// nothing here.
+    bins: Vec<(f64, usize)>,
+    fine: Vec<(f64, f64)>,
 }
 
 /// Consecutive segments of the record whose DTFTs are summed in parallel
@@ -250,6 +255,7 @@ fn peak_hz(x: &[f64], mean: f64, dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
             best = (amp, f);
         }
     }
+    ws.fine = fine;
     best.1
 }
 
@@ -257,33 +263,37 @@ fn peak_hz(x: &[f64], mean: f64, dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
 /// [`SEARCH_FRACTION`] of the largest (`max_power`, of `ws.input`, which
 /// holds the bins' powers from bin 1): `(frequency, amplitude)` sorted by
 /// frequency (the bins themselves are DTFT samples: the FFT of the
-/// zero-padded record).
+/// zero-padded record), in `ws.fine`'s buffer (the caller puts it back).
 fn fine_grid(
-    ws: &SpectrumWorkspace,
+    ws: &mut SpectrumWorkspace,
     seg: usize,
     max_power: f64,
     df: f64,
     dt_s: f64,
 ) -> Vec<(f64, f64)> {
     let floor = SEARCH_FRACTION * SEARCH_FRACTION * max_power;
-    let mut bins: Vec<(f64, usize)> = ws
-        .input
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| **p >= floor)
-        .map(|(i, &p)| (p, i + 1))
-        .collect();
+    let mut bins = std::mem::take(&mut ws.bins);
+    bins.clear();
+    bins.extend(
+        ws.input
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| **p >= floor)
+            .map(|(i, &p)| (p, i + 1)),
+    );
     if bins.len() > MAX_SEARCH_BINS {
         bins.sort_by(|a, b| b.0.total_cmp(&a.0));
         bins.truncate(MAX_SEARCH_BINS);
     }
-    let mut pts: Vec<(f64, f64)> = Vec::with_capacity(bins.len() * 4);
+    let mut pts = std::mem::take(&mut ws.fine);
+    pts.clear();
     for &(p, k) in &bins {
         pts.push((k as f64 * df, p.sqrt()));
         let f: [f64; 3] = std::array::from_fn(|j| (k as f64 + [-0.25, 0.25, 0.5][j]) * df);
         let a = dtft_mag(&ws.lanes, seg, f, dt_s);
         pts.extend(f.into_iter().zip(a));
     }
+    ws.bins = bins;
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
     pts.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-9 * df);
     pts

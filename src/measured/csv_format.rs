@@ -62,17 +62,17 @@ fn column(header: &str) -> std::result::Result<Column, String> {
             && let Some(i) = body.rfind(open)
         {
             let (stem, unit) = (body[..i].trim(), body[i + 1..].trim());
-            return match length_unit(unit) {
-                Some(f) => Ok((stem.to_string(), unit.to_string(), f)),
-                None => Err(format!(
-                    "column '{h}': unknown unit '{unit}' (m, mm, cm, km, ft, in, mils, mi)"
-                )),
-            };
+            return with_unit(h, stem, unit);
         }
     }
     let (stem, unit) = h
         .rsplit_once('_')
         .ok_or_else(|| format!("column '{h}' has no unit; write it as {FORMS}"))?;
+    with_unit(h, stem, unit)
+}
+
+/// The column `h` of name `stem` in `unit`, or what is wrong with the unit.
+fn with_unit(h: &str, stem: &str, unit: &str) -> std::result::Result<Column, String> {
     let f = length_unit(unit).ok_or_else(|| {
         format!("column '{h}': unknown unit '{unit}' (m, mm, cm, km, ft, in, mils, mi)")
     })?;

@@ -272,7 +272,6 @@ pub fn read(path: &Path) -> Result<MeasuredProfile> {
         metadata,
     };
     p.validate(&path.display().to_string())?;
-    super::spacing::check_dx(path, p.dx_m)?;
     Ok(p)
 }
 

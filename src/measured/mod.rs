@@ -180,21 +180,27 @@ impl Provenance {
                 "resampled linearly to {} m from {} samples {}–{} m apart",
                 r.dx_m,
                 r.from_samples,
-                fmt_short(r.min_spacing_m),
-                fmt_short(r.max_spacing_m)
+                trimmed(r.min_spacing_m, 4),
+                trimmed(r.max_spacing_m, 4)
             )),
             (None, Some(d)) => Some(format!(
                 "stations were printed rounded (up to {} mm off the even grid)",
-                fmt_short(d * 1e3)
+                trimmed(d * 1e3, 4)
             )),
             (None, None) => None,
         }
     }
 }
 
-fn fmt_short(v: f64) -> String {
-    let s = format!("{v:.4}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+/// `v` with `decimals` decimals and no trailing zeros (`0.25`, `46.74`).
+fn trimmed(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s.is_empty() || s == "-" || s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
 }
 
 /// A length unit as profile files name it, with its size in metres.
@@ -411,27 +417,23 @@ impl MeasuredProfile {
     /// The profile resampled linearly at `dx_m` (an even file read with
     /// `--resample`).
     pub fn resampled(self, dx_m: f64) -> Result<(MeasuredProfile, Provenance)> {
-        let st = spacing::Stations {
-            values: (0..self.len())
-                .map(|k| self.start_m + k as f64 * self.dx_m)
-                .collect(),
-            last_digit: vec![-300; self.len()],
-            lines: vec![0; self.len()],
-            unit: "m".into(),
-            unit_m: 1.0,
-        };
-        let (start_m, dx_m, tracks, provenance) = spacing::even_grid(
-            std::path::Path::new("profile"),
-            &st,
-            self.tracks,
-            Some(dx_m),
-        )?;
+        let x: Vec<f64> = (0..self.len())
+            .map(|k| self.start_m + k as f64 * self.dx_m)
+            .collect();
+        let MeasuredProfile {
+            tracks,
+            title,
+            metadata,
+            ..
+        } = self;
+        let (start_m, dx_m, tracks, provenance) = spacing::resample(&x, tracks, dx_m)?;
         Ok((
             MeasuredProfile {
                 start_m,
                 dx_m,
                 tracks,
-                ..self
+                title,
+                metadata,
             },
             provenance,
         ))

@@ -4,7 +4,7 @@
 //! digit or 1 % of the spacing, whichever is larger; an unevenly spaced file
 //! (survey data, older profilers) is resampled linearly when asked.
 
-use super::{Provenance, Resampled, Track};
+use super::{Provenance, Resampled, Track, trimmed};
 use crate::error::{Error, Result};
 use std::path::Path;
 
@@ -93,7 +93,8 @@ pub fn even_grid(
     let start = st.values[0];
     let span = st.values[n - 1] - start;
     if let Some(dx_m) = resample_m {
-        return resample(st, tracks, dx_m);
+        let x: Vec<f64> = st.values.iter().map(|v| v * st.unit_m).collect();
+        return resample(&x, tracks, dx_m);
     }
     let dx = span / (n - 1) as f64;
     let mut worst = 0.0f64;
@@ -114,9 +115,9 @@ pub fn even_grid(
                      resample an unevenly spaced profile with --resample DX (e.g. --resample 25mm)",
                     st.lines[k],
                     st.values[k],
-                    fmt_g(expected),
-                    fmt_g(tol),
-                    fmt_g(dx)
+                    trimmed(expected, 6),
+                    trimmed(tol, 6),
+                    trimmed(dx, 6)
                 ),
             ));
         }
@@ -145,15 +146,15 @@ pub fn check_dx(path: &Path, dx_m: f64) -> Result<()> {
     Ok(())
 }
 
-/// Linear resampling of `tracks` (in m) at `dx_m` from the first station to
-/// the last (docs/profiles.md "Resampling"); a gap (NaN) next to a new
-/// sample makes it a gap.
-fn resample(
-    st: &Stations,
+/// Linear resampling of `tracks` (in m, at increasing stations `x`, m) at
+/// `dx_m` from the first station to the last (docs/profiles.md
+/// "Resampling"); a gap (NaN) next to a new sample makes it a gap. Returns
+/// the start, the interval, the tracks and the record of it.
+pub fn resample(
+    x: &[f64],
     tracks: Vec<Track>,
     dx_m: f64,
 ) -> Result<(f64, f64, Vec<Track>, Provenance)> {
-    let x: Vec<f64> = st.values.iter().map(|v| v * st.unit_m).collect();
     let (first, last) = (x[0], x[x.len() - 1]);
     let count = ((last - first) / dx_m * (1.0 + 1e-12)).floor();
     if count.is_nan() || count < 1.0 {
@@ -215,17 +216,6 @@ fn resample(
         }),
     };
     Ok((first, dx_m, out, provenance))
-}
-
-/// A number with up to 6 significant digits and no trailing zeros.
-fn fmt_g(v: f64) -> String {
-    let s = format!("{:.6}", v);
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s.is_empty() || s == "-" {
-        "0".into()
-    } else {
-        s.into()
-    }
 }
 
 #[cfg(test)]
