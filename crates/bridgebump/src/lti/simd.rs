@@ -52,6 +52,63 @@ pub fn has_avx2_fma() -> bool {
     })
 }
 
+/// `a·b + c` as the processor computes it best: fused (one instruction,
+/// one rounding) inside [`wide`] on a processor with FMA ([`Fused`]), a
+/// multiplication and an addition elsewhere ([`Plain`]: a fused
+/// multiply-add without the instruction is a slow library call).
+pub trait MulAdd {
+    /// `a·b + c`.
+    fn mad(a: f64, b: f64, c: f64) -> f64;
+}
+
+/// [`MulAdd`] by the FMA instruction.
+pub struct Fused;
+
+/// [`MulAdd`] as a multiplication and an addition.
+pub struct Plain;
+
+impl MulAdd for Fused {
+    #[inline(always)]
+    fn mad(a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+}
+
+impl MulAdd for Plain {
+    #[inline(always)]
+    fn mad(a: f64, b: f64, c: f64) -> f64 {
+        a * b + c
+    }
+}
+
+/// A computation written once for either [`MulAdd`], run by [`wide`].
+pub trait Kernel {
+    /// What it returns.
+    type Out;
+    /// Runs it (implementations are `#[inline(always)]`, so that [`wide`]
+    /// compiles their loops for AVX2 and FMA).
+    fn run<M: MulAdd>(self) -> Self::Out;
+}
+
+/// Runs `k` compiled for AVX2 and FMA with [`Fused`] when [`has_avx2_fma`]
+/// (the compiler then vectorises its loops over four doubles — the kink
+/// chains' modal blocks, `lti::partial`), else with [`Plain`] as it is.
+#[inline]
+pub fn wide<K: Kernel>(k: K) -> K::Out {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2_fma() {
+        // SAFETY: AVX2 and FMA were detected on this processor.
+        return unsafe { wide_avx(k) };
+    }
+    k.run::<Plain>()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn wide_avx<K: Kernel>(k: K) -> K::Out {
+    k.run::<Fused>()
+}
+
 /// Whether this processor has AVX2 and FMA, whatever `BRIDGEBUMP_SIMD` says.
 pub fn cpu_has_avx2_fma() -> bool {
     #[cfg(target_arch = "x86_64")]

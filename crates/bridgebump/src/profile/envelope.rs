@@ -87,9 +87,9 @@ impl Envelope {
 }
 
 /// `∫ z dx` from the first breakpoint to `x` (the profile's exact integral:
-/// piecewise quadratic), with the prefix integrals `pre` at the breakpoints.
-fn integral(p: &Profile, pre: &[f64], x: f64) -> f64 {
-    let j = p.piece_at(x);
+/// piecewise quadratic), with the prefix integrals `pre` at the breakpoints;
+/// `j` is `x`'s piece ([`Profile::piece_at`]).
+fn integral(p: &Profile, pre: &[f64], x: f64, j: usize) -> f64 {
     let (x0, _, z0, slope) = p.piece(j);
     if j == 0 {
         let d = x - p.breaks[0].x_m;
@@ -97,6 +97,26 @@ fn integral(p: &Profile, pre: &[f64], x: f64) -> f64 {
     }
     let d = x - x0;
     pre[j - 1] + z0 * d + 0.5 * slope * d * d
+}
+
+/// [`Profile::piece_at`] for queries that never decrease: the piece found
+/// last is where the search resumes (O(1) a query on average).
+struct Cursor<'a> {
+    p: &'a Profile,
+    j: usize,
+}
+
+impl Cursor<'_> {
+    fn piece_at(&mut self, x: f64) -> usize {
+        let b = &self.p.breaks;
+        if self.j > 0 && b[self.j - 1].x_m > x {
+            self.j = self.p.piece_at(x);
+        }
+        while self.j < b.len() && b[self.j].x_m <= x {
+            self.j += 1;
+        }
+        self.j
+    }
 }
 
 fn prefix(p: &Profile) -> Vec<f64> {
@@ -110,7 +130,7 @@ fn prefix(p: &Profile) -> Vec<f64> {
 
 /// A profile through the points `(x, e(x))` of a continuous enveloped road,
 /// keeping the original slopes beyond the ends and the pavement start.
-fn tabulated(p: &Profile, xs: &[f64], e: impl Fn(f64) -> f64) -> Profile {
+fn tabulated(p: &Profile, xs: &[f64], mut e: impl FnMut(f64) -> f64) -> Profile {
     let mut breaks: Vec<Break> = Vec::with_capacity(xs.len());
     for &x in xs {
         if breaks.last().is_some_and(|b: &Break| x <= b.x_m) {
@@ -148,25 +168,32 @@ fn split(a: f64, b: f64, n: usize, out: &mut Vec<f64>) {
 pub fn footprint(p: &Profile, length_m: f64, tol_m: f64) -> Profile {
     let pre = prefix(p);
     let half = 0.5 * length_m;
-    let e = |x: f64| (integral(p, &pre, x + half) - integral(p, &pre, x - half)) / length_m;
-    // Between consecutive knots x_b ± L/2 the envelope is a parabola.
-    let mut knots: Vec<f64> = p
-        .breaks
-        .iter()
-        .flat_map(|b| [b.x_m - half, b.x_m + half])
-        .collect();
-    knots.sort_by(f64::total_cmp);
+    // The points are tabulated in increasing x: both ends of the footprint
+    // move forward, so each keeps a cursor.
+    let (mut ahead, mut behind) = (Cursor { p, j: 0 }, Cursor { p, j: 0 });
+    let e = |x: f64| {
+        let (xa, xb) = (x + half, x - half);
+        (integral(p, &pre, xa, ahead.piece_at(xa)) - integral(p, &pre, xb, behind.piece_at(xb)))
+            / length_m
+    };
+    // Between consecutive knots x_b ± L/2 the envelope is a parabola; the
+    // two sorted lists of knots merged.
+    let lower = p.breaks.iter().map(|b| b.x_m - half);
+    let upper = p.breaks.iter().map(|b| b.x_m + half);
+    let mut knots = merge_sorted(lower, upper, 2 * p.breaks.len());
     // Knots of a regularly sampled profile fall on its own samples (x ± L/2
     // a whole number of intervals away): merge those that rounding separates.
     let merge = 1e-9 * length_m;
     knots.dedup_by(|a, b| (*a - *b).abs() <= merge);
     // dz/dx at x (x is never a breakpoint here: the midpoint of a knot interval).
-    let slope_at = |x: f64| p.piece(p.piece_at(x)).3;
+    let (mut right, mut left) = (Cursor { p, j: 0 }, Cursor { p, j: 0 });
     let mut xs = Vec::with_capacity(knots.len() * 4);
     for w in knots.windows(2) {
         let (a, b) = (w[0], w[1]);
         let m = 0.5 * (a + b);
-        let curv = (slope_at(m + half) - slope_at(m - half)) / length_m;
+        let slope_r = p.piece(right.piece_at(m + half)).3;
+        let slope_l = p.piece(left.piece_at(m - half)).3;
+        let curv = (slope_r - slope_l) / length_m;
         // A parabola of curvature κ over h deviates from its chord by κh²/8.
         let n = ((curv.abs() * (b - a) * (b - a) / (8.0 * tol_m))
             .sqrt()
@@ -176,6 +203,28 @@ pub fn footprint(p: &Profile, length_m: f64, tol_m: f64) -> Profile {
     }
     xs.push(*knots.last().expect("a profile has a breakpoint"));
     tabulated(p, &xs, e)
+}
+
+/// The two increasing sequences `a` and `b` merged into one (`n` values).
+fn merge_sorted(a: impl Iterator<Item = f64>, b: impl Iterator<Item = f64>, n: usize) -> Vec<f64> {
+    let mut out = Vec::with_capacity(n);
+    let (mut a, mut b) = (a.peekable(), b.peekable());
+    loop {
+        match (a.peek(), b.peek()) {
+            (Some(&x), Some(&y)) => {
+                if x.total_cmp(&y).is_le() {
+                    out.push(x);
+                    a.next();
+                } else {
+                    out.push(y);
+                    b.next();
+                }
+            }
+            (Some(_), None) => out.extend(a.by_ref()),
+            (None, Some(_)) => out.extend(b.by_ref()),
+            (None, None) => return out,
+        }
+    }
 }
 
 /// The rolling-circle envelope: the height of the lowest point of a wheel
@@ -286,23 +335,24 @@ pub fn simplified(p: &Profile, tol_m: f64) -> Profile {
         }
     }
     let anchors: Vec<usize> = (0..n).filter(|&i| keep[i]).collect();
+    // Positions and heights (left limits) by themselves: the scans below
+    // read them contiguously.
+    let xs: Vec<f64> = b.iter().map(|br| br.x_m).collect();
+    let zs: Vec<f64> = b.iter().map(|br| br.z_before_m).collect();
     let mut stack: Vec<(usize, usize)> = anchors.windows(2).map(|w| (w[0], w[1])).collect();
     while let Some((a, c)) = stack.pop() {
         if c <= a + 1 {
             continue;
         }
-        let (xa, za) = (b[a].x_m, b[a].z_after_m);
-        let (xc, zc) = (b[c].x_m, b[c].z_before_m);
-        let (mut worst, mut at) = (0.0f64, a);
-        for (i, br) in b.iter().enumerate().take(c).skip(a + 1) {
-            let chord = za + (zc - za) * (br.x_m - xa) / (xc - xa);
-            let d = (br.z_before_m - chord).abs();
-            if d > worst {
-                worst = d;
-                at = i;
-            }
-        }
+        let (xa, za) = (xs[a], b[a].z_after_m);
+        let (xc, zc) = (xs[c], zs[c]);
+        let slope = (zc - za) / (xc - xa);
+        let off = |i: usize| (zs[i] - (za + slope * (xs[i] - xa))).abs();
+        // The largest distance (a reduction the compiler vectorises), then
+        // where it first occurs only when the chord does not hold.
+        let worst = (a + 1..c).map(off).fold(0.0f64, f64::max);
         if worst > tol_m {
+            let at = (a + 1..c).find(|&i| off(i) == worst).unwrap_or(a + 1);
             keep[at] = true;
             stack.push((a, at));
             stack.push((at, c));

@@ -110,6 +110,10 @@ pub struct ModalData {
     pub out_z: modal::ModalOutputs,
     /// B in modal coordinates (np × nu), for closed-form partial steps.
     pub b_modal: nalgebra::DMatrix<f64>,
+    /// Steps of any length up to `dt` by polynomials, for the kink chains
+    /// of measured roads (`None` with a free rigid-body motion or a mode
+    /// too fast for the series at this `dt`).
+    pub partial: Option<crate::lti::partial::PartialSteps>,
 }
 
 impl Config {
@@ -194,6 +198,10 @@ pub struct Model {
     pub roadway: Roadway,
     /// Output sampling interval, s.
     pub dt_s: f64,
+    /// Whether runs of kinks (a measured road's breakpoints) are stepped as
+    /// chains in modal blocks (docs/model.md §3.3; the default), or interval
+    /// by interval — the path the chains are tested against.
+    pub kink_chains: bool,
     configs: Vec<std::sync::OnceLock<Config>>,
     /// Partial steps (to and from breakpoint instants) by configuration and
     /// length: repeated runs at one speed (a root search) reuse them.
@@ -207,6 +215,7 @@ impl Clone for Model {
             filters: self.filters.clone(),
             roadway: self.roadway,
             dt_s: self.dt_s,
+            kink_chains: self.kink_chains,
             configs: self
                 .configs
                 .iter()
@@ -250,6 +259,7 @@ impl Model {
             filters,
             roadway,
             dt_s,
+            kink_chains: true,
             configs: (0..(1usize << (2 * nt)))
                 .map(|_| std::sync::OnceLock::new())
                 .collect(),
@@ -388,11 +398,14 @@ impl Model {
             let step = modal::ModalStep::new(&basis, &ss.b, self.dt_s);
             let out_z = modal::ModalOutputs::new(&(out_rows.columns(0, ss.nz()) * &basis.v));
             let b_modal = &basis.vinv * &ss.b;
+            let partial =
+                crate::lti::partial::PartialSteps::new(&basis, &b_modal, &out_z, self.dt_s);
             ModalData {
                 basis,
                 step,
                 out_z,
                 b_modal,
+                partial,
             }
         });
         Ok(Config {
@@ -482,8 +495,9 @@ pub struct Drive {
 pub struct Timeline {
     /// Interval start times, s (the first is 0).
     pub starts_s: Vec<f64>,
-    /// Segment index of each wheel in each interval (`[interval][wheel]`).
-    pub segments: Vec<Vec<usize>>,
+    /// Segment index of each wheel in each interval, interval by interval
+    /// (see [`Timeline::segments`]).
+    segments: Vec<usize>,
     /// Segment index of each wheel just before t = 0.
     pub initial_segments: Vec<usize>,
     /// End of the record, s.
@@ -492,6 +506,14 @@ pub struct Timeline {
     pub s0_m: f64,
     /// Distances of the wheels behind the front wheel, m.
     pub behind_m: Vec<f64>,
+}
+
+impl Timeline {
+    /// The segment index of each wheel in interval `iv`.
+    pub fn segments(&self, iv: usize) -> &[usize] {
+        let nt = self.behind_m.len();
+        &self.segments[iv * nt..(iv + 1) * nt]
+    }
 }
 
 impl Drive {
@@ -529,23 +551,25 @@ impl Drive {
         }
         times.sort_by(f64::total_cmp);
         times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * duration.max(1.0));
-        // Breakpoints are in increasing travel order, so the number a wheel
-        // has crossed by time t is a binary search (O(log n)).
-        let seg_at = |i: usize, t: f64, strict: bool| {
-            self.travel.breaks_s_m.partition_point(|&sj| {
-                let tc = cross(i, sj);
-                if strict {
-                    tc < t
-                } else {
-                    tc <= t + 1e-12 * duration.max(1.0)
+        // Breakpoints are in increasing travel order and so are the interval
+        // starts: the number a wheel has crossed is a pointer that only moves
+        // forward (O(n) for the whole time-line).
+        let eps = 1e-12 * duration.max(1.0);
+        let breaks = &self.travel.breaks_s_m;
+        let nt = behind_m.len();
+        let mut segments = vec![0usize; times.len() * nt];
+        for i in 0..nt {
+            let mut crossed = 0;
+            for (iv, &t) in times.iter().enumerate() {
+                while crossed < breaks.len() && cross(i, breaks[crossed]) <= t + eps {
+                    crossed += 1;
                 }
-            })
-        };
-        let segments = times
-            .iter()
-            .map(|&t| (0..behind_m.len()).map(|i| seg_at(i, t, false)).collect())
+                segments[iv * nt + i] = crossed;
+            }
+        }
+        let initial_segments = (0..nt)
+            .map(|i| breaks.partition_point(|&sj| cross(i, sj) < 0.0))
             .collect();
-        let initial_segments = (0..behind_m.len()).map(|i| seg_at(i, 0.0, true)).collect();
         Ok(Timeline {
             starts_s: times,
             segments,

@@ -28,7 +28,7 @@ impl Crossing<'_> {
             self.model,
             self.drive,
             tl,
-            &tl.segments[iv],
+            tl.segments(iv),
             self.t0,
             &mut self.xi,
             &mut self.rate,

@@ -20,8 +20,12 @@
 //!   exact steps one sample at a time and to the interval's end;
 //! - `modal_samples` (`modal_block.rs`): whole `dt` steps in modal form, in
 //!   blocks computed in registers;
+//! - `chain` (`chain.rs`): a run of kinks (a measured road's breakpoints)
+//!   in one configuration, stepped in modal blocks from point to point in
+//!   place of the per-interval methods;
 //! - `close_interval` and `finish` (`interval.rs`, here).
 
+mod chain;
 mod dense;
 mod events;
 mod inputs;
@@ -45,8 +49,16 @@ use samples::{HeldSample, Pair};
 pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O) -> Result<usize> {
     let mut c = Crossing::new(model, drive, !obs.wants_state())?;
     obs.start(c.n_steps + 1, c.dt);
-    for iv in 0..c.tl.starts_s.len() {
-        c.interval(iv, obs)?;
+    let n_iv = c.tl.starts_s.len();
+    let mut iv = 0;
+    while iv < n_iv {
+        match c.chain(iv, obs)? {
+            0 => {
+                c.interval(iv, obs)?;
+                iv += 1;
+            }
+            taken => iv += taken,
+        }
     }
     c.finish(obs)
 }
@@ -121,6 +133,10 @@ pub(super) struct Crossing<'m> {
     pending: HeldSample,
     piece: Piece<'m>,
     modal: ModalScratch,
+    /// The kink chains' buffers, and the interval before which a chain
+    /// that was not quiet left the intervals to the per-interval path.
+    chain: chain::ChainScratch,
+    fallback_until: usize,
 }
 
 impl<'m> Crossing<'m> {
@@ -211,6 +227,8 @@ impl<'m> Crossing<'m> {
             pending: HeldSample::with_capacity(n_out, nw, nt),
             piece: Piece::new(model, cfg, &p_n),
             modal,
+            chain: Default::default(),
+            fallback_until: 0,
             p_n,
             tl,
         })
