@@ -10,11 +10,11 @@
 //! including the refined minimum the contact watch takes just after a
 //! piece starts.
 //!
-//! With unilateral contact a chain computes a block of intervals ahead
-//! and delivers it only when the watch's quiet test holds on all its points
-//! (no tire can leave the road or touch zero there, [`Watch::quiet`]'s
-//! bound); otherwise nothing of it is delivered and the per-interval path,
-//! which locates events, drives those intervals.
+//! With unilateral contact a chain computes a block of intervals ahead and
+//! keeps an interval only when the watch's quiet test holds on all its
+//! points (no tire can leave the road or touch zero there, [`Watch::quiet`]'s
+//! bound); the block ends before the first interval that fails it, and the
+//! per-interval path, which locates events, drives that one.
 //!
 //! [`Watch::quiet`]: crate::solver::contact::Watch::quiet
 
@@ -64,11 +64,16 @@ pub(super) struct ChainScratch {
     sample_road: Vec<f64>,
     event_t: Vec<f64>,
     event_out: Vec<f64>,
-    /// Per tire over the block: least contact function, largest change
-    /// between consecutive points, the last point's value.
+    /// Per tire: the least contact function over the block's accepted
+    /// intervals; over the interval in hand, the least value, the largest
+    /// change between consecutive points and the last point's value.
     g_min: Vec<f64>,
-    g_step: Vec<f64>,
+    iv_min: Vec<f64>,
+    iv_step: Vec<f64>,
     g_last: Vec<f64>,
+    /// The state and the road end before the interval in hand.
+    z_save: Blocks,
+    ends_save: Vec<f64>,
 }
 
 impl Crossing<'_> {
@@ -84,17 +89,18 @@ impl Crossing<'_> {
         self.chain_prepare(ps);
         let mut taken = 0;
         loop {
-            let n = self.chain_block(ps, iv + taken);
-            if n == 0 {
+            let (n, not_quiet) = self.chain_block(ps, iv + taken);
+            if n > 0 {
+                self.chain_deliver(obs);
+                taken += n;
+            }
+            if not_quiet {
+                // The per-interval path drives the interval that was not.
+                self.fallback_until = iv + taken + 1;
+            }
+            if n == 0 || not_quiet {
                 break;
             }
-            if self.unilateral && !self.chain_quiet() {
-                // The per-interval path drives these intervals.
-                self.fallback_until = iv + taken + n;
-                break;
-            }
-            self.chain_deliver(obs);
-            taken += n;
         }
         if taken > 0 {
             let s = &mut self.chain;
@@ -136,6 +142,7 @@ impl Crossing<'_> {
             s.b_xi = ps.zeros();
             s.b_rate = ps.zeros();
             s.b_u = ps.zeros();
+            s.z_save = ps.zeros();
         }
         s.zeta.resize(md.basis.np, 0.0);
         modal::to_modal(&md.basis, self.z.as_slice(), &mut s.zeta);
@@ -157,8 +164,10 @@ impl Crossing<'_> {
             &mut s.ends,
             &mut s.ends_work,
             &mut s.g_min,
-            &mut s.g_step,
+            &mut s.iv_min,
+            &mut s.iv_step,
             &mut s.g_last,
+            &mut s.ends_save,
         ] {
             v.resize(nt, 0.0);
         }
@@ -166,9 +175,11 @@ impl Crossing<'_> {
     }
 
     /// Computes the next block of the chain from interval `iv` on, from the
-    /// last delivered state, without delivering anything; the number of
-    /// intervals it holds (0: the chain cannot take interval `iv`).
-    fn chain_block(&mut self, ps: &PartialSteps, iv: usize) -> usize {
+    /// last delivered state, without delivering anything: the number of
+    /// intervals it holds (0: the chain cannot take interval `iv`), and
+    /// whether it ended at an interval the contact watch's quiet test
+    /// refused (with unilateral contact; that interval is not in the block).
+    fn chain_block(&mut self, ps: &PartialSteps, iv: usize) -> (usize, bool) {
         let (dt, tol, nt) = (self.dt, self.tol, self.nt);
         let n_iv = self.tl.starts_s.len();
         let s = &mut self.chain;
@@ -180,10 +191,8 @@ impl Crossing<'_> {
         s.event_t.clear();
         s.event_out.clear();
         s.g_min.iter_mut().for_each(|v| *v = f64::INFINITY);
-        s.g_step.iter_mut().for_each(|v| *v = 0.0);
         let mut k = self.k;
         let mut n = 0;
-        let mut first_point = true;
         while iv + n + 1 < n_iv && s.sample_out.len() < BLOCK_SAMPLES * self.out.len() {
             let j = iv + n;
             let t0 = self.tl.starts_s[j];
@@ -207,6 +216,17 @@ impl Crossing<'_> {
             if !kink || samples.saturating_sub(k) > MAX_INTERVAL_SAMPLES {
                 break;
             }
+            let kept = (
+                s.sample_out.len(),
+                s.sample_road.len(),
+                s.event_t.len(),
+                s.event_out.len(),
+                k,
+            );
+            s.z_save.clone_from(&s.z_work);
+            s.ends_save.copy_from_slice(&s.ends_work);
+            s.iv_min.iter_mut().for_each(|v| *v = f64::INFINITY);
+            s.iv_step.iter_mut().for_each(|v| *v = 0.0);
             let mut points = ChainPoints {
                 s: &mut *s,
                 ps,
@@ -218,21 +238,24 @@ impl Crossing<'_> {
                 times: (t0, t1),
                 grid: (dt, tol, self.n_steps),
                 k: &mut k,
-                first_point: &mut first_point,
             });
+            if self.unilateral && !interval_quiet(s, &self.watch.eps_n) {
+                // Left to the per-interval path, from the state before it.
+                s.sample_out.truncate(kept.0);
+                s.sample_road.truncate(kept.1);
+                s.event_t.truncate(kept.2);
+                s.event_out.truncate(kept.3);
+                std::mem::swap(&mut s.z_work, &mut s.z_save);
+                s.ends_work.copy_from_slice(&s.ends_save);
+                s.cz_valid = false;
+                return (n, true);
+            }
+            for (m, v) in s.g_min.iter_mut().zip(&s.iv_min) {
+                *m = m.min(*v);
+            }
             n += 1;
         }
-        n
-    }
-
-    /// Whether every tire's contact function stays, over the block's points,
-    /// at least twice its largest change between consecutive points (plus
-    /// the touch tolerance) away from zero: [`Watch::quiet`]'s bound.
-    ///
-    /// [`Watch::quiet`]: crate::solver::contact::Watch::quiet
-    fn chain_quiet(&self) -> bool {
-        let s = &self.chain;
-        (0..self.nt).all(|i| s.g_min[i] >= 2.0 * s.g_step[i] + self.watch.eps_n[i])
+        (n, false)
     }
 
     /// Hands the computed block to the observer and makes it the chain's
@@ -270,6 +293,16 @@ impl Crossing<'_> {
     }
 }
 
+/// Whether every tire's contact function stays, over the interval's points,
+/// at least twice its largest change between consecutive points (plus the
+/// touch tolerance `eps_n`) away from zero: [`Watch::quiet`]'s bound, under
+/// which the per-interval path's watch finds no window in the interval.
+///
+/// [`Watch::quiet`]: crate::solver::contact::Watch::quiet
+fn interval_quiet(s: &ChainScratch, eps_n: &[f64]) -> bool {
+    (0..eps_n.len()).all(|i| s.iv_min[i] >= 2.0 * s.iv_step[i] + eps_n[i])
+}
+
 /// [`ChainPoints::interval`] as a [`Kernel`] (compiled for AVX2 and FMA
 /// where the processor has them).
 struct IntervalKernel<'a, 'b> {
@@ -277,15 +310,13 @@ struct IntervalKernel<'a, 'b> {
     times: (f64, f64),
     grid: (f64, f64, usize),
     k: &'a mut usize,
-    first_point: &'a mut bool,
 }
 
 impl Kernel for IntervalKernel<'_, '_> {
     type Out = ();
     #[inline(always)]
     fn run<M: MulAdd>(self) {
-        self.points
-            .interval::<M>(self.times, self.grid, self.k, self.first_point);
+        self.points.interval::<M>(self.times, self.grid, self.k);
     }
 }
 
@@ -309,8 +340,8 @@ impl ChainPoints<'_> {
         (t0, t1): (f64, f64),
         (dt, tol, n_steps): (f64, f64, usize),
         k: &mut usize,
-        first_point: &mut bool,
     ) {
+        let mut first_point = true;
         let nt = self.nt;
         {
             let s = &mut *self.s;
@@ -321,7 +352,7 @@ impl ChainPoints<'_> {
         self.point::<M>(t0, t0);
         self.record_event(t0);
         let (g_start, dg_start) = self.start_slope::<M>();
-        self.track(first_point);
+        self.track(&mut first_point);
         let mut t = t0;
         let mut pushed_after_start = false;
         while *k <= n_steps && (*k as f64) * dt < t1 - tol {
@@ -336,7 +367,7 @@ impl ChainPoints<'_> {
                 pushed_after_start = true;
                 self.refine_after_start::<M>((t0, tk), &g_start, &dg_start);
             }
-            self.track(first_point);
+            self.track(&mut first_point);
             let s = &mut *self.s;
             s.sample_out.extend_from_slice(&s.y);
             s.sample_road.extend_from_slice(&s.u);
@@ -350,7 +381,7 @@ impl ChainPoints<'_> {
         if h > tol && !pushed_after_start {
             self.refine_after_start::<M>((t0, t1), &g_start, &dg_start);
         }
-        self.track(first_point);
+        self.track(&mut first_point);
         self.record_event(t1);
         let s = &mut *self.s;
         for i in 0..nt {
@@ -403,17 +434,17 @@ impl ChainPoints<'_> {
         s.event_out.extend_from_slice(&s.y);
     }
 
-    /// The point's contact functions into the block's least value and
-    /// largest change.
+    /// The point's contact functions into the interval's least value and
+    /// largest change between consecutive points.
     #[inline(always)]
     fn track(&mut self, first_point: &mut bool) {
         let s = &mut *self.s;
         for i in 0..self.nt {
             let g = self.p_n[i] + s.y[1 + i];
             if !*first_point {
-                s.g_step[i] = s.g_step[i].max((g - s.g_last[i]).abs());
+                s.iv_step[i] = s.iv_step[i].max((g - s.g_last[i]).abs());
             }
-            s.g_min[i] = s.g_min[i].min(g);
+            s.iv_min[i] = s.iv_min[i].min(g);
             s.g_last[i] = g;
         }
         *first_point = false;
@@ -464,7 +495,7 @@ impl ChainPoints<'_> {
             }
             let dg_b = self.rate_of::<M>(i);
             let m = cubic_minimum((ta, g_a[i], dg_a[i]), (tb, g_b, dg_b));
-            self.s.g_min[i] = self.s.g_min[i].min(m);
+            self.s.iv_min[i] = self.s.iv_min[i].min(m);
         }
     }
 }
