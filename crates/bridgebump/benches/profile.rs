@@ -64,6 +64,57 @@ fn run_measured_1km(bencher: divan::Bencher) {
     bencher.bench_local(|| divan::black_box(ev.evaluate(&drive).unwrap().mtvv_m_s2));
 }
 
+/// `run_measured_1km` stepped interval by interval (the kink chains off):
+/// the path the chains replace, for the ratio in docs/benchmarks.md.
+#[divan::bench]
+fn run_measured_1km_per_interval(bencher: divan::Bencher) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("km.erd");
+    road(1000.0).write(&path, true).unwrap();
+    let sc = bridgebump::scenario::Scenario {
+        profile: Some(path),
+        track: Some("left".into()),
+        speed_kmh: Some(100.0),
+        duration_s: Some(36.0),
+        ..Default::default()
+    };
+    let case = sc.resolve().unwrap();
+    let drive = case.drive();
+    let mut ev = case.evaluator(true).unwrap();
+    ev.model.kink_chains = false;
+    bencher.bench_local(|| divan::black_box(ev.evaluate(&drive).unwrap().mtvv_m_s2));
+}
+
+/// What `run --profile km.csv --speed-kmh 100` does after starting: read a
+/// 1 km class-B CSV at 25 mm (40 001 rows, one track), envelope (footprint)
+/// and simplify the road, build the model and drive it (five-dof,
+/// unilateral, the default record of 41 s: Wk, MTVV, MSDV, frequency). The
+/// issue's target for the whole command is 50 ms.
+#[divan::bench]
+fn run_command_1km_csv(bencher: divan::Bencher) {
+    use std::io::Write;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("km.csv");
+    {
+        let p = road(1000.0);
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&path).unwrap());
+        writeln!(w, "station_m,z_m").unwrap();
+        for (k, z) in p.tracks[0].z_m.iter().enumerate() {
+            writeln!(w, "{},{z}", k as f64 * p.dx_m).unwrap();
+        }
+    }
+    let sc = bridgebump::scenario::Scenario {
+        profile: Some(path),
+        speed_kmh: Some(100.0),
+        ..Default::default()
+    };
+    bencher.bench_local(|| {
+        let case = sc.resolve().unwrap();
+        let mut ev = case.evaluator(true).unwrap();
+        divan::black_box(ev.evaluate(&case.drive()).unwrap().mtvv_m_s2)
+    });
+}
+
 /// `assess` of one bridge end: 200 m of class B at 25 mm with a 15 mm step
 /// and 40 mm of slab settlement over 8 m at station 100 m; the fit, the
 /// indices, and the remaining allowable settlement at the default 5 speeds

@@ -102,7 +102,7 @@ pub(super) fn force_extreme(
     let mut best = sign * f[k];
     if k > 0 && k + 1 < f.len() {
         let (t0, t1) = ((k - 1) as f64 * r.dt_s, (k + 1) as f64 * r.dt_s);
-        let kink = r.events_s.iter().any(|&t| t > t0 && t < t1);
+        let kink = !events_within(r.events_s, t0, t1).is_empty();
         let (y0, y1, y2) = (sign * f[k - 1], sign * f[k], sign * f[k + 1]);
         if !kink {
             let curv = y0 - 2.0 * y1 + y2;
@@ -117,6 +117,14 @@ pub(super) fn force_extreme(
         }
     }
     sign * best.max(at_events)
+}
+
+/// The indices of the events strictly between `lo_s` and `hi_s` (the
+/// solver reports them in time order, so two binary searches find them).
+fn events_within(events_s: &[f64], lo_s: f64, hi_s: f64) -> std::ops::Range<usize> {
+    let a = events_s.partition_point(|&t| t <= lo_s);
+    let b = events_s.partition_point(|&t| t < hi_s);
+    a..b.max(a)
 }
 
 /// The vertex of the parabola through sample `k` of tire `i` and its
@@ -134,7 +142,8 @@ pub(super) fn one_sided_vertex(r: &Record<'_>, i: usize, sign: f64, k: usize) ->
     // The events nearest tk on each side within a sample.
     let mut left: Option<(f64, f64)> = None;
     let mut right: Option<(f64, f64)> = None;
-    for (j, &t) in r.events_s.iter().enumerate() {
+    let near = events_within(r.events_s, tk - r.dt_s, tk + r.dt_s);
+    for (j, &t) in r.events_s.iter().enumerate().take(near.end).skip(near.start) {
         if t == tk {
             return None;
         }

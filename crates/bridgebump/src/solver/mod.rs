@@ -625,8 +625,9 @@ pub trait Observer {
     fn sample(&mut self, s: &Sample<'_>);
     /// Called at every breakpoint instant `t_s` (off the sample grid in
     /// general) twice: with the outputs just before it, then just after it
-    /// (one-sided limits; they differ at a road jump). For exact extremes;
-    /// the default ignores them.
+    /// (one-sided limits; they differ at a road jump), in time order (a kink
+    /// chain reports its block's events before its samples, each stream in
+    /// order). For exact extremes; the default ignores them.
     fn event(&mut self, _t_s: f64, _out: &[f64]) {}
     /// Called when tire `tire` leaves the road (`airborne` true) or lands
     /// at `t_s` (unilateral contact, docs/model.md §2.3); the outputs at that
