@@ -143,7 +143,13 @@ pub(super) fn one_sided_vertex(r: &Record<'_>, i: usize, sign: f64, k: usize) ->
     let mut left: Option<(f64, f64)> = None;
     let mut right: Option<(f64, f64)> = None;
     let near = events_within(r.events_s, tk - r.dt_s, tk + r.dt_s);
-    for (j, &t) in r.events_s.iter().enumerate().take(near.end).skip(near.start) {
+    for (j, &t) in r
+        .events_s
+        .iter()
+        .enumerate()
+        .take(near.end)
+        .skip(near.start)
+    {
         if t == tk {
             return None;
         }
@@ -291,6 +297,12 @@ impl Observer for Collector {
         self.contacts.clear();
         self.event_outs.clear();
         self.f_lin_min = None;
+    }
+
+    fn breakpoints(&mut self, n_instants: usize) {
+        let nt = self.forces.len();
+        self.events_s.reserve(2 * n_instants);
+        self.event_outs.reserve(2 * n_instants * (1 + nt));
     }
     #[inline]
     fn sample(&mut self, s: &Sample<'_>) {

@@ -621,6 +621,10 @@ impl Sample<'_> {
 pub trait Observer {
     /// Called once before the first sample with the number of samples.
     fn start(&mut self, _n_samples: usize, _dt_s: f64) {}
+    /// Called once after [`Observer::start`] with the number of breakpoint
+    /// instants in the record (each reported twice to [`Observer::event`]),
+    /// so that buffers can be sized once; the default ignores it.
+    fn breakpoints(&mut self, _n_instants: usize) {}
     /// Called for each sample.
     fn sample(&mut self, s: &Sample<'_>);
     /// Called at every breakpoint instant `t_s` (off the sample grid in

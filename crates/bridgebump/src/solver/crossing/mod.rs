@@ -50,6 +50,7 @@ pub fn simulate<O: Observer + ?Sized>(model: &Model, drive: &Drive, obs: &mut O)
     let mut c = Crossing::new(model, drive, !obs.wants_state())?;
     obs.start(c.n_steps + 1, c.dt);
     let n_iv = c.tl.starts_s.len();
+    obs.breakpoints(n_iv - 1);
     let mut iv = 0;
     while iv < n_iv {
         match c.chain(iv, obs)? {
