@@ -253,10 +253,11 @@ impl PartialSteps {
     #[inline(always)]
     pub fn input_sum<M: MulAdd>(&self, v: &[f64], out: &mut Blocks) {
         for (g, o) in out.iter_mut().enumerate() {
-            *o = C4::default();
+            let mut acc = C4::default();
             for (bi, &vi) in self.b_in.iter().zip(v) {
-                o.add_scaled::<M>(&bi[g], vi);
+                acc.add_scaled::<M>(&bi[g], vi);
             }
+            *o = acc;
         }
     }
 

@@ -51,6 +51,10 @@ pub(super) struct ChainScratch {
     /// `C·ζ` of the current state, and whether it is up to date.
     cz: Vec<f64>,
     cz_valid: bool,
+    /// The feedthrough of the interval's road: `D_u·ξ0 + D_r·ξ̇` at its
+    /// start and `D_u·ξ̇` per second after it (`n_out` each).
+    ft0: Vec<f64>,
+    ft1: Vec<f64>,
     /// One point's outputs and inputs.
     y: Vec<f64>,
     u: Vec<f64>,
@@ -157,6 +161,8 @@ impl Crossing<'_> {
         }
         s.y.resize(n_out, 0.0);
         s.cz.resize(n_out, 0.0);
+        s.ft0.resize(n_out, 0.0);
+        s.ft1.resize(n_out, 0.0);
         for v in [
             &mut s.u,
             &mut s.xi,
@@ -347,6 +353,15 @@ impl ChainPoints<'_> {
             let s = &mut *self.s;
             self.ps.input_sum::<M>(&s.xi, &mut s.b_xi);
             self.ps.input_sum::<M>(&s.rate, &mut s.b_rate);
+            for r in 0..s.ft0.len() {
+                let (du, dr) = (&s.d_u[r * nt..(r + 1) * nt], &s.d_r[r * nt..(r + 1) * nt]);
+                let (mut a, mut b) = (0.0, 0.0);
+                for i in 0..nt {
+                    a += du[i] * s.xi[i] + dr[i] * s.rate[i];
+                    b += du[i] * s.rate[i];
+                }
+                (s.ft0[r], s.ft1[r]) = (a, b);
+            }
         }
         // The right-hand limit at t0 (a piece starts there).
         self.point::<M>(t0, t0);
@@ -417,13 +432,12 @@ impl ChainPoints<'_> {
             self.ps.outputs::<M>(&s.z_work, &mut s.cz);
             s.cz_valid = true;
         }
-        for (r, (y, cz)) in s.y.iter_mut().zip(&s.cz).enumerate() {
-            let (du, dr) = (&s.d_u[r * nt..(r + 1) * nt], &s.d_r[r * nt..(r + 1) * nt]);
-            let mut v = *cz;
-            for i in 0..nt {
-                v += du[i] * s.u[i] + dr[i] * s.rate[i];
-            }
-            *y = v;
+        let tau = t - t0;
+        for (y, (cz, (a, b))) in
+            s.y.iter_mut()
+                .zip(s.cz.iter().zip(s.ft0.iter().zip(&s.ft1)))
+        {
+            *y = cz + (a + tau * b);
         }
     }
 
