@@ -44,10 +44,10 @@ fn iri_500m_two_tracks(bencher: divan::Bencher) {
     });
 }
 
-/// `run --profile FILE.erd --track left` over 1 km at 100 km/h, dt 1 ms (36 s,
-/// 36 001 samples): the footprint envelope's road, Wk, MTVV, MSDV, frequency.
-#[divan::bench]
-fn run_measured_1km(bencher: divan::Bencher) {
+/// The drive and the evaluator of `run --profile FILE.erd --track left` over
+/// 1 km at 100 km/h, dt 1 ms (36 s, 36 001 samples): the footprint
+/// envelope's road, Wk, MTVV, MSDV, frequency.
+fn km_run() -> (bridgebump::solver::Drive, bridgebump::ride::Evaluator) {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("km.erd");
     road(1000.0).write(&path, true).unwrap();
@@ -59,8 +59,13 @@ fn run_measured_1km(bencher: divan::Bencher) {
         ..Default::default()
     };
     let case = sc.resolve().unwrap();
-    let drive = case.drive();
-    let mut ev = case.evaluator(true).unwrap();
+    (case.drive(), case.evaluator(true).unwrap())
+}
+
+/// The crossing of [`km_run`] (the kink chains on, the default).
+#[divan::bench]
+fn run_measured_1km(bencher: divan::Bencher) {
+    let (drive, mut ev) = km_run();
     bencher.bench_local(|| divan::black_box(ev.evaluate(&drive).unwrap().mtvv_m_s2));
 }
 
@@ -68,19 +73,7 @@ fn run_measured_1km(bencher: divan::Bencher) {
 /// the path the chains replace, for the ratio in docs/benchmarks.md.
 #[divan::bench]
 fn run_measured_1km_per_interval(bencher: divan::Bencher) {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("km.erd");
-    road(1000.0).write(&path, true).unwrap();
-    let sc = bridgebump::scenario::Scenario {
-        profile: Some(path),
-        track: Some("left".into()),
-        speed_kmh: Some(100.0),
-        duration_s: Some(36.0),
-        ..Default::default()
-    };
-    let case = sc.resolve().unwrap();
-    let drive = case.drive();
-    let mut ev = case.evaluator(true).unwrap();
+    let (drive, mut ev) = km_run();
     ev.model.kink_chains = false;
     bencher.bench_local(|| divan::black_box(ev.evaluate(&drive).unwrap().mtvv_m_s2));
 }
