@@ -239,16 +239,6 @@ impl PartialSteps {
         }
     }
 
-    /// Advances `z` by the exact step of `h_s` (0 < h ≤ h_max) with inputs
-    /// `u0 + rate·t` (units of the system's inputs and per second).
-    #[inline(always)]
-    pub fn advance<M: MulAdd>(&self, h_s: f64, z: &mut Blocks, u0: &[f64], rate: &[f64]) {
-        let (mut bu, mut br) = (self.zeros(), self.zeros());
-        self.input_sum::<M>(u0, &mut bu);
-        self.input_sum::<M>(rate, &mut br);
-        self.advance_sums::<M>(h_s, z, &bu, &br);
-    }
-
     /// `Σᵢ b_i·v_i` per block: the modal input of the input values `v`.
     #[inline(always)]
     pub fn input_sum<M: MulAdd>(&self, v: &[f64], out: &mut Blocks) {
@@ -261,8 +251,9 @@ impl PartialSteps {
         }
     }
 
-    /// [`PartialSteps::advance`] with the modal inputs of `u0` and of the
-    /// rate given ([`PartialSteps::input_sum`]): `z ← e·z + g0·bu + g1·br`.
+    /// Advances `z` by the exact step of `h_s` (0 < h ≤ h_max) with inputs
+    /// `u0 + rate·t`, given as their modal inputs `bu` and `br`
+    /// ([`PartialSteps::input_sum`]): `z ← e·z + g0·bu + g1·br`.
     #[inline(always)]
     pub fn advance_sums<M: MulAdd>(&self, h_s: f64, z: &mut Blocks, bu: &Blocks, br: &Blocks) {
         let full = h_s == self.h_max_s;
@@ -384,6 +375,14 @@ mod tests {
         (a, b)
     }
 
+    /// A step of `h` with inputs `u0 + rate·t`.
+    fn advance(ps: &PartialSteps, h: f64, z: &mut Blocks, u0: &[f64], rate: &[f64]) {
+        let (mut bu, mut br) = (ps.zeros(), ps.zeros());
+        ps.input_sum::<Plain>(u0, &mut bu);
+        ps.input_sum::<Plain>(rate, &mut br);
+        ps.advance_sums::<Plain>(h, z, &bu, &br);
+    }
+
     #[test]
     fn steps_equal_the_closed_forms_of_the_exact_modal_step() {
         let (a, b) = system();
@@ -401,7 +400,7 @@ mod tests {
             modal::advance_exact(&m, &bm, h, &mut exact, &u0, &rate);
             let mut z = ps.zeros();
             ps.load(&zeta0, &mut z);
-            ps.advance::<Plain>(h, &mut z, &u0, &rate);
+            advance(&ps, h, &mut z, &u0, &rate);
             let mut got = vec![0.0; m.np];
             ps.store(&z, &mut got);
             let scale = exact.iter().fold(0.0f64, |s, v| s.max(v.abs()));
@@ -432,18 +431,17 @@ mod tests {
         let (u0, rate) = ([0.02, -0.01], [0.3, 0.7]);
         let mut z = ps.zeros();
         ps.load(&zeta0, &mut z);
-        let d = ps.output_rate::<Plain>(0, &z, &u0);
         // Central difference of the exact trajectory around t = 1e-4.
         let at = |t: f64| {
             let mut zz = z.clone();
-            ps.advance::<Plain>(t, &mut zz, &u0, &rate);
+            advance(&ps, t, &mut zz, &u0, &rate);
             let mut y = [0.0];
             ps.outputs::<Plain>(&zz, &mut y);
             y[0]
         };
         let (t, e) = (1e-4, 1e-7);
         let mut zt = z.clone();
-        ps.advance::<Plain>(t, &mut zt, &u0, &rate);
+        advance(&ps, t, &mut zt, &u0, &rate);
         let u_t = [u0[0] + rate[0] * t, u0[1] + rate[1] * t];
         let d_t = ps.output_rate::<Plain>(0, &zt, &u_t);
         let fd = (at(t + e) - at(t - e)) / (2.0 * e);
@@ -451,7 +449,6 @@ mod tests {
             (d_t - fd).abs() <= 1e-6 * fd.abs().max(1.0),
             "{d_t} vs {fd}"
         );
-        assert!(d.is_finite());
     }
 
     #[test]

@@ -176,11 +176,12 @@ pub fn footprint(p: &Profile, length_m: f64, tol_m: f64) -> Profile {
         (integral(p, &pre, xa, ahead.piece_at(xa)) - integral(p, &pre, xb, behind.piece_at(xb)))
             / length_m
     };
-    // Between consecutive knots x_b ± L/2 the envelope is a parabola; the
-    // two sorted lists of knots merged.
-    let lower = p.breaks.iter().map(|b| b.x_m - half);
-    let upper = p.breaks.iter().map(|b| b.x_m + half);
-    let mut knots = merge_sorted(lower, upper, 2 * p.breaks.len());
+    // Between consecutive knots x_b ± L/2 the envelope is a parabola. The
+    // knots are two increasing runs, which the stable sort merges in one
+    // linear pass.
+    let mut knots: Vec<f64> = p.breaks.iter().map(|b| b.x_m - half).collect();
+    knots.extend(p.breaks.iter().map(|b| b.x_m + half));
+    knots.sort_by(f64::total_cmp);
     // Knots of a regularly sampled profile fall on its own samples (x ± L/2
     // a whole number of intervals away): merge those that rounding separates.
     let merge = 1e-9 * length_m;
@@ -203,28 +204,6 @@ pub fn footprint(p: &Profile, length_m: f64, tol_m: f64) -> Profile {
     }
     xs.push(*knots.last().expect("a profile has a breakpoint"));
     tabulated(p, &xs, e)
-}
-
-/// The two increasing sequences `a` and `b` merged into one (`n` values).
-fn merge_sorted(a: impl Iterator<Item = f64>, b: impl Iterator<Item = f64>, n: usize) -> Vec<f64> {
-    let mut out = Vec::with_capacity(n);
-    let (mut a, mut b) = (a.peekable(), b.peekable());
-    loop {
-        match (a.peek(), b.peek()) {
-            (Some(&x), Some(&y)) => {
-                if x.total_cmp(&y).is_le() {
-                    out.push(x);
-                    a.next();
-                } else {
-                    out.push(y);
-                    b.next();
-                }
-            }
-            (Some(_), None) => out.extend(a.by_ref()),
-            (None, Some(_)) => out.extend(b.by_ref()),
-            (None, None) => return out,
-        }
-    }
 }
 
 /// The rolling-circle envelope: the height of the lowest point of a wheel

@@ -90,7 +90,14 @@ impl Crossing<'_> {
         let cfg = self.cfg;
         let md = cfg.modal.as_ref().expect("checked by chain_may_start");
         let ps = md.partial.as_ref().expect("checked by chain_may_start");
-        self.chain_prepare(ps);
+        self.chain_buffers(ps);
+        self.chain
+            .ends_work
+            .copy_from_slice(self.xi_prev.as_slice());
+        if self.chain_interval(iv, self.k).is_none() {
+            return Ok(0);
+        }
+        self.chain_load();
         let mut taken = 0;
         loop {
             let (n, not_quiet) = self.chain_block(ps, iv + taken);
@@ -134,11 +141,9 @@ impl Crossing<'_> {
                 .is_some_and(|md| md.partial.is_some())
     }
 
-    /// The chain's state from the crossing's, and its feedthrough rows.
-    fn chain_prepare(&mut self, ps: &PartialSteps) {
-        let cfg = self.cfg;
-        let (nz, nt, n_out) = (cfg.ss.nz(), self.nt, self.out.len());
-        let md = cfg.modal.as_ref().expect("a modal configuration");
+    /// The chain's buffers sized for `ps` and this crossing.
+    fn chain_buffers(&mut self, ps: &PartialSteps) {
+        let (nt, n_out) = (self.nt, self.out.len());
         let s = &mut self.chain;
         if s.z.len() != ps.n_groups() {
             s.z = ps.zeros();
@@ -148,21 +153,12 @@ impl Crossing<'_> {
             s.b_u = ps.zeros();
             s.z_save = ps.zeros();
         }
-        s.zeta.resize(md.basis.np, 0.0);
-        modal::to_modal(&md.basis, self.z.as_slice(), &mut s.zeta);
-        ps.load(&s.zeta, &mut s.z);
-        s.d_u.resize(n_out * nt, 0.0);
-        s.d_r.resize(n_out * nt, 0.0);
-        for r in 0..n_out {
-            for i in 0..nt {
-                s.d_u[r * nt + i] = cfg.out_matrix[(r, nz + i)];
-                s.d_r[r * nt + i] = cfg.out_matrix[(r, nz + nt + i)];
-            }
+        for v in [&mut s.d_u, &mut s.d_r] {
+            v.resize(n_out * nt, 0.0);
         }
-        s.y.resize(n_out, 0.0);
-        s.cz.resize(n_out, 0.0);
-        s.ft0.resize(n_out, 0.0);
-        s.ft1.resize(n_out, 0.0);
+        for v in [&mut s.y, &mut s.cz, &mut s.ft0, &mut s.ft1] {
+            v.resize(n_out, 0.0);
+        }
         for v in [
             &mut s.u,
             &mut s.xi,
@@ -177,7 +173,56 @@ impl Crossing<'_> {
         ] {
             v.resize(nt, 0.0);
         }
+    }
+
+    /// The chain's state from the crossing's, and its feedthrough rows.
+    fn chain_load(&mut self) {
+        let cfg = self.cfg;
+        let (nz, nt) = (cfg.ss.nz(), self.nt);
+        let md = cfg.modal.as_ref().expect("a modal configuration");
+        let ps = md
+            .partial
+            .as_ref()
+            .expect("a configuration with partial steps");
+        let s = &mut self.chain;
+        s.zeta.resize(md.basis.np, 0.0);
+        modal::to_modal(&md.basis, self.z.as_slice(), &mut s.zeta);
+        ps.load(&s.zeta, &mut s.z);
+        for r in 0..self.out.len() {
+            for i in 0..nt {
+                s.d_u[r * nt + i] = cfg.out_matrix[(r, nz + i)];
+                s.d_r[r * nt + i] = cfg.out_matrix[(r, nz + nt + i)];
+            }
+        }
         s.ends.copy_from_slice(self.xi_prev.as_slice());
+    }
+
+    /// Interval `j`'s ends when a chain can take it from sample `k` on —
+    /// not the last, the same configuration and no jump after the road
+    /// end `ends_work` (as `enter_interval` decides), at most
+    /// [`MAX_INTERVAL_SAMPLES`] samples — with its road in `xi` and `rate`.
+    fn chain_interval(&mut self, j: usize, k: usize) -> Option<(f64, f64)> {
+        if j + 1 >= self.tl.starts_s.len() {
+            return None;
+        }
+        let (t0, t1) = (self.tl.starts_s[j], self.tl.starts_s[j + 1]);
+        let s = &mut self.chain;
+        let mask = road_inputs(
+            self.model,
+            self.drive,
+            &self.tl,
+            self.tl.segments(j),
+            t0,
+            &mut s.xi,
+            &mut s.rate,
+        );
+        let kink = mask == self.cfg.mask
+            && s.xi
+                .iter()
+                .zip(&s.ends_work)
+                .all(|(a, b)| (a - b).abs() <= 1e-9);
+        let samples = ((t1 - self.tol) / self.dt).ceil().max(0.0) as usize;
+        (kink && samples.saturating_sub(k) <= MAX_INTERVAL_SAMPLES).then_some((t0, t1))
     }
 
     /// Computes the next block of the chain from interval `iv` on, from the
@@ -186,8 +231,7 @@ impl Crossing<'_> {
     /// whether it ended at an interval the contact watch's quiet test
     /// refused (with unilateral contact; that interval is not in the block).
     fn chain_block(&mut self, ps: &PartialSteps, iv: usize) -> (usize, bool) {
-        let (dt, tol, nt) = (self.dt, self.tol, self.nt);
-        let n_iv = self.tl.starts_s.len();
+        let (dt, tol) = (self.dt, self.tol);
         let s = &mut self.chain;
         s.z_work.clone_from(&s.z);
         s.cz_valid = false;
@@ -199,29 +243,11 @@ impl Crossing<'_> {
         s.g_min.iter_mut().for_each(|v| *v = f64::INFINITY);
         let mut k = self.k;
         let mut n = 0;
-        while iv + n + 1 < n_iv && s.sample_out.len() < BLOCK_SAMPLES * self.out.len() {
-            let j = iv + n;
-            let t0 = self.tl.starts_s[j];
-            let t1 = self.tl.starts_s[j + 1];
-            let mask = road_inputs(
-                self.model,
-                self.drive,
-                &self.tl,
-                self.tl.segments(j),
-                t0,
-                &mut s.xi,
-                &mut s.rate,
-            );
-            // Same configuration and no jump (as `enter_interval` decides).
-            let kink = mask == self.cfg.mask
-                && s.xi
-                    .iter()
-                    .zip(&s.ends_work)
-                    .all(|(a, b)| (a - b).abs() <= 1e-9);
-            let samples = ((t1 - tol) / dt).ceil().max(0.0) as usize;
-            if !kink || samples.saturating_sub(k) > MAX_INTERVAL_SAMPLES {
+        while self.chain.sample_out.len() < BLOCK_SAMPLES * self.out.len() {
+            let Some((t0, t1)) = self.chain_interval(iv + n, k) else {
                 break;
-            }
+            };
+            let s = &mut self.chain;
             let kept = (
                 s.sample_out.len(),
                 s.sample_road.len(),
@@ -237,7 +263,6 @@ impl Crossing<'_> {
                 s: &mut *s,
                 ps,
                 p_n: &self.p_n,
-                nt,
             };
             crate::lti::simd::wide(IntervalKernel {
                 points: &mut points,
@@ -332,8 +357,8 @@ impl Kernel for IntervalKernel<'_, '_> {
 struct ChainPoints<'a> {
     s: &'a mut ChainScratch,
     ps: &'a PartialSteps,
+    /// Static wheel loads, N (one a tire).
     p_n: &'a [f64],
-    nt: usize,
 }
 
 impl ChainPoints<'_> {
@@ -348,7 +373,7 @@ impl ChainPoints<'_> {
         k: &mut usize,
     ) {
         let mut first_point = true;
-        let nt = self.nt;
+        let nt = self.p_n.len();
         {
             let s = &mut *self.s;
             self.ps.input_sum::<M>(&s.xi, &mut s.b_xi);
@@ -424,7 +449,7 @@ impl ChainPoints<'_> {
     #[inline(always)]
     fn point<M: MulAdd>(&mut self, t0: f64, t: f64) {
         let s = &mut *self.s;
-        let nt = self.nt;
+        let nt = self.p_n.len();
         for i in 0..nt {
             s.u[i] = s.xi[i] + s.rate[i] * (t - t0);
         }
@@ -453,7 +478,7 @@ impl ChainPoints<'_> {
     #[inline(always)]
     fn track(&mut self, first_point: &mut bool) {
         let s = &mut *self.s;
-        for i in 0..self.nt {
+        for i in 0..self.p_n.len() {
             let g = self.p_n[i] + s.y[1 + i];
             if !*first_point {
                 s.iv_step[i] = s.iv_step[i].max((g - s.g_last[i]).abs());
@@ -469,7 +494,7 @@ impl ChainPoints<'_> {
     #[inline(always)]
     fn start_slope<M: MulAdd>(&self) -> ([f64; 8], [f64; 8]) {
         let (mut g, mut dg) = ([0.0; 8], [0.0; 8]);
-        for i in 0..self.nt.min(8) {
+        for i in 0..self.p_n.len().min(8) {
             g[i] = self.p_n[i] + self.s.y[1 + i];
             dg[i] = self.rate_of::<M>(i);
         }
@@ -480,7 +505,7 @@ impl ChainPoints<'_> {
     #[inline(always)]
     fn rate_of<M: MulAdd>(&self, i: usize) -> f64 {
         let s = &*self.s;
-        let nt = self.nt;
+        let nt = self.p_n.len();
         let r = 1 + i;
         let mut v = self.ps.output_rate::<M>(r, &s.z_work, &s.u);
         for j in 0..nt {
@@ -502,7 +527,7 @@ impl ChainPoints<'_> {
         g_a: &[f64; 8],
         dg_a: &[f64; 8],
     ) {
-        for i in 0..self.nt.min(8) {
+        for i in 0..self.p_n.len().min(8) {
             let g_b = self.p_n[i] + self.s.y[1 + i];
             if !(dg_a[i] < 0.0 && g_a[i] <= g_b) {
                 continue;
