@@ -790,8 +790,14 @@ fn assess_contract() {
         "us",
     ]);
     let first: Vec<&str> = t.lines().take(2).collect();
+    // 100 km/h = 62.137 mph, rounded once: the same in the verdict and the table.
     assert!(
-        first[0].starts_with("Joint at 328.084 ft,") && first[0].contains("at 62 mph"),
+        first[0].starts_with("Joint at 328.084 ft,") && first[0].contains("at 62.1 mph"),
+        "{t}"
+    );
+    assert!(
+        t.lines()
+            .any(|l| l.trim_start().starts_with("62.1 mph (27.78 m/s)")),
         "{t}"
     );
     assert!(
@@ -799,7 +805,7 @@ fn assess_contract() {
         "{t}"
     );
     assert!(
-        first[1].contains("in/mi") && first[1].contains("10.0 ft rolling straightedge"),
+        first[1].contains("in/mi") && first[1].contains("10 ft rolling straightedge"),
         "{t}"
     );
     // The deck on the other side of the same joint: seen from there the

@@ -446,6 +446,21 @@ mod tests {
     }
 }
 
+/// What a value on a page or chart is (its unit follows the [`System`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// A station or a length along the road: m or ft.
+    Station,
+    /// A step, settlement or deviation: mm or in.
+    Small,
+    /// A speed: km/h or mph.
+    Speed,
+    /// A force: kN or kip.
+    Force,
+    /// A roughness index: m/km or in/mi.
+    Roughness,
+}
+
 /// The units of text and CSV outputs (`--units si|us`); JSON is always SI.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum System {
@@ -489,9 +504,18 @@ impl System {
     /// A roughness index (IRI, MRI), `m/km` to 2 decimals or `in/mi` to
     /// whole numbers (1 m/km = 63.36 in/mi).
     pub fn roughness(self, m_km: f64) -> String {
+        format!(
+            "{} {}",
+            self.roughness_number(m_km),
+            self.scale(Quantity::Roughness).1
+        )
+    }
+
+    /// A roughness index as a bare number, rounded as [`System::roughness`].
+    pub fn roughness_number(self, m_km: f64) -> String {
         match self {
-            System::Si => format!("{m_km:.2} m/km"),
-            System::Us => format!("{:.0} in/mi", m_km * 63.36),
+            System::Si => format!("{m_km:.2}"),
+            System::Us => format!("{:.0}", m_km * 63.36),
         }
     }
 
@@ -516,6 +540,50 @@ impl System {
         match self {
             System::Si => format!("{:.2} kN", n / 1e3),
             System::Us => format!("{:.3} kip", n / (1e3 * LBF)),
+        }
+    }
+
+    /// A speed named in a sentence, a title or a table cell: `km/h` or `mph`
+    /// to one decimal (the same rounding wherever that speed is printed,
+    /// and the one in [`System::speed`]'s brackets or lead).
+    pub fn speed_short(self, m_s: f64) -> String {
+        let (f, unit) = self.scale(Quantity::Speed);
+        format!("{:.1} {unit}", m_s * f)
+    }
+
+    /// A base length (a straightedge, a moving average, a continuous
+    /// index's window): `m` to 3 decimals or `ft` to 2, trailing zeros
+    /// dropped (`3.048 m`, `10 ft`, `24.93 ft`).
+    pub fn base_length(self, m: f64) -> String {
+        let (f, unit) = self.scale(Quantity::Station);
+        let digits = if self == System::Si { 3 } else { 2 };
+        let t = format!("{:.digits$}", m * f);
+        let t = t.trim_end_matches('0').trim_end_matches('.');
+        format!("{t} {unit}")
+    }
+
+    /// A small length as a bare number (a table cell under a heading that
+    /// names the unit): mm to 1 decimal or in to 2, as [`System::small_length`].
+    pub fn small_number(self, m: f64) -> String {
+        match self {
+            System::Si => format!("{:.1}", m * 1e3),
+            System::Us => format!("{:.2}", m / IN),
+        }
+    }
+
+    /// The factor from SI and the unit label a quantity is shown in.
+    pub fn scale(self, q: Quantity) -> (f64, &'static str) {
+        match (self, q) {
+            (System::Si, Quantity::Station) => (1.0, "m"),
+            (System::Us, Quantity::Station) => (1.0 / FT, "ft"),
+            (System::Si, Quantity::Small) => (1e3, "mm"),
+            (System::Us, Quantity::Small) => (1.0 / IN, "in"),
+            (System::Si, Quantity::Speed) => (3.6, "km/h"),
+            (System::Us, Quantity::Speed) => (1.0 / 0.44704, "mph"),
+            (System::Si, Quantity::Force) => (1e-3, "kN"),
+            (System::Us, Quantity::Force) => (1.0 / (1e3 * LBF), "kip"),
+            (System::Si, Quantity::Roughness) => (1.0, "m/km"),
+            (System::Us, Quantity::Roughness) => (63.36, "in/mi"),
         }
     }
 
@@ -569,5 +637,13 @@ mod system_tests {
         assert_eq!(us.speed(0.44704 * 75.0), "75.0 mph (33.53 m/s)");
         assert_eq!(us.force(4_448.221_615_260_5), "1.000 kip");
         assert!(System::parse("--units", "metric").is_err());
+        assert_eq!(us.speed_short(0.44704 * 74.6), "74.6 mph");
+        assert_eq!(System::Si.speed_short(100.0 / 3.6), "100.0 km/h");
+        assert_eq!(us.base_length(3.048), "10 ft");
+        assert_eq!(us.base_length(7.6), "24.93 ft");
+        assert_eq!(System::Si.base_length(3.048), "3.048 m");
+        assert_eq!(System::Si.base_length(7.62), "7.62 m");
+        assert_eq!(us.small_number(0.0127), "0.50");
+        assert_eq!(us.scale(Quantity::Roughness).0, 63.36);
     }
 }

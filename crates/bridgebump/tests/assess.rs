@@ -391,9 +391,10 @@ fn a_fleet_on_a_measured_end_agrees_with_assess() {
 
 /// The fit says what the reader should know: a rise is heave (never
 /// "−30 mm of settlement"), a slab longer than the searched range pins the
-/// fit at its end, and a smooth, well-fitted end has nothing to note.
+/// fit at its end, a grade break or vertical curve in the window is named,
+/// and a smooth, well-fitted end has nothing to note.
 #[test]
-fn fit_warnings_name_heave_range_ends_and_nothing_else() {
+fn fit_warnings_name_heave_range_ends_grade_breaks_and_nothing_else() {
     let case = template();
     let cr = Criteria::default();
     let joints = [JointSpec {
@@ -425,13 +426,68 @@ fn fit_warnings_name_heave_range_ends_and_nothing_else() {
         w.contains("an end of the searched range 2.00–12.00 m"),
         "{w}"
     );
+    // The same in US units, on the page and in text.
+    let w = assess::fit_warnings(&a.equivalent, bridgebump::units::System::Us).join(" | ");
+    assert!(
+        w.contains("an end of the searched range 6.56–39.37 ft"),
+        "{w}"
+    );
     // A clean slab well inside the range: nothing.
-    let a = &run(
-        &bridge_end(&shape(0.01, 0.04, 8.0), 0.025, 0.0, 1, Side::Before),
-        &o,
-    )[0];
+    let clean = bridge_end(&shape(0.01, 0.04, 8.0), 0.025, 0.0, 1, Side::Before);
+    let a = &run(&clean, &o)[0];
     assert!(
         a.equivalent.warnings.is_empty(),
+        "{:?}",
+        a.equivalent.warnings
+    );
+    // A grade break at the joint: the deck level, the approach rising at
+    // 0.4 % away from the bridge. Each side's own grade is fitted exactly.
+    let bend = |g: &dyn Fn(f64) -> f64| {
+        let mut m = clean.clone();
+        for (k, z) in m.tracks[0].z_m.iter_mut().enumerate() {
+            *z += g(k as f64 * 0.025 - 100.0);
+        }
+        m
+    };
+    let a = &run(&bend(&|x: f64| 0.004 * x.max(0.0)), &o)[0];
+    let e = &a.equivalent;
+    assert!((e.deck_side_grade.unwrap()).abs() < 1e-12, "{e:?}");
+    assert!((e.far_side_grade.unwrap() - 0.004).abs() < 1e-12, "{e:?}");
+    let w = e.warnings.join(" | ");
+    assert!(
+        w.contains("a grade break or vertical curve in the window: the deck side's grade is 0.00 %, the road's beyond the slab 0.40 %"),
+        "{w}"
+    );
+    // A sag curve of radius 10 km (z = x²/2R): the least-squares grade of
+    // x²/2R over evenly spaced points is x̄/R, x̄ the side's mean station
+    // (deck side: the window's start to the last sample before the joint;
+    // the far side: the first sample past the slab to the window's end);
+    // they differ by well over 0.1 %.
+    let a = &run(&bend(&|x: f64| x * x / 2e4), &o)[0];
+    let e = &a.equivalent;
+    let (lo, hi) = e.window_m;
+    let deck_mid = (lo - 100.0 - 0.025) / 2.0;
+    assert!(
+        (e.deck_side_grade.unwrap() - deck_mid / 1e4).abs() < 1e-9,
+        "{e:?}"
+    );
+    let far_mid = (e.slab_length_m + 0.025 + hi - 100.0) / 2.0;
+    assert!(
+        (e.far_side_grade.unwrap() - far_mid / 1e4).abs() < 1e-9,
+        "{e:?}"
+    );
+    assert!(
+        e.warnings
+            .iter()
+            .any(|w| w.contains("grade break or vertical curve"))
+    );
+    // Half the threshold (a 0.05 % break): not warned.
+    let a = &run(&bend(&|x: f64| 0.0005 * x.max(0.0)), &o)[0];
+    assert!(
+        !a.equivalent
+            .warnings
+            .iter()
+            .any(|w| w.contains("grade break")),
         "{:?}",
         a.equivalent.warnings
     );

@@ -22,7 +22,7 @@ pub(crate) struct CaseArgs {
 /// The units of text and CSV outputs.
 #[derive(Args, Clone, Default)]
 pub(crate) struct UnitsArg {
-    /// Units of text and CSV outputs: si (m, mm, km/h, kN) or us (ft, in, mph, kip; accelerations stay m/s²); JSON is always SI [default: si]
+    /// Units of text, CSV and HTML outputs: si (m, mm, km/h, kN) or us (ft, in, mph, kip; accelerations stay m/s², vehicle parameters SI); JSON is always SI [default: si]
     #[arg(long = "units", value_name = "SI|US")]
     pub(crate) units: Option<String>,
 }
@@ -180,10 +180,10 @@ pub(crate) struct RoadArgs {
     /// Wheel radius for --tire-envelope rolling-circle, m [default: 0.5]
     #[arg(long, value_name = "M", value_parser = units::clap_parser(Kind::Length), allow_hyphen_values = true)]
     pub(crate) tire_radius: Option<f64>,
-    /// Speed, m/s [default: 33.33]
+    /// Speed: a plain number in m/s, or with a unit (120km/h, 75mph) [default: 33.33 = 120 km/h]
     #[arg(long, value_name = "M/S", value_parser = units::clap_parser(Kind::Speed), allow_hyphen_values = true)]
     pub(crate) speed: Option<f64>,
-    /// Speed, km/h (instead of --speed)
+    /// Speed as a plain number in km/h, instead of --speed (e.g. --speed-kmh 100); one speed: a grid is sweep's --speeds-kmh
     #[arg(long, value_name = "KM/H", value_parser = units::clap_parser(Kind::Number), allow_hyphen_values = true)]
     pub(crate) speed_kmh: Option<f64>,
     /// Direction: down (off the bridge) or up [default: down]

@@ -206,7 +206,8 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
         if !c.joint.is_empty() {
             bail!("--joint: a manifest gives the joints in its joint_m column; drop --joint");
         }
-        return super::assess_manifest::run(&p, man, out, c.resume, c.threads);
+        let u = c.units.system()?;
+        return super::assess_manifest::run(&p, man, out, c.resume, c.threads, u);
     }
     let input = c
         .input
@@ -256,25 +257,33 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
             })?;
         }
         Output::Html(path) => {
-            let page = super::assess_manifest::page(m, input, joints, &p, &cr, &results)?;
+            let page = super::assess_manifest::page(m, input, joints, &p, &cr, &results, u)?;
             bridgebump::io::write_atomic(&path, |w| w.write_all(page.as_bytes()))?;
         }
         Output::Dir(dir) => {
             std::fs::create_dir_all(&dir)
                 .with_context(|| format!("--output: cannot create {}", dir.display()))?;
-            let page = super::assess_manifest::page(m, input, joints, &p, &cr, &results)?;
+            let page = super::assess_manifest::page(m, input, joints, &p, &cr, &results, u)?;
             let name = super::assess_manifest::page_name(input, 1);
             bridgebump::io::write_atomic(&dir.join(&name), |w| w.write_all(page.as_bytes()))?;
-            let index =
-                super::assess_manifest::index(&[bridgebump::report::assessment::SummaryEntry {
+            let index = super::assess_manifest::index(
+                &[bridgebump::report::assessment::SummaryEntry {
                     page: Some(name),
                     label: input.display().to_string(),
                     results: results
                         .iter()
-                        .map(bridgebump::report::assessment::SummaryLine::of)
+                        .map(|a| {
+                            bridgebump::report::assessment::SummaryLine::of(
+                                a,
+                                p.options.settlement_rate_m_yr,
+                                u,
+                            )
+                        })
                         .collect(),
                     error: None,
-                }])?;
+                }],
+                u,
+            )?;
             bridgebump::io::write_atomic(&dir.join("index.html"), |w| {
                 w.write_all(index.as_bytes())
             })?;
@@ -318,7 +327,7 @@ fn print_text(a: &JointAssessment, rate_m_yr: Option<f64>, u: units::System) {
         u.small_length(e.residual_rms_m),
         e.residual_class
     );
-    for w in &e.warnings {
+    for w in assess::fit_warnings(e, u) {
         outln!("  about the fit: {w}");
     }
     let rough = |v: f64| u.roughness(v);
@@ -329,7 +338,7 @@ fn print_text(a: &JointAssessment, rate_m_yr: Option<f64>, u: units::System) {
         u.length(ix.window_m.1, 2),
         ix.peak_continuous_iri_m_km.map_or("n/a".into(), rough),
         ix.peak_at_m.map_or("n/a".into(), |v| u.length(v, 2)),
-        u.length(ix.base_length_m, 2),
+        u.base_length(ix.base_length_m),
         ix.peak_continuous_mri_m_km
             .map_or(String::new(), |v| format!(", MRI {}", rough(v))),
         ix.peak_continuous_hri_m_km
@@ -337,10 +346,10 @@ fn print_text(a: &JointAssessment, rate_m_yr: Option<f64>, u: units::System) {
     );
     outln!(
         "  straightedge {}: {} at {}; moving average {}: {} at {} (limit {}); localized roughness: {}",
-        u.length(ix.straightedge_m, 3),
+        u.base_length(ix.straightedge_m),
         u.small_length(ix.straightedge_max_m),
         u.length(ix.straightedge_at_m, 2),
-        u.length(ix.moving_average_m, 2),
+        u.base_length(ix.moving_average_m),
         u.small_length(ix.moving_average_deviation_max_m),
         u.length(ix.moving_average_at_m, 2),
         u.small_length(ix.moving_average_limit_m),
@@ -354,25 +363,28 @@ fn print_text(a: &JointAssessment, rate_m_yr: Option<f64>, u: units::System) {
         }
     );
     outln!(
-        "  {:>24}  {:<11} {:>11} {:>8} {:>10} {:>7} {:>9} {:>22}",
+        "  {:>24}  {:<11} {:>11} {:>8} {:>16} {:>13} {:>9} {:>22}",
         "speed",
         "vehicle",
         "MTVV (m/s²)",
         "f (Hz)",
-        "F_max",
-        "DLF",
+        "F_max, tire",
+        "DLF, tire",
         "lift-off",
         "allowable additional"
     );
     for r in &a.response {
         outln!(
-            "  {:>24}  {:<11} {:>11.3} {:>8.2} {:>10} {:>7.3} {:>9} {:>22}",
+            "  {:>24}  {:<11} {:>11.3} {:>8.2} {:>16} {:>13} {:>9} {:>22}",
             u.speed(r.speed_m_s),
             r.vehicle,
             r.mtvv_m_s2,
             r.frequency_hz,
-            u.force(r.max_tire_force_n),
-            r.dynamic_load_factor,
+            format!("{} {}", u.force(r.max_tire_force_n), r.max_tire_force_tire),
+            format!(
+                "{:.3} {}",
+                r.dynamic_load_factor, r.dynamic_load_factor_tire
+            ),
             if r.lift_off { "yes" } else { "no" },
             match (r.allowable_additional_m, r.fails_today) {
                 (Some(x), _) => u.small_length(x),

@@ -8,6 +8,7 @@ use bridgebump::design::Criteria;
 use bridgebump::measured::MeasuredProfile;
 use bridgebump::report::assessment::{SummaryEntry, SummaryLine};
 use bridgebump::report::html::ReportMeta;
+use bridgebump::units::System;
 use std::io::Write;
 use std::path::Path;
 
@@ -15,12 +16,14 @@ use super::assess_output::Output;
 use super::manifest_results::{Results, Resumed, partial_path};
 use bridgebump::assess::AssessPlan;
 
-fn meta(title: String) -> ReportMeta {
+fn meta(title: String, units: System) -> ReportMeta {
     ReportMeta {
         title,
         project: None,
         author: None,
         date: bridgebump::report::html::today(),
+        units,
+        defaults: Vec::new(),
     }
 }
 
@@ -32,6 +35,7 @@ pub(crate) fn page(
     p: &AssessPlan,
     cr: &Criteria,
     results: &[JointAssessment],
+    u: System,
 ) -> Result<String> {
     Ok(bridgebump::report::assessment::page(
         m,
@@ -40,7 +44,7 @@ pub(crate) fn page(
         cr,
         &p.options,
         results,
-        &meta(format!("Bridge-end assessment: {}", input.display())),
+        &meta(format!("Bridge-end assessment: {}", input.display()), u),
     )?)
 }
 
@@ -71,10 +75,10 @@ fn label(man: &Manifest, row: &manifest::Row) -> String {
 }
 
 /// The summary page.
-pub(crate) fn index(entries: &[SummaryEntry]) -> Result<String> {
+pub(crate) fn index(entries: &[SummaryEntry], u: System) -> Result<String> {
     Ok(bridgebump::report::assessment::index(
         entries,
-        &meta("Bridge-end assessments".into()),
+        &meta("Bridge-end assessments".into(), u),
     )?)
 }
 
@@ -85,6 +89,7 @@ pub(crate) fn run(
     out: Output,
     resume: bool,
     threads: Option<usize>,
+    u: System,
 ) -> Result<()> {
     use std::io::IsTerminal;
     let man = Manifest::read(path)?;
@@ -173,6 +178,7 @@ pub(crate) fn run(
                                     &file_criteria,
                                     &results,
                                     &d.join(&name),
+                                    u,
                                 ) {
                                     Ok(()) => page = Some(name),
                                     Err(e) => eprintln!(
@@ -184,7 +190,10 @@ pub(crate) fn run(
                             summary.push(SummaryEntry {
                                 page,
                                 label: label(&man, row),
-                                results: results.iter().map(SummaryLine::of).collect(),
+                                results: results
+                                    .iter()
+                                    .map(|a| SummaryLine::of(a, p.options.settlement_rate_m_yr, u))
+                                    .collect(),
                                 error: None,
                             });
                         }
@@ -213,11 +222,11 @@ pub(crate) fn run(
         b.finish_and_clear();
     }
     if let Some(d) = &dir {
-        let page = index(&summary)?;
+        let page = index(&summary, u)?;
         bridgebump::io::write_atomic(&d.join("index.html"), |w| w.write_all(page.as_bytes()))?;
     }
     if let Some(f) = &html {
-        let page = index(&summary)?;
+        let page = index(&summary, u)?;
         bridgebump::io::write_atomic(f, |w| w.write_all(page.as_bytes()))?;
     }
     eprintln!(
@@ -312,6 +321,7 @@ fn write_page(
     criteria: &bridgebump::scenario::CriteriaSettings,
     results: &[JointAssessment],
     path: &Path,
+    u: System,
 ) -> Result<()> {
     let end = manifest::resolve(man, row, criteria, p.default_side)?;
     let (mut m, _) = MeasuredProfile::read_with(&end.file, &p.options.read)?;
@@ -327,11 +337,14 @@ fn write_page(
         &end.criteria,
         &o,
         results,
-        &meta(format!(
-            "Bridge-end assessment: {} at {:.3} m",
-            end.file.display(),
-            end.joint.station_m
-        )),
+        &meta(
+            format!(
+                "Bridge-end assessment: {} at {}",
+                end.file.display(),
+                u.length(end.joint.station_m, 3)
+            ),
+            u,
+        ),
     )?;
     bridgebump::io::write_atomic(path, |w| w.write_all(page.as_bytes()))?;
     Ok(())

@@ -88,6 +88,7 @@ fn plot(
                 3000,
             ),
             markers: false,
+            dashed: false,
         })
         .collect();
     write_chart(
@@ -117,6 +118,7 @@ fn plot(
                 3000,
             ),
             markers: false,
+            dashed: false,
         })
         .collect();
     write_chart(

@@ -232,7 +232,17 @@ pub fn main() {
                 ("'--slab-length ", "--slab-lengths"),
             ]
             .iter()
-            .find(|(flag, _)| first.contains(flag) && (first.contains(':') || first.contains(',')))
+            .find(|(flag, _)| {
+                // clap's "invalid value 'V' for '--flag <UNIT>'": the hint only
+                // when V itself is a grid (a:b:n or a,b), never because the
+                // message's list of units has commas.
+                let value = first
+                    .split_once("invalid value '")
+                    .and_then(|(_, rest)| rest.split_once("' for '"))
+                    .filter(|(_, rest)| rest.starts_with(&flag[1..]))
+                    .map(|(v, _)| v);
+                value.is_some_and(|v| v.contains(':') || v.contains(','))
+            })
             .map(|(_, grid)| format!("; for a grid of values use {grid} (sweep)"))
             .unwrap_or_default();
             eprintln!("{first}{tip}{grid_hint} (see --help)");

@@ -100,7 +100,11 @@ pub(crate) fn cmd_paper(c: PaperCmd) -> Result<()> {
                 ),
                 (
                     figs.1,
-                    tire_force_chart(&rec, &format!("Tire forces {slope} ({vehicle})")),
+                    tire_force_chart(
+                        &rec,
+                        &format!("Tire forces {slope} ({vehicle})"),
+                        bridgebump::units::System::Si,
+                    ),
                 ),
             ] {
                 for ext in ["svg", "png"] {
@@ -130,6 +134,8 @@ pub(crate) fn cmd_paper(c: PaperCmd) -> Result<()> {
         project: Some("reproduction of the reference paper".into()),
         author: None,
         date: bridgebump::report::html::today(),
+        units: Default::default(),
+        defaults: Vec::new(),
     };
     let html = bridgebump::report::html::render(
         &rec,
@@ -153,6 +159,8 @@ pub(crate) fn cmd_paper(c: PaperCmd) -> Result<()> {
             project: None,
             author: None,
             date: bridgebump::report::html::today(),
+            units: Default::default(),
+            defaults: Vec::new(),
         },
     );
     let report = c.out.join("report.html");

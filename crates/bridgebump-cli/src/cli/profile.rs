@@ -358,6 +358,7 @@ fn cmd_psd(a: PsdArgs) -> Result<()> {
                 })
                 .collect(),
             markers: false,
+            dashed: false,
         };
         let centre = spectrum::class_centre_m3("--plot", class)?;
         let chart = Chart {
@@ -370,17 +371,24 @@ fn cmd_psd(a: PsdArgs) -> Result<()> {
             y_label: "Gd(n) (m³)".into(),
             series: vec![
                 Series {
-                    label: format!("Welch, {} × {} m", s.segments, s.segment_m),
-                    // Three decades below the class's lower bound at the band's top
-                    // and no further: a band-limited record would flatten the chart.
+                    label: format!(
+                        "Welch, {} × {} m (to {hi:.2} cycles/m)",
+                        s.segments, s.segment_m
+                    ),
+                    // Within the fitted band, and three decades below the class's
+                    // lower bound at the band's top and no further: above the band a
+                    // profiler's anti-alias filter (or the Nyquist bin) plunges.
                     points: s
                         .n_cycles_m
                         .iter()
                         .copied()
                         .zip(s.gd_m3.iter().copied())
-                        .filter(|&(_, g)| g >= 1e-3 * centre / 2.0 * (hi / n0).powi(-2))
+                        .filter(|&(n, g)| {
+                            n <= hi * (1.0 + 1e-9) && g >= 1e-3 * centre / 2.0 * (hi / n0).powi(-2)
+                        })
                         .collect(),
                     markers: false,
+                    dashed: false,
                 },
                 line(
                     format!("w = 2: Gd(n0) {:.2e} m³", f2.gd_n0_m3),

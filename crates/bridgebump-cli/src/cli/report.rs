@@ -42,6 +42,8 @@ pub(crate) struct ReportCmd {
     /// With --fleet: the share of crossings that must tolerate the answer, % [default: 95]
     #[arg(long, value_name = "P", requires = "fleet", allow_hyphen_values = true)]
     pub(crate) percentile: Option<f64>,
+    #[command(flatten)]
+    pub(crate) units: UnitsArg,
 }
 
 pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
@@ -49,6 +51,7 @@ pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
     if let Some(d) = &c.date {
         check_date(d)?;
     }
+    let u = c.units.system()?;
     let sc = c.case.scenario()?;
     let case = sc.resolve()?;
     let _ = print_warnings(&case);
@@ -70,17 +73,20 @@ pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
     let title = c.title.clone().unwrap_or_else(|| {
         let what = match &case.approach {
             bridgebump::scenario::Approach::Step { step_m } => {
-                format!("a {:.1} mm step", step_m * 1e3)
+                format!("a {} step", u.small_length(*step_m))
             }
             bridgebump::scenario::Approach::Slab { slope, length_m } => {
-                format!("a {length_m} m approach slab at slope {slope}")
+                format!(
+                    "a {} approach slab at slope {slope}",
+                    u.length(*length_m, 2)
+                )
             }
             bridgebump::scenario::Approach::Profile(p, _) => format!("{}", p.display()),
         };
         format!(
-            "Ride over {what}: {} at {:.0} km/h",
+            "Ride over {what}: {} at {}",
             case.vehicle_name(),
-            case.speed_m_s * 3.6
+            u.speed_short(case.speed_m_s)
         )
     });
     let date = match &c.date {
@@ -92,6 +98,8 @@ pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
         project: c.project.clone(),
         author: c.author.clone(),
         date,
+        units: u,
+        defaults: sc.defaulted().into_iter().map(String::from).collect(),
     };
     // The figures show the case at its allowable value when one was solved.
     let at_allowable = match &allow {
@@ -104,13 +112,7 @@ pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
         Some(file) => {
             let percentile = c.percentile.unwrap_or(95.0);
             let (f, a) = bridgebump::fleet::run::from_file(file, &case, &cr, percentile, None)?;
-            bridgebump::report::fleet::section(
-                &f,
-                &a,
-                &cr,
-                bridgebump::units::System::Si,
-                &file.display().to_string(),
-            )?
+            bridgebump::report::fleet::section(&f, &a, &cr, u, &file.display().to_string())?
         }
         None => String::new(),
     };
@@ -133,7 +135,7 @@ pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
         } else {
             ""
         };
-        for f in bridgebump::report::html::report_figures(shown, at) {
+        for f in bridgebump::report::html::report_figures(shown, at, u) {
             let path = dir.join(format!("{}.png", f.name));
             bridgebump::report::plot::write_chart(&path, &f.chart)?;
             outln!("figure written to {}", path.display());

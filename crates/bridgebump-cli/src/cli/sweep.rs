@@ -243,6 +243,7 @@ pub(crate) fn sweep_chart(
                 label: label.clone(),
                 points: vec![(*x, *y)],
                 markers: true,
+                dashed: false,
             }),
         }
     }

@@ -9,15 +9,72 @@ use crate::measured::MeasuredProfile;
 /// settlement) is worth a warning: the shape then explains little.
 pub const RESIDUAL_SHARE_WARNED: f64 = 0.25;
 
-/// The warnings of a fit (see [`Equivalent::warnings`]).
-pub(crate) fn fit_warnings(f: &ShapeFit, range_m: (f64, f64)) -> Vec<String> {
+/// Grades on the two sides (deck side, and the approach beyond the fitted
+/// slab) that differ by more than this are a grade break or a vertical
+/// curve in the window, worth a warning: 0.1 % is 4 cm over a 40 m window,
+/// and the class-A roughness of a 35 m side moves a fitted grade by about
+/// 0.01 % (docs/model.md §8.2).
+pub const GRADE_BREAK_WARNED: f64 = 1e-3;
+
+/// The shortest side (m) whose own grade is fitted for the grade-break check.
+const SIDE_FITTED_M: f64 = 5.0;
+
+/// The least-squares slope of `z` over `x` (`None` below two points).
+fn slope(points: impl Iterator<Item = (f64, f64)>) -> Option<f64> {
+    let (mut n, mut sx, mut sz, mut sxx, mut sxz) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (x, z) in points {
+        n += 1.0;
+        sx += x;
+        sz += z;
+        sxx += x * x;
+        sxz += x * z;
+    }
+    let d = n * sxx - sx * sx;
+    (n >= 2.0 && d > 0.0).then(|| (n * sxz - sx * sz) / d)
+}
+
+/// The grades of the deck side (x < 0) and of the approach beyond the
+/// fitted slab (x > L′), each fitted on its own (`None` for a side shorter
+/// than 5 m), x away from the bridge.
+pub(crate) fn side_grades(x_m: &[f64], z_m: &[f64], f: &ShapeFit) -> (Option<f64>, Option<f64>) {
+    let side = |keep: &dyn Fn(f64) -> bool| {
+        let pts: Vec<(f64, f64)> = x_m
+            .iter()
+            .zip(z_m)
+            .filter(|(x, _)| keep(**x))
+            .map(|(&x, &z)| (x, z))
+            .collect();
+        let span = pts.last().map_or(0.0, |p| p.0) - pts.first().map_or(0.0, |p| p.0);
+        if span < SIDE_FITTED_M {
+            return None;
+        }
+        slope(pts.into_iter())
+    };
+    (side(&|x| x < 0.0), side(&|x| x > f.slab_length_m))
+}
+
+/// The warnings of a fit (see [`Equivalent::warnings`]), heights in `u`'s units.
+pub fn fit_warnings(e: &Equivalent, u: crate::units::System) -> Vec<String> {
     let mut w = Vec::new();
-    let mm = |v: f64| format!("{:.1} mm", v * 1e3);
+    let mm = |v: f64| u.small_length(v);
+    let f = ShapeFit {
+        a_m: 0.0,
+        grade: e.grade,
+        step_m: e.step_m,
+        slab_slope: e.slab_slope,
+        slab_length_m: e.slab_length_m,
+        residual_rms_m: e.residual_rms_m,
+    };
+    let range_m = e.slab_length_range_m;
     let (lo, hi) = range_m;
     let l = f.slab_length_m;
     if (l - lo).abs() <= 1e-9 * lo.max(1.0) || (l - hi).abs() <= 1e-9 * hi.max(1.0) {
+        let (k, unit) = u.scale(crate::units::Quantity::Station);
         w.push(format!(
-            "the fitted slab length {l:.2} m is an end of the searched range {lo:.2}–{hi:.2} m: the best fit may lie outside it (widen --slab-length-range, or the window)"
+            "the fitted slab length {:.2} {unit} is an end of the searched range {:.2}–{:.2} {unit}: the best fit may lie outside it (widen --slab-length-range, or the window)",
+            l * k,
+            lo * k,
+            hi * k
         ));
     }
     let shape = f.step_m.abs().max(f.slab_settlement_m().abs());
@@ -39,6 +96,16 @@ pub(crate) fn fit_warnings(f: &ShapeFit, range_m: (f64, f64)) -> Vec<String> {
         w.push(format!(
             "the fitted step rises by {} at the joint (the approach is above the deck)",
             mm(-f.step_m)
+        ));
+    }
+    if let (Some(deck), Some(far)) = (e.deck_side_grade, e.far_side_grade)
+        && (deck - far).abs() > GRADE_BREAK_WARNED
+    {
+        w.push(format!(
+            "a grade break or vertical curve in the window: the deck side's grade is {:.2} %, the road's beyond the slab {:.2} % (one grade, {:.2} %, is fitted to both, so the step and slab may take up the difference; narrow --window)",
+            deck * 100.0,
+            far * 100.0,
+            e.grade * 100.0
         ));
     }
     w
@@ -169,20 +236,22 @@ pub fn equivalent(s: &Stretch, range_m: (f64, f64)) -> Result<(ShapeFit, Equival
     // A residual with no energy in the band (a perfectly smooth road, a
     // synthetic shape) is of the smoothest class.
     let gd = spectrum::fit(&sp, spectrum::BAND_CYCLES_M, Some(2.0)).map_or(0.0, |f| f.gd_n0_m3);
-    Ok((
-        f,
-        Equivalent {
-            step_m: f.step_m,
-            slab_settlement_m: f.slab_settlement_m(),
-            slab_length_m: f.slab_length_m,
-            slab_slope: f.slab_slope,
-            grade: f.grade,
-            residual_rms_m: f.residual_rms_m,
-            residual_class: spectrum::class_of(gd).to_string(),
-            residual_gd_n0_m3: gd,
-            window_m: s.stations_m,
-            slab_length_range_m: (range_m.0, hi),
-            warnings: fit_warnings(&f, (range_m.0, hi)),
-        },
-    ))
+    let (deck_side_grade, far_side_grade) = side_grades(&s.x_m, &s.z_m, &f);
+    let mut e = Equivalent {
+        step_m: f.step_m,
+        slab_settlement_m: f.slab_settlement_m(),
+        slab_length_m: f.slab_length_m,
+        slab_slope: f.slab_slope,
+        grade: f.grade,
+        residual_rms_m: f.residual_rms_m,
+        residual_class: spectrum::class_of(gd).to_string(),
+        residual_gd_n0_m3: gd,
+        window_m: s.stations_m,
+        slab_length_range_m: (range_m.0, hi),
+        deck_side_grade,
+        far_side_grade,
+        warnings: Vec::new(),
+    };
+    e.warnings = fit_warnings(&e, crate::units::System::Si);
+    Ok((f, e))
 }

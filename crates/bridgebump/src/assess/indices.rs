@@ -180,6 +180,8 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
         track: s.track.clone(),
         window_m: s.stations_m,
         base_length_m: base,
+        requested_base_length_m: o.base_length_m,
+        base_samples: (base / m.dx_m).round() as usize,
         peak_continuous_iri_m_km: peak,
         peak_at_m: peak_at,
         peak_continuous_mri_m_km: mri,

@@ -184,12 +184,14 @@ pub fn assess(
         crate::error::positive("--speeds", v)?;
     }
     let mut evaluators = Vec::new();
+    let mut tires = Vec::new();
     for &v in &o.vehicles {
         let c = Case {
             vehicle: v,
             ..case.clone()
         };
         evaluators.push(c.evaluator(false)?);
+        tires.push(c.tire_names());
     }
     let mut out = Vec::new();
     for i in 0..joints.len() {
@@ -243,7 +245,12 @@ pub fn assess(
             let mut response = Vec::new();
             for (k, a) in answers.into_iter().enumerate() {
                 let (vi, si) = (k / o.speeds_m_s.len(), k % o.speeds_m_s.len());
-                response.push(response_row(o.vehicles[vi], o.speeds_m_s[si], a));
+                response.push(response_row(
+                    o.vehicles[vi],
+                    &tires[vi],
+                    o.speeds_m_s[si],
+                    a,
+                ));
             }
             out.push(joint_assessment(
                 joint,
@@ -386,7 +393,23 @@ pub(crate) fn respond_mtvv(
     answer
 }
 
-pub(crate) fn response_row(v: VehicleKind, speed: f64, a: SpeedAnswer) -> (Response, bool) {
+/// The name of the tire (of `tires`, front to rear) where `value` of it
+/// is largest.
+fn tire_of(tires: &[String], value: impl Iterator<Item = f64>) -> String {
+    value
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .and_then(|(i, _)| tires.get(i).cloned())
+        .unwrap_or_default()
+}
+
+/// The response row of vehicle `v` (tires `tires`, front to rear) at `speed`.
+pub(crate) fn response_row(
+    v: VehicleKind,
+    tires: &[String],
+    speed: f64,
+    a: SpeedAnswer,
+) -> (Response, bool) {
     let (m, x, gov, method, sims, fails) = match a {
         SpeedAnswer::Solved(s) => (
             s.at_zero.clone(),
@@ -405,7 +428,15 @@ pub(crate) fn response_row(v: VehicleKind, speed: f64, a: SpeedAnswer) -> (Respo
             mtvv_m_s2: m.mtvv_m_s2,
             frequency_hz: m.frequency_hz,
             max_tire_force_n: m.max_tire_force_n,
+            max_tire_force_tire: tire_of(tires, m.tire_max_force_n.iter().copied()),
             dynamic_load_factor: dynamic_load_factor(&m),
+            dynamic_load_factor_tire: tire_of(
+                tires,
+                m.tire_max_force_n
+                    .iter()
+                    .zip(&m.tire_static_force_n)
+                    .map(|(f, p)| f / p),
+            ),
             lift_off: m.lift_off,
             airborne_time_s: m.airborne_time_s.iter().copied().fold(0.0, f64::max),
             allowable_additional_m: x,

@@ -7,31 +7,28 @@ use crate::profile::Direction;
 
 /// The indices of `ix` against their thresholds in one sentence, in `u`'s units.
 pub fn roughness_sentence(ix: &JointIndices, u: crate::units::System) -> String {
-    let us = u == crate::units::System::Us;
     let rough = |v: f64| u.roughness(v);
-    let long = |m: f64| {
-        if us {
-            format!("{:.1} ft", m / 0.3048)
-        } else {
-            format!("{m:.2} m")
-        }
-    };
+    let long = |m: f64| u.base_length(m);
     let mut parts = Vec::new();
     if let Some(p) = ix.peak_continuous_iri_m_km {
-        let base = long(ix.base_length_m);
+        let (base, note) = base_words(ix, u);
+        let note = note.map_or(String::new(), |n| format!("{n}; "));
         parts.push(match ix.alr_threshold_m_km {
             Some(t) if p > t => format!(
-                "peak continuous IRI {} over {base}, above the {} threshold ({} area(s) of localized roughness)",
+                "peak continuous IRI {} over {base} ({note}above the {} threshold: {} area(s) of localized roughness)",
                 rough(p),
                 rough(t),
                 ix.localized_roughness.len()
             ),
             Some(t) => format!(
-                "peak continuous IRI {} over {base}, within the {} threshold",
+                "peak continuous IRI {} over {base} ({note}within the {} threshold)",
                 rough(p),
                 rough(t)
             ),
-            None => format!("peak continuous IRI {} over {base} (no threshold given)", rough(p)),
+            None => format!(
+                "peak continuous IRI {} over {base} ({note}no threshold given)",
+                rough(p)
+            ),
         });
     }
     let judge = |v: f64, lim: f64| if v > lim { "exceeds" } else { "within" };
@@ -52,6 +49,33 @@ pub fn roughness_sentence(ix: &JointIndices, u: crate::units::System) -> String 
     format!("Roughness near the joint: {}.", parts.join("; "))
 }
 
+/// The continuous index's base length as used, and — when the samples made
+/// it another than the length asked for — a note of both (`7.6 m`,
+/// `Some("152 samples; 7.62 m requested")`): said once, then the used
+/// length alone everywhere else.
+pub fn base_words(ix: &JointIndices, u: crate::units::System) -> (String, Option<String>) {
+    let used = u.base_length(ix.base_length_m);
+    let asked = ix.requested_base_length_m;
+    if (asked - ix.base_length_m).abs() <= 1e-9 * asked.max(1.0) {
+        return (used, None);
+    }
+    let asked_words = match u {
+        crate::units::System::Si => u.base_length(asked),
+        crate::units::System::Us => format!(
+            "{} = {}",
+            u.base_length(asked),
+            crate::units::System::Si.base_length(asked)
+        ),
+    };
+    (
+        used,
+        Some(format!(
+            "{} samples; {asked_words} requested",
+            ix.base_samples
+        )),
+    )
+}
+
 /// The verdict of `a` in one sentence, lengths and speeds in `u`'s units
 /// (`settlement_rate_m_yr` as given, for the years).
 pub fn verdict_in(
@@ -62,13 +86,8 @@ pub fn verdict_in(
     use crate::units::System;
     let us = u == System::Us;
     let small = |m: f64| u.small_length(m);
-    let long = |m: f64| -> String {
-        if us {
-            format!("{:.1} ft", m / 0.3048)
-        } else {
-            format!("{m:.1} m")
-        }
-    };
+    // As the equivalent approach and the page's table print the slab.
+    let long = |m: f64| u.length(m, 2);
     let way = match a.direction {
         Direction::Down => "leaving the bridge",
         Direction::Up => "onto the bridge",
@@ -108,11 +127,7 @@ pub fn verdict_in(
                 Governing::DynamicLoadFactor => "the dynamic-load-factor limit",
                 Governing::LiftOff => "wheel lift-off",
             },
-            if us {
-                format!("{:.0} mph", s / 0.44704)
-            } else {
-                format!("{:.0} km/h", s * 3.6)
-            }
+            u.speed_short(s)
         ),
         _ => String::new(),
     };

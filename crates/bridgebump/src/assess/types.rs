@@ -136,10 +136,16 @@ pub struct Equivalent {
     pub window_m: (f64, f64),
     /// The slab lengths searched, m.
     pub slab_length_range_m: (f64, f64),
+    /// The grade of the deck side fitted on its own (x away from the
+    /// bridge; `None`: under 5 m of it in the window).
+    pub deck_side_grade: Option<f64>,
+    /// The grade of the approach beyond the fitted slab, fitted on its own.
+    pub far_side_grade: Option<f64>,
     /// What the reader should know of the fit, in sentences (docs/model.md
     /// §8.2): a slab length at an end of the searched range, a residual
     /// large against the fitted shape, a fitted rise (heave) instead of
-    /// settlement.
+    /// settlement, a grade break or vertical curve in the window. SI; the
+    /// same in US units: [`crate::assess::fit_warnings`].
     pub warnings: Vec<String>,
 }
 
@@ -150,8 +156,13 @@ pub struct JointIndices {
     pub track: String,
     /// The stations indexed, m (first, last).
     pub window_m: (f64, f64),
-    /// Base length of the continuous index, m.
+    /// Base length of the continuous index as used (a whole number of
+    /// samples), m.
     pub base_length_m: f64,
+    /// The base length asked for (`--base-length`), m.
+    pub requested_base_length_m: f64,
+    /// The samples of the base length used.
+    pub base_samples: usize,
     /// Largest continuous IRI in the window, m/km.
     pub peak_continuous_iri_m_km: Option<f64>,
     /// Its window centre, m.
@@ -197,8 +208,13 @@ pub struct Response {
     pub frequency_hz: f64,
     /// Largest tire force, N.
     pub max_tire_force_n: f64,
+    /// The tire that carries it (`front`, `rear`, …).
+    pub max_tire_force_tire: String,
     /// max F_max,i / P_static,i.
     pub dynamic_load_factor: f64,
+    /// The tire of that largest ratio: another than F_max's when a lighter
+    /// tire is loaded more in proportion.
+    pub dynamic_load_factor_tire: String,
     /// Whether a wheel left the road.
     pub lift_off: bool,
     /// Longest airborne time of a tire, s.

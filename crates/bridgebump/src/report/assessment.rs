@@ -12,6 +12,7 @@ use crate::design::Criteria;
 use crate::error::Result;
 use crate::measured::MeasuredProfile;
 use crate::scenario::Case;
+use crate::units::{Quantity, System};
 
 const SIZE: (u32, u32) = (860, 420);
 
@@ -23,31 +24,39 @@ fn figure(c: &Chart, caption: &str) -> Result<String> {
     ))
 }
 
-fn mm(v: f64) -> String {
-    format!("{:.1}", v * 1e3)
-}
-
 fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
     v.map_or("—".into(), f)
 }
 
-/// The profile around the joint against station, the fitted shape over it.
-fn profile_chart(s: &assess::Stretch, f: &assess::ShapeFit, joint: JointSpec) -> Chart {
-    let station = |x: f64| match joint.bridge {
-        assess::Side::Before => joint.station_m + x,
-        assess::Side::After => joint.station_m - x,
+/// A station (or length along the road) as a bare number, 2 decimals, in `u`.
+fn station(u: System, m: f64) -> String {
+    format!("{:.2}", m * u.scale(Quantity::Station).0)
+}
+
+/// The profile around the joint against station, heights above the fitted
+/// grade line (the grade removed, as the vehicle is driven), the fitted
+/// shape over it; in `u`'s units.
+fn profile_chart(s: &assess::Stretch, f: &assess::ShapeFit, joint: JointSpec, u: System) -> Chart {
+    let (fx, lx) = u.scale(Quantity::Station);
+    let (fz, lz) = u.scale(Quantity::Small);
+    let station = |x: f64| {
+        fx * match joint.bridge {
+            assess::Side::Before => joint.station_m + x,
+            assess::Side::After => joint.station_m - x,
+        }
     };
+    let grade = |x: f64| f.a_m + f.grade * x;
     let measured: Vec<(f64, f64)> = s
         .x_m
         .iter()
         .zip(&s.z_m)
-        .map(|(&x, &z)| (station(x), z * 1e3))
+        .map(|(&x, &z)| (station(x), (z - grade(x)) * fz))
         .collect();
     // The fitted shape at its corners (the step as a vertical line).
     let (x0, x1) = (s.x_m[0], s.x_m[s.x_m.len() - 1]);
     let mut xs = vec![x0, 0.0, 0.0, f.slab_length_m, x1];
     xs.retain(|x| *x >= x0 && *x <= x1);
-    let fitted: Vec<(f64, f64)> = xs
+    let mut fitted: Vec<(f64, f64)> = xs
         .iter()
         .enumerate()
         .map(|(k, &x)| {
@@ -57,10 +66,9 @@ fn profile_chart(s: &assess::Stretch, f: &assess::ShapeFit, joint: JointSpec) ->
             } else {
                 f.height_m(x)
             };
-            (station(x), z * 1e3)
+            (station(x), (z - grade(x)) * fz)
         })
         .collect();
-    let mut fitted = fitted;
     if joint.bridge == assess::Side::After {
         fitted.reverse();
     }
@@ -68,11 +76,12 @@ fn profile_chart(s: &assess::Stretch, f: &assess::ShapeFit, joint: JointSpec) ->
     measured.sort_by(|a, b| a.0.total_cmp(&b.0));
     Chart {
         title: format!(
-            "Profile around the joint at {:.2} m ({})",
-            joint.station_m, s.track
+            "Profile around the joint at {} ({})",
+            u.length(joint.station_m, 2),
+            s.track
         ),
-        x_label: "station (m)".into(),
-        y_label: "height (mm)".into(),
+        x_label: format!("station ({lx})"),
+        y_label: format!("height above the fitted grade line ({lz})"),
         series: vec![
             Series {
                 label: "measured".into(),
@@ -82,24 +91,33 @@ fn profile_chart(s: &assess::Stretch, f: &assess::ShapeFit, joint: JointSpec) ->
                     3000,
                 ),
                 markers: false,
+                dashed: false,
             },
             Series {
                 label: format!(
-                    "fitted ({} + {} mm)",
-                    mm(f.step_m),
-                    mm(f.slab_settlement_m())
+                    "fitted ({} + {} {lz})",
+                    u.small_number(f.step_m),
+                    u.small_number(f.slab_settlement_m())
                 ),
                 points: fitted,
                 markers: false,
+                dashed: false,
             },
         ],
         h_lines: Vec::new(),
-        v_lines: vec![("joint".into(), joint.station_m)],
+        v_lines: vec![("joint".into(), fx * joint.station_m)],
     }
 }
 
-/// The continuous IRI of the driven track in the window, with the threshold.
-fn iri_chart(m: &MeasuredProfile, s: &assess::Stretch, o: &Options, joint: f64) -> Result<Chart> {
+/// The continuous IRI of the driven track in the window, with the
+/// threshold; in `u`'s units.
+fn iri_chart(
+    m: &MeasuredProfile,
+    s: &assess::Stretch,
+    o: &Options,
+    joint: f64,
+    u: System,
+) -> Result<Chart> {
     // The whole track's continuous index (as the assessment takes it), shown
     // over the stretch.
     let whole = MeasuredProfile {
@@ -113,6 +131,12 @@ fn iri_chart(m: &MeasuredProfile, s: &assess::Stretch, o: &Options, joint: f64) 
         metadata: Vec::new(),
     };
     let ix = crate::roughness::indices::indices(&whole, None, Some(o.base_length_m), None)?;
+    let base = ix
+        .continuous
+        .as_ref()
+        .map_or(o.base_length_m, |c| c.base_length_m);
+    let (fx, lx) = u.scale(Quantity::Station);
+    let (fr, lr) = u.scale(Quantity::Roughness);
     let (lo, hi) = s.stations_m;
     let mut series = Vec::new();
     for (name, c, v) in ix.continuous_series.unwrap_or_default() {
@@ -123,67 +147,228 @@ fn iri_chart(m: &MeasuredProfile, s: &assess::Stretch, o: &Options, joint: f64) 
                 .copied()
                 .zip(v.iter().copied())
                 .filter(|(x, _)| *x >= lo && *x <= hi)
+                .map(|(x, v)| (x * fx, v * fr))
                 .collect(),
             markers: false,
+            dashed: false,
         });
     }
     Ok(Chart {
-        title: format!("Continuous IRI over {:.2} m", o.base_length_m),
-        x_label: "station (m)".into(),
-        y_label: "IRI (m/km)".into(),
+        title: format!("Continuous IRI over {}", u.base_length(base)),
+        x_label: format!("station ({lx})"),
+        y_label: format!("IRI ({lr})"),
         series,
         h_lines: o
             .alr_threshold_m_km
-            .map(|t| vec![(format!("threshold {t:.2} m/km"), t)])
+            .map(|t| vec![(format!("threshold {}", u.roughness(t)), t * fr)])
             .unwrap_or_default(),
-        v_lines: vec![("joint".into(), joint)],
+        v_lines: vec![("joint".into(), joint * fx)],
     })
 }
 
-/// The verdict box of a bridge end's directions.
-fn verdicts(results: &[&JointAssessment]) -> String {
+/// The verdict box of a bridge end's directions, in `u`'s units
+/// (`settlement_rate_m_yr` as given, for the years).
+fn verdicts(results: &[&JointAssessment], settlement_rate_m_yr: Option<f64>, u: System) -> String {
     let mut s = String::from("<div class=\"verdict\">\n");
     for a in results {
-        s += &format!("<p class=\"answer\">{}</p>\n", escape(&a.verdict));
+        s += &format!(
+            "<p class=\"answer\">{}</p>\n",
+            escape(&assess::verdict_in(a, settlement_rate_m_yr, u))
+        );
     }
     if let Some(a) = results.first() {
-        s += &format!("<p>{}</p>\n", escape(&a.indices.summary));
+        s += &format!(
+            "<p>{}</p>\n",
+            escape(&assess::roughness_sentence(&a.indices, u))
+        );
     }
     s + "</div>\n"
 }
 
 /// The agency rules of a joint (docs/model.md §8.7): value, limit, where,
-/// and the source of each; none when no rule is checked.
-fn rules_table(rules: &[crate::assess::rules::RuleResult]) -> String {
+/// and the source of each, in `u`'s units; none when no rule is checked.
+fn rules_table(rules: &[crate::assess::rules::RuleResult], u: System) -> String {
     if rules.is_empty() {
         return String::new();
     }
-    let si = crate::units::System::Si;
-    let mut s = String::from(
-        "<h3>Agency rules (apart from the ride)</h3>\n<table class=\"numbers\"><thead><tr><th>rule</th><th>value</th><th>limit</th><th>result</th><th>at station (m)</th><th>source</th></tr></thead>\n",
+    let mut s = format!(
+        "<h3>Agency rules (apart from the ride)</h3>\n<table class=\"numbers\"><thead><tr><th>rule</th><th>value</th><th>limit</th><th>result</th><th>at station ({})</th><th>source</th></tr></thead>\n",
+        u.scale(Quantity::Station).1
     );
     for r in rules {
         s += &format!(
             "<tr><td>{}</td><td style=\"white-space: nowrap\">{}</td><td style=\"white-space: nowrap\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(&r.rule),
-            r.shown(si, r.value),
-            r.shown(si, r.limit),
+            r.shown(u, r.value),
+            r.shown(u, r.limit),
             if r.pass {
                 "passes"
             } else {
                 "<strong>fails</strong>"
             },
-            opt(r.at_m, |x| format!("{x:.2}")),
+            opt(r.at_m, |x| station(u, x)),
             escape(&r.source)
         );
     }
     s + "</table>\n"
 }
 
-/// The tables of one direction.
-fn tables(a: &JointAssessment) -> String {
+/// The response table of one direction, in `u`'s units.
+fn response_table(a: &JointAssessment, u: System) -> String {
+    let small = u.scale(Quantity::Small).1;
+    let mut s = format!(
+        "<table class=\"numbers\"><thead><tr><th>speed ({})</th><th>vehicle</th><th>MTVV (m/s²)</th><th>frequency (Hz)</th><th>F_max ({}), tire</th><th>DLF, tire</th><th>lift-off</th><th>airborne (ms)</th><th>allowable additional ({small})</th><th>governs</th><th>method</th></tr></thead>\n",
+        u.scale(Quantity::Speed).1,
+        u.scale(Quantity::Force).1,
+    );
+    let (ff, _) = u.scale(Quantity::Force);
+    let (fv, _) = u.scale(Quantity::Speed);
+    for r in &a.response {
+        s += &format!(
+            "<tr><td>{:.1}</td><td>{}</td><td>{:.3}</td><td>{:.2}</td><td>{:.2} {}</td><td>{:.3} {}</td><td>{}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            r.speed_m_s * fv,
+            escape(&r.vehicle),
+            r.mtvv_m_s2,
+            r.frequency_hz,
+            r.max_tire_force_n * ff,
+            escape(&r.max_tire_force_tire),
+            r.dynamic_load_factor,
+            escape(&r.dynamic_load_factor_tire),
+            if r.lift_off { "yes" } else { "no" },
+            r.airborne_time_s * 1e3,
+            match (r.allowable_additional_m, r.fails_today) {
+                (Some(x), _) => u.small_number(x),
+                // What no answer means: already failing with nothing to
+                // remove, or no limit reached within the searched 1 m.
+                (None, true) => "none: fails today".to_string(),
+                (None, false) => format!("none: no limit ≤ {}", u.small_length(1.0)),
+            },
+            r.governing.map_or("—", |g| g.name()),
+            r.method
+        );
+    }
+    s + "</table>\n"
+}
+
+/// The fitted approach and the indices of a joint, in `u`'s units.
+fn fit_table(a: &JointAssessment, u: System) -> String {
     let e = &a.equivalent;
     let ix = &a.indices;
+    let (sm, st, ro) = (
+        u.scale(Quantity::Small).1,
+        u.scale(Quantity::Station).1,
+        u.scale(Quantity::Roughness).1,
+    );
+    let rough = |v: f64| u.roughness_number(v);
+    let (base, note) = assess::base_words(ix, u);
+    table(&[
+        (
+            format!("step at the joint ({sm})"),
+            u.small_number(e.step_m),
+        ),
+        (
+            format!("slab settlement θ·L′ ({sm}) over L′ ({st})"),
+            format!(
+                "{} over {}",
+                u.small_number(e.slab_settlement_m),
+                station(u, e.slab_length_m)
+            ),
+        ),
+        ("grade".into(), format!("{:.3} %", e.grade * 100.0)),
+        (
+            "residual (measured − fitted)".into(),
+            format!(
+                "{} RMS, ISO 8608 class {} (Gd(n0) {:.2e} m³)",
+                u.small_length(e.residual_rms_m),
+                e.residual_class,
+                e.residual_gd_n0_m3
+            ),
+        ),
+        (
+            format!("fitted stations ({st}); slab lengths searched ({st})"),
+            format!(
+                "{} to {}; {} to {}",
+                station(u, e.window_m.0),
+                station(u, e.window_m.1),
+                station(u, e.slab_length_range_m.0),
+                station(u, e.slab_length_range_m.1)
+            ),
+        ),
+        ("about the fit".into(), {
+            let w = assess::fit_warnings(e, u);
+            if w.is_empty() {
+                "nothing to note".into()
+            } else {
+                escape(&w.join("; "))
+            }
+        }),
+        (
+            format!("peak continuous IRI over {base} ({ro})"),
+            format!(
+                "{} at {} {st}{}",
+                opt(ix.peak_continuous_iri_m_km, rough),
+                opt(ix.peak_at_m, |v| station(u, v)),
+                note.map_or(String::new(), |n| format!(" ({n})"))
+            ),
+        ),
+        (
+            format!("peak continuous MRI / HRI ({ro})"),
+            format!(
+                "{} / {}",
+                opt(ix.peak_continuous_mri_m_km, rough),
+                opt(ix.peak_continuous_hri_m_km, rough)
+            ),
+        ),
+        (
+            "areas of localized roughness".into(),
+            match ix.alr_threshold_m_km {
+                None => "no threshold given".into(),
+                Some(t) => format!(
+                    "{} above {}{}",
+                    ix.localized_roughness.len(),
+                    u.roughness(t),
+                    ix.localized_roughness
+                        .iter()
+                        .map(|r| format!(
+                            "; {}–{} {st} (peak {})",
+                            station(u, r.start_m),
+                            station(u, r.end_m),
+                            u.roughness(r.peak_m_km)
+                        ))
+                        .collect::<String>()
+                ),
+            },
+        ),
+        (
+            format!(
+                "rolling straightedge {}: largest deviation ({sm}), limit {}",
+                u.base_length(ix.straightedge_m),
+                u.small_length(ix.straightedge_limit_m)
+            ),
+            format!(
+                "{} at {} {st}",
+                u.small_number(ix.straightedge_max_m),
+                station(u, ix.straightedge_at_m)
+            ),
+        ),
+        (
+            format!(
+                "moving average {}: largest deviation ({sm}), limit {}",
+                u.base_length(ix.moving_average_m),
+                u.small_length(ix.moving_average_limit_m)
+            ),
+            format!(
+                "{} at {} {st}",
+                u.small_number(ix.moving_average_deviation_max_m),
+                station(u, ix.moving_average_at_m)
+            ),
+        ),
+    ])
+}
+
+/// The tables of one direction, in `u`'s units (the fit and indices once,
+/// under the first direction).
+fn tables(a: &JointAssessment, u: System) -> String {
     let mut s = format!(
         "<h3>{} — {}</h3>\n",
         a.direction,
@@ -193,119 +378,9 @@ fn tables(a: &JointAssessment) -> String {
             "onto the bridge"
         }
     );
-    s += "<table class=\"numbers\"><tr><th>speed (km/h)</th><th>vehicle</th><th>MTVV (m/s²)</th><th>frequency (Hz)</th><th>F_max (kN)</th><th>DLF</th><th>lift-off</th><th>airborne (ms)</th><th>allowable additional (mm)</th><th>governs</th><th>method</th></tr>\n";
-    for r in &a.response {
-        s += &format!(
-            "<tr><td>{:.0}</td><td>{}</td><td>{:.3}</td><td>{:.2}</td><td>{:.1}</td><td>{:.3}</td><td>{}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            r.speed_m_s * 3.6,
-            escape(&r.vehicle),
-            r.mtvv_m_s2,
-            r.frequency_hz,
-            r.max_tire_force_n / 1e3,
-            r.dynamic_load_factor,
-            if r.lift_off { "yes" } else { "no" },
-            r.airborne_time_s * 1e3,
-            match (r.allowable_additional_m, r.fails_today) {
-                (Some(x), _) => mm(x),
-                // What no answer means: already failing with nothing to
-                // remove, or no limit reached within the searched 1 m.
-                (None, true) => "none: fails today".to_string(),
-                (None, false) => "none: no limit ≤ 1 m".to_string(),
-            },
-            r.governing.map_or("—", |g| g.name()),
-            r.method
-        );
-    }
-    s += "</table>\n";
+    s += &response_table(a, u);
     if a.direction == crate::profile::Direction::Down || a.response.is_empty() {
-        s += &table(&[
-            ("step at the joint (mm)".into(), mm(e.step_m)),
-            (
-                "slab settlement θ·L′ (mm) over L′ (m)".into(),
-                format!("{} over {:.2}", mm(e.slab_settlement_m), e.slab_length_m),
-            ),
-            ("grade".into(), format!("{:.3} %", e.grade * 100.0)),
-            (
-                "residual (measured − fitted)".into(),
-                format!(
-                    "{} mm RMS, ISO 8608 class {} (Gd(n0) {:.2e} m³)",
-                    mm(e.residual_rms_m),
-                    e.residual_class,
-                    e.residual_gd_n0_m3
-                ),
-            ),
-            (
-                "fitted stations (m); slab lengths searched (m)".into(),
-                format!(
-                    "{:.2} to {:.2}; {:.1} to {:.1}",
-                    e.window_m.0, e.window_m.1, e.slab_length_range_m.0, e.slab_length_range_m.1
-                ),
-            ),
-            (
-                "about the fit".into(),
-                if e.warnings.is_empty() {
-                    "nothing to note".into()
-                } else {
-                    escape(&e.warnings.join("; "))
-                },
-            ),
-            (
-                format!("peak continuous IRI over {:.2} m (m/km)", ix.base_length_m),
-                format!(
-                    "{} at {} m",
-                    opt(ix.peak_continuous_iri_m_km, |v| format!("{v:.2}")),
-                    opt(ix.peak_at_m, |v| format!("{v:.2}"))
-                ),
-            ),
-            (
-                "peak continuous MRI / HRI (m/km)".into(),
-                format!(
-                    "{} / {}",
-                    opt(ix.peak_continuous_mri_m_km, |v| format!("{v:.2}")),
-                    opt(ix.peak_continuous_hri_m_km, |v| format!("{v:.2}"))
-                ),
-            ),
-            (
-                "areas of localized roughness".into(),
-                match ix.alr_threshold_m_km {
-                    None => "no threshold given".into(),
-                    Some(t) => format!(
-                        "{} above {t:.2} m/km{}",
-                        ix.localized_roughness.len(),
-                        ix.localized_roughness
-                            .iter()
-                            .map(|r| format!(
-                                "; {:.2}–{:.2} m (peak {:.2})",
-                                r.start_m, r.end_m, r.peak_m_km
-                            ))
-                            .collect::<String>()
-                    ),
-                },
-            ),
-            (
-                format!(
-                    "straightedge {:.3} m: largest deviation (mm)",
-                    ix.straightedge_m
-                ),
-                format!(
-                    "{} at {:.2} m",
-                    mm(ix.straightedge_max_m),
-                    ix.straightedge_at_m
-                ),
-            ),
-            (
-                format!(
-                    "moving average {:.2} m: largest deviation (mm), limit {} mm",
-                    ix.moving_average_m,
-                    mm(ix.moving_average_limit_m)
-                ),
-                format!(
-                    "{} at {:.2} m",
-                    mm(ix.moving_average_deviation_max_m),
-                    ix.moving_average_at_m
-                ),
-            ),
-        ]);
+        s += &fit_table(a, u);
     }
     s
 }
@@ -322,6 +397,7 @@ pub fn page(
     results: &[JointAssessment],
     meta: &ReportMeta,
 ) -> Result<String> {
+    let u = meta.units;
     let mut body = String::new();
     for (i, &joint) in joints.iter().enumerate() {
         let mine: Vec<&JointAssessment> = results
@@ -329,13 +405,13 @@ pub fn page(
             .filter(|a| a.station_m == joint.station_m)
             .collect();
         body += &format!(
-            "<h2>Joint at station {:.3} m (deck {} it)</h2>\n",
-            joint.station_m,
+            "<h2>Joint at station {} (deck {} it)</h2>\n",
+            u.length(joint.station_m, 3),
             joint.bridge.name()
         );
-        body += &verdicts(&mine);
+        body += &verdicts(&mine, o.settlement_rate_m_yr, u);
         if let Some(a) = mine.first() {
-            body += &rules_table(&a.rules);
+            body += &rules_table(&a.rules, u);
         }
         let assess::Prepared {
             stretch: s,
@@ -344,11 +420,11 @@ pub fn page(
             ..
         } = assess::prepare(m, joints, i, case, o)?;
         body += &figure(
-            &profile_chart(&s, &f, joint),
-            "The measured profile around the joint (the track driven) and the fitted idealised approach: grade line, step at the joint, approach slab.",
+            &profile_chart(&s, &f, joint, u),
+            "The measured profile around the joint (the track driven) above the fitted grade line, and the fitted idealised approach: the step at the joint and the approach slab.",
         )?;
         body += &figure(
-            &iri_chart(m, &s, o, joint.station_m)?,
+            &iri_chart(m, &s, o, joint.station_m, u)?,
             "The continuous IRI against station (window centres), the localized-roughness threshold when one is given.",
         )?;
         for a in &mine {
@@ -377,22 +453,22 @@ pub fn page(
             };
             let rec = record_drive(&c, &roads.drive(&c, speed, dir, 0.0))?;
             let at = format!(
-                " — {} at {:.0} km/h ({vehicle}), as measured",
+                " — {} at {} ({vehicle}), as measured",
                 a.direction,
-                speed * 3.6
+                u.speed_short(speed)
             );
             body += &figure(
                 &acceleration_chart(&rec, &format!("Rider acceleration{at}")),
                 "Rider acceleration on the measured profile: unweighted, weighted, running RMS; the MTVV marked.",
             )?;
             body += &figure(
-                &tire_force_chart(&rec, &format!("Tire forces{at}")),
+                &tire_force_chart(&rec, &format!("Tire forces{at}"), u),
                 "Tire forces on the measured profile (compression positive, static loads marked).",
             )?;
         }
         body += "<h2>Tables</h2>\n";
         for a in &mine {
-            body += &tables(a);
+            body += &tables(a, u);
         }
     }
     Ok(format!(
@@ -400,7 +476,7 @@ pub fn page(
         head = page_start(meta, false),
         crit = escape(&super::html::criteria_summary(criteria)),
         contact = case.tire_contact.name(),
-        env = escape(&case.tire_envelope.describe(|v| format!("{v} m"))),
+        env = escape(&case.tire_envelope.describe(|v| u.length(v, 3))),
         shape = o.shape.name(),
     ))
 }
@@ -430,8 +506,9 @@ pub struct SummaryLine {
 }
 
 impl SummaryLine {
-    /// The summary of `a`.
-    pub fn of(a: &JointAssessment) -> SummaryLine {
+    /// The summary of `a`, its verdict in `u`'s units
+    /// (`settlement_rate_m_yr` as given, for the years).
+    pub fn of(a: &JointAssessment, settlement_rate_m_yr: Option<f64>, u: System) -> SummaryLine {
         SummaryLine {
             station_m: a.station_m,
             direction: a.direction.to_string(),
@@ -441,7 +518,7 @@ impl SummaryLine {
             governing_speed_m_s: a.governing_speed_m_s,
             rules_pass: a.rules_pass,
             rules_failed: a.rules_failed(),
-            verdict: a.verdict.clone(),
+            verdict: assess::verdict_in(a, settlement_rate_m_yr, u),
         }
     }
 }
@@ -464,6 +541,7 @@ pub struct SummaryEntry {
 /// ends that could not be assessed last, with the reason); two buttons
 /// re-sort it by the ride or by the agency rules (failing ends first).
 pub fn index(entries: &[SummaryEntry], meta: &ReportMeta) -> Result<String> {
+    let u = meta.units;
     let mut rows: Vec<(f64, String)> = Vec::new();
     for e in entries {
         let name = match &e.page {
@@ -495,12 +573,15 @@ pub fn index(entries: &[SummaryEntry], meta: &ReportMeta) -> Result<String> {
                 format!(
                     "<tr data-ride=\"{key}\" data-rules=\"{}\"><td>{name}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
                     u8::from(a.rules_pass),
-                    a.station_m,
+                    a.station_m * u.scale(Quantity::Station).0,
                     escape(&a.direction),
-                    opt(a.remaining_allowable_settlement_m, mm),
+                    opt(a.remaining_allowable_settlement_m, |x| u.small_number(x)),
                     if a.already_fails { "yes" } else { "no" },
                     a.governing_criterion.map_or("—", |g| g.name()),
-                    opt(a.governing_speed_m_s, |v| format!("{:.0}", v * 3.6)),
+                    opt(a.governing_speed_m_s, |v| format!(
+                        "{:.1}",
+                        v * u.scale(Quantity::Speed).0
+                    )),
                     escape(&rules),
                     escape(&a.verdict)
                 ),
@@ -509,8 +590,11 @@ pub fn index(entries: &[SummaryEntry], meta: &ReportMeta) -> Result<String> {
     }
     // NaN (not assessed) sorts last.
     rows.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut t = String::from(
-        "<table class=\"numbers\" id=\"ends\"><thead><tr><th>bridge end</th><th>joint (m)</th><th>direction</th><th>remaining allowable settlement (mm)</th><th>ride already fails</th><th>governs</th><th>at (km/h)</th><th>agency rules</th><th>verdict</th></tr></thead><tbody>\n",
+    let mut t = format!(
+        "<table class=\"numbers\" id=\"ends\"><thead><tr><th>bridge end</th><th>joint ({})</th><th>direction</th><th>remaining allowable settlement ({})</th><th>ride already fails</th><th>governs</th><th>at ({})</th><th>agency rules</th><th>verdict</th></tr></thead><tbody>\n",
+        u.scale(Quantity::Station).1,
+        u.scale(Quantity::Small).1,
+        u.scale(Quantity::Speed).1,
     );
     for (_, r) in rows {
         t += &r;
@@ -536,3 +620,50 @@ function sortEnds(by) {
 }
 </script>
 ";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The profile chart shows heights above the fitted grade line: on a
+    /// road of exactly the fitted shape on a 2 % grade, the deck side lies
+    /// on 0 and the approach beyond the slab on −(step + settlement), in mm
+    /// or in, whatever the grade.
+    #[test]
+    fn the_profile_chart_removes_the_fitted_grade() {
+        let f = assess::ShapeFit {
+            a_m: 3.0,
+            grade: 0.02,
+            step_m: 0.01,
+            slab_slope: 0.004,
+            slab_length_m: 10.0,
+            residual_rms_m: 0.0,
+        };
+        let x_m: Vec<f64> = (0..=800).map(|k| -40.0 + 0.1 * k as f64).collect();
+        let z_m: Vec<f64> = x_m.iter().map(|&x| f.height_m(x)).collect();
+        let s = assess::Stretch {
+            track: "left".into(),
+            stations_m: (60.0, 140.0),
+            samples: (0, 800),
+            track_z_m: z_m.clone(),
+            x_m,
+            z_m,
+        };
+        let joint = JointSpec {
+            station_m: 100.0,
+            bridge: assess::Side::Before,
+        };
+        for (u, per_m) in [(System::Si, 1e3), (System::Us, 1.0 / 0.0254)] {
+            let c = profile_chart(&s, &f, joint, u);
+            let far = -(0.01 + 0.04) * per_m;
+            for &(st, h) in &c.series[0].points {
+                let st_m = st / u.scale(Quantity::Station).0;
+                if st_m < 99.95 {
+                    assert!(h.abs() < 1e-9, "deck side at {st_m} m: {h}");
+                } else if st_m > 110.05 {
+                    assert!((h - far).abs() < 1e-9, "beyond the slab at {st_m} m: {h}");
+                }
+            }
+        }
+    }
+}

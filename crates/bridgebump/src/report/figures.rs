@@ -8,6 +8,7 @@ use crate::error::Result;
 use crate::ride::{Evaluator, RunMetrics};
 use crate::scenario::Case;
 use crate::solver::{TimeResponse, forced_response};
+use crate::units::{Quantity, System};
 
 /// Everything recorded of one run: inputs, metrics, the whole time history.
 #[derive(Debug, Clone)]
@@ -84,6 +85,7 @@ fn line(label: &str, t: &[f64], y: &[f64]) -> Series {
         label: label.to_string(),
         points: decimate(t, y, 3000),
         markers: false,
+        dashed: false,
     }
 }
 
@@ -111,7 +113,8 @@ pub fn acceleration_chart(r: &RunRecord, title: &str) -> Chart {
 }
 
 /// Tire forces with the static loads marked, kN.
-pub fn tire_force_chart(r: &RunRecord, title: &str) -> Chart {
+pub fn tire_force_chart(r: &RunRecord, title: &str, u: System) -> Chart {
+    let (ff, unit) = u.scale(Quantity::Force);
     let t = &r.response.time_s;
     let mut series = Vec::new();
     let mut h_lines = Vec::new();
@@ -123,36 +126,43 @@ pub fn tire_force_chart(r: &RunRecord, title: &str) -> Chart {
         .take(r.metrics.tire_static_force_n.len())
     {
         if let Some(f) = r.response.get(&format!("tire_force_{name}_n")) {
-            let kn: Vec<f64> = f.iter().map(|v| v / 1e3).collect();
-            series.push(line(&format!("{name} tire"), t, &kn));
-            let st = r.metrics.tire_static_force_n[i] / 1e3;
-            h_lines.push((format!("{name} static {st:.2} kN"), st));
+            let shown: Vec<f64> = f.iter().map(|v| v * ff).collect();
+            series.push(line(&format!("{name} tire"), t, &shown));
+            let st = r.metrics.tire_static_force_n[i];
+            h_lines.push((format!("{name} static {}", u.force(st)), st * ff));
         }
     }
     Chart {
         title: title.to_string(),
         x_label: "time (s)".into(),
-        y_label: "tire force (kN)".into(),
+        y_label: format!("tire force ({unit})"),
         series,
         h_lines,
         v_lines: Vec::new(),
     }
 }
 
-/// The road height under each wheel, mm.
-pub fn road_chart(r: &RunRecord, title: &str) -> Chart {
+/// The road height under each wheel, mm or in.
+pub fn road_chart(r: &RunRecord, title: &str, u: System) -> Chart {
+    let (fz, unit) = u.scale(Quantity::Small);
     let t = &r.response.time_s;
     let mut series = Vec::new();
     for name in r.case.tire_names() {
         if let Some(z) = r.response.get(&format!("road_{name}_m")) {
-            let mm: Vec<f64> = z.iter().map(|v| v * 1e3).collect();
-            series.push(line(&format!("under the {name} wheel"), t, &mm));
+            let mm: Vec<f64> = z.iter().map(|v| v * fz).collect();
+            // The wheels meet the same road one after the other: every trace
+            // after the first is dashed so that the one under it shows.
+            let dashed = !series.is_empty();
+            series.push(Series {
+                dashed,
+                ..line(&format!("under the {name} wheel"), t, &mm)
+            });
         }
     }
     Chart {
         title: title.to_string(),
         x_label: "time (s)".into(),
-        y_label: "road height (mm)".into(),
+        y_label: format!("road height ({unit})"),
         series,
         h_lines: Vec::new(),
         v_lines: Vec::new(),
@@ -179,7 +189,9 @@ fn hop_window(r: &RunRecord) -> Option<(usize, f64, f64)> {
 /// the wheel (mm), and the tire force (kN), around the hop of the wheel
 /// that was airborne longest, take-off and landing marked. `None` when
 /// every wheel stayed on the road.
-pub fn wheel_hop_charts(r: &RunRecord, title: &str) -> Option<(Chart, Chart)> {
+pub fn wheel_hop_charts(r: &RunRecord, title: &str, u: System) -> Option<(Chart, Chart)> {
+    let (fz, zu) = u.scale(Quantity::Small);
+    let (ff, fu) = u.scale(Quantity::Force);
     let (i, ta, tb) = hop_window(r)?;
     let m = &r.metrics;
     let mb = r.case.multibody();
@@ -192,15 +204,15 @@ pub fn wheel_hop_charts(r: &RunRecord, title: &str) -> Option<(Chart, Chart)> {
         t.partition_point(|&x| x <= tb),
     );
     let tt = &t[ka..kb];
-    let mm = |s: &[f64]| -> Vec<f64> { s[ka..kb].iter().map(|v| v * 1e3).collect() };
+    let mm = |s: &[f64]| -> Vec<f64> { s[ka..kb].iter().map(|v| v * fz).collect() };
     let y = r.response.get(&format!("{axle}_m"))?;
     let road = r.response.get(&format!("road_{name}_m"))?;
     let f = r.response.get(&format!("tire_force_{name}_n"))?;
     // The tire's bottom (axle less its static deflection) against the road:
     // it is off the road where it lies above it.
     let defl = tire.static_load_n / tire.k_n_m;
-    let bottom: Vec<f64> = y[ka..kb].iter().map(|v| (v - defl) * 1e3).collect();
-    let kn: Vec<f64> = f[ka..kb].iter().map(|v| v / 1e3).collect();
+    let bottom: Vec<f64> = y[ka..kb].iter().map(|v| (v - defl) * fz).collect();
+    let kn: Vec<f64> = f[ka..kb].iter().map(|v| v * ff).collect();
     let mut v_lines = vec![(
         format!("take-off {:.4} s", m.first_take_off_s[i].unwrap_or(ta)),
         m.first_take_off_s[i].unwrap_or(ta),
@@ -211,11 +223,11 @@ pub fn wheel_hop_charts(r: &RunRecord, title: &str) -> Option<(Chart, Chart)> {
     let heights = Chart {
         title: format!("{title}: {name} axle and road"),
         x_label: "time (s)".into(),
-        y_label: "height (mm)".into(),
+        y_label: format!("height ({zu})"),
         series: vec![
             line(&format!("road under the {name} wheel"), tt, &mm(road)),
             line(
-                &format!("tire bottom (axle − {:.1} mm)", defl * 1e3),
+                &format!("tire bottom (axle − {})", u.small_length(defl)),
                 tt,
                 &bottom,
             ),
@@ -227,20 +239,22 @@ pub fn wheel_hop_charts(r: &RunRecord, title: &str) -> Option<(Chart, Chart)> {
     let force = Chart {
         title: format!("{title}: {name} tire force"),
         x_label: "time (s)".into(),
-        y_label: "tire force (kN)".into(),
+        y_label: format!("tire force ({fu})"),
         series: vec![line(&format!("{name} tire"), tt, &kn)],
         h_lines: vec![(
-            format!("static {:.2} kN", tire.static_load_n / 1e3),
-            tire.static_load_n / 1e3,
+            format!("static {}", u.force(tire.static_load_n)),
+            tire.static_load_n * ff,
         )],
         v_lines,
     };
     Some((heights, force))
 }
 
-/// The road height against station (distance from the joint, m), the
+/// The road height against station (distance from the joint, m or ft), the
 /// joint marked: what the engineer surveys, independent of speed.
-pub fn road_profile_chart(case: &Case, title: &str) -> Chart {
+pub fn road_profile_chart(case: &Case, title: &str, u: System) -> Chart {
+    let (fx, xu) = u.scale(Quantity::Station);
+    let (fz, unit) = u.scale(Quantity::Small);
     let p = case.profile();
     let xs: Vec<f64> = p.breaks.iter().map(|b| b.x_m).collect();
     let (lo, hi) = (
@@ -248,22 +262,23 @@ pub fn road_profile_chart(case: &Case, title: &str) -> Chart {
         xs.last().copied().unwrap_or(0.0).max(0.0),
     );
     let pad = ((hi - lo) * 0.25).max(5.0);
-    let mut pts = vec![(lo - pad, p.height_m(lo - pad) * 1e3)];
+    let mut pts = vec![((lo - pad) * fx, p.height_m(lo - pad) * fz)];
     for b in &p.breaks {
-        pts.push((b.x_m, b.z_before_m * 1e3));
+        pts.push((b.x_m * fx, b.z_before_m * fz));
         if b.z_after_m != b.z_before_m {
-            pts.push((b.x_m, b.z_after_m * 1e3));
+            pts.push((b.x_m * fx, b.z_after_m * fz));
         }
     }
-    pts.push((hi + pad, p.height_m(hi + pad) * 1e3));
+    pts.push(((hi + pad) * fx, p.height_m(hi + pad) * fz));
     Chart {
         title: title.to_string(),
-        x_label: "station from the joint (m; the bridge at negative stations)".into(),
-        y_label: "road height (mm)".into(),
+        x_label: format!("station from the joint ({xu}; the bridge at negative stations)"),
+        y_label: format!("road height ({unit})"),
         series: vec![Series {
             label: "road surface".into(),
             points: pts,
             markers: false,
+            dashed: false,
         }],
         h_lines: Vec::new(),
         v_lines: vec![("bridge joint (x = 0)".into(), 0.0)],

@@ -88,6 +88,7 @@ pub fn exceedance_chart(a: &FleetAllowable, u: System) -> Chart {
             label: "crossings exceeding".into(),
             points,
             markers: false,
+            dashed: false,
         }],
         h_lines: vec![(
             format!("{:.0} % exceed", 100.0 - a.share * 100.0),
@@ -155,6 +156,7 @@ pub fn histogram_chart(a: &FleetAllowable, u: System) -> Chart {
             label: format!("{bins} bins of {w:.2} {unit}"),
             points,
             markers: false,
+            dashed: false,
         }],
         h_lines: Vec::new(),
         v_lines: vec![(

@@ -10,6 +10,7 @@ use super::plot::svg_string;
 use crate::design::allowable::{Allowable, Criteria, dynamic_load_factor};
 use crate::error::Result;
 use crate::modes::Mode;
+use crate::units::{Quantity, System};
 
 /// Escapes text for HTML.
 pub fn escape(s: &str) -> String {
@@ -38,6 +39,11 @@ pub struct ReportMeta {
     pub author: Option<String>,
     /// Date as YYYY-MM-DD.
     pub date: String,
+    /// The units of the page's text, tables and charts (`--units`).
+    pub units: crate::units::System,
+    /// The scenario's key values left to their defaults
+    /// ([`crate::scenario::Scenario::defaulted`]), named in the verdict box.
+    pub defaults: Vec<String>,
 }
 
 /// Today's date (UTC) as YYYY-MM-DD, or the date of `SOURCE_DATE_EPOCH`
@@ -100,7 +106,9 @@ fn coordinate(dof: &str) -> &'static str {
 }
 
 /// Human labels for the resolved inputs (`Case::inputs_json` keys).
-fn input_rows(v: &serde_json::Value) -> Vec<(String, String)> {
+fn input_rows(v: &serde_json::Value, us: System) -> Vec<(String, String)> {
+    let (fz, zu) = us.scale(Quantity::Small);
+    let (fx, xu) = us.scale(Quantity::Station);
     let num = |k: &str| v.get(k).and_then(|x| x.as_f64());
     let text = |k: &str| v.get(k).and_then(|x| x.as_str()).unwrap_or("").to_string();
     let mut rows = vec![("vehicle model".to_string(), text("vehicle"))];
@@ -111,7 +119,7 @@ fn input_rows(v: &serde_json::Value) -> Vec<(String, String)> {
     };
     rows.push(("approach".into(), approach));
     if let Some(u) = num("step_m") {
-        rows.push(("step at the joint u (mm)".into(), eng(u * 1e3)));
+        rows.push((format!("step at the joint u ({zu})"), eng(u * fz)));
     }
     if let Some(t) = num("slab_slope") {
         rows.push((
@@ -120,12 +128,12 @@ fn input_rows(v: &serde_json::Value) -> Vec<(String, String)> {
         ));
     }
     if let Some(l) = num("slab_length_m") {
-        rows.push(("approach slab length L′ (m)".into(), eng(l)));
+        rows.push((format!("approach slab length L′ ({xu})"), eng(l * fx)));
     }
     if let Some(dh) = num("settlement_m") {
         rows.push((
-            "differential settlement Δh = θ·L′ (mm)".into(),
-            eng(dh * 1e3),
+            format!("differential settlement Δh = θ·L′ ({zu})"),
+            eng(dh * fz),
         ));
     }
     rows.push((
@@ -159,8 +167,8 @@ fn input_rows(v: &serde_json::Value) -> Vec<(String, String)> {
     };
     rows.push(("direction".into(), direction));
     rows.push((
-        "lead-in of the front wheel (m)".into(),
-        eng(num("lead_in_m").unwrap_or(0.0)),
+        format!("lead-in of the front wheel ({xu})"),
+        eng(num("lead_in_m").unwrap_or(0.0) * fx),
     ));
     rows.push((
         "sampling interval dt (s)".into(),
@@ -199,22 +207,43 @@ fn governing_label(g: crate::design::allowable::Governing) -> &'static str {
 
 /// The verdict box: the answer, the scenario's use of each criterion, and
 /// what the model's validity rests on.
-fn verdict(r: &RunRecord, allowable: Option<(&Criteria, &Allowable)>) -> String {
+/// What of the scenario was left to defaults, as a sentence after the
+/// scenario's (empty when everything named was given).
+fn defaults_words(defaults: &[String]) -> String {
+    match defaults {
+        [] => " Every value named was given.".into(),
+        [one] => format!(" The {one} is bridgebump's default; the rest was given."),
+        many => format!(
+            " Defaults (not given): {}; the rest was given.",
+            many.join(", ")
+        ),
+    }
+}
+
+fn verdict(
+    r: &RunRecord,
+    allowable: Option<(&Criteria, &Allowable)>,
+    us: System,
+    defaults: &[String],
+) -> String {
     let m = &r.metrics;
     let mut s = String::from("<section id=\"verdict\" class=\"verdict\">\n<h2>Verdict</h2>\n");
     // The scenario the numbers below are of: vehicle, speed, direction, approach.
     s += &format!(
-        "<p>The scenario: {}.</p>\n",
-        escape(&r.case.crossing_words(crate::units::System::Si))
+        "<p>The scenario: {}.{}</p>\n",
+        escape(&r.case.crossing_words(us)),
+        escape(&defaults_words(defaults))
     );
     match allowable {
         Some((cr, a)) => {
             let answer = match (a.allowable_step_m, a.allowable_slope) {
-                (Some(u), _) => format!("Allowable step at the joint: <b>{:.1} mm</b>", u * 1e3),
+                (Some(u), _) => {
+                    format!("Allowable step at the joint: <b>{}</b>", us.small_length(u))
+                }
                 (None, Some(t)) => format!(
-                    "Allowable approach-slab slope: <b>{t:.4} (1/{:.0})</b>, a differential settlement of <b>{:.1} mm</b>",
+                    "Allowable approach-slab slope: <b>{t:.4} (1/{:.0})</b>, a differential settlement of <b>{}</b>",
                     1.0 / t,
-                    a.allowable_settlement_m.unwrap_or(f64::NAN) * 1e3
+                    us.small_length(a.allowable_settlement_m.unwrap_or(f64::NAN))
                 ),
                 _ => "No allowable value".into(),
             };
@@ -237,9 +266,9 @@ fn verdict(r: &RunRecord, allowable: Option<(&Criteria, &Allowable)>) -> String 
                 rows.push((
                     "F_max of this scenario".into(),
                     format!(
-                        "{:.2} kN against {:.2} kN: {:.0} %",
-                        m.max_tire_force_n / 1e3,
-                        f / 1e3,
+                        "{} against {}: {:.0} %",
+                        us.force(m.max_tire_force_n),
+                        us.force(f),
                         100.0 * m.max_tire_force_n / f
                     ),
                 ));
@@ -259,12 +288,12 @@ fn verdict(r: &RunRecord, allowable: Option<(&Criteria, &Allowable)>) -> String 
         }
         None => {
             s += &format!(
-                "<p class=\"answer\">MTVV <b>{:.3} m/s²</b> ({}) at {:.2} Hz; F_max <b>{:.1} kN</b>. \
+                "<p class=\"answer\">MTVV <b>{:.3} m/s²</b> ({}) at {:.2} Hz; F_max <b>{}</b>. \
                  No criteria were given: add them (or <code>--allowable</code>) for an allowable value.</p>\n",
                 m.mtvv_m_s2,
                 escape(&m.comfort),
                 m.frequency_hz,
-                m.max_tire_force_n / 1e3
+                us.force(m.max_tire_force_n)
             );
         }
     }
@@ -274,7 +303,7 @@ fn verdict(r: &RunRecord, allowable: Option<(&Criteria, &Allowable)>) -> String 
     } else {
         "linear (the paper's): the tire may pull on the road; a negative force means the wheel would leave it"
     };
-    let envelope = r.case.tire_envelope.describe(|l| format!("{l} m"));
+    let envelope = r.case.tire_envelope.describe(|l| us.length(l, 3));
     let mut validity = vec![
         ("tire contact model".to_string(), contact_model.to_string()),
         ("tire envelope".to_string(), envelope),
@@ -309,16 +338,16 @@ pub struct Figure {
 /// The figures of a report of `r` (titles end with `at`): the approach
 /// against station, the road under each wheel, the rider acceleration, the
 /// tire forces and — when a wheel left the road — its hop.
-pub fn report_figures(r: &RunRecord, at: &str) -> Vec<Figure> {
+pub fn report_figures(r: &RunRecord, at: &str, u: System) -> Vec<Figure> {
     let mut v = vec![
         Figure {
             name: "station",
-            chart: road_profile_chart(&r.case, &format!("The approach against station{at}")),
+            chart: road_profile_chart(&r.case, &format!("The approach against station{at}"), u),
             caption: "The road surface against station, the bridge joint marked.",
         },
         Figure {
             name: "road",
-            chart: road_chart(r, &format!("Road height under each wheel{at}")),
+            chart: road_chart(r, &format!("Road height under each wheel{at}"), u),
             caption: "The road under each wheel as the vehicle crosses the approach.",
         },
         Figure {
@@ -328,11 +357,11 @@ pub fn report_figures(r: &RunRecord, at: &str) -> Vec<Figure> {
         },
         Figure {
             name: "tire_forces",
-            chart: tire_force_chart(r, &format!("Tire forces{at}")),
+            chart: tire_force_chart(r, &format!("Tire forces{at}"), u),
             caption: "Tire forces (compression positive, static loads marked).",
         },
     ];
-    if let Some((h, f)) = super::figures::wheel_hop_charts(r, &format!("Wheel hop{at}")) {
+    if let Some((h, f)) = super::figures::wheel_hop_charts(r, &format!("Wheel hop{at}"), u) {
         v.push(Figure {
             name: "wheel_hop_heights",
             chart: h,
@@ -361,7 +390,9 @@ pub fn render(
     meta: &ReportMeta,
 ) -> Result<String> {
     let m = &r.metrics;
-    let inputs = input_rows(&r.case.inputs_json());
+    let us = meta.units;
+    let (ff, fu) = us.scale(Quantity::Force);
+    let inputs = input_rows(&r.case.inputs_json(), us);
     let mut metrics = vec![
         (
             "MTVV (m/s²)".to_string(),
@@ -389,8 +420,8 @@ pub fn render(
         ("VDV (m/s^1.75)".into(), format!("{:.4}", m.vdv_m_s1_75)),
         ("crest factor".into(), format!("{:.2}", m.crest_factor)),
         (
-            "max tire force F_max (kN)".into(),
-            format!("{:.3}", m.max_tire_force_n / 1e3),
+            format!("max tire force F_max ({fu})"),
+            format!("{:.3}", m.max_tire_force_n * ff),
         ),
         (
             "dynamic load factor F_max/P_static".into(),
@@ -413,24 +444,25 @@ pub fn render(
         .take(m.tire_static_force_n.len())
     {
         metrics.push((
-            format!("{name} tire: static / min / max (kN)"),
+            format!("{name} tire: static / min / max ({fu}) / dynamic load factor"),
             format!(
-                "{:.3} / {:.3} / {:.3}",
-                m.tire_static_force_n[i] / 1e3,
-                m.tire_min_force_n[i] / 1e3,
-                m.tire_max_force_n[i] / 1e3
+                "{:.3} / {:.3} / {:.3} / {:.4}",
+                m.tire_static_force_n[i] * ff,
+                m.tire_min_force_n[i] * ff,
+                m.tire_max_force_n[i] * ff,
+                m.tire_max_force_n[i] / m.tire_static_force_n[i]
             ),
         ));
         if m.take_offs[i] > 0 {
             metrics.push((
-                format!("{name} wheel: airborne (ms) / take-offs / first take-off, last landing (s) / landing peak (kN)"),
+                format!("{name} wheel: airborne (ms) / take-offs / first take-off, last landing (s) / landing peak ({fu})"),
                 format!(
                     "{:.2} / {} / {:.4}, {} / {}",
                     m.airborne_time_s[i] * 1e3,
                     m.take_offs[i],
                     m.first_take_off_s[i].unwrap_or(f64::NAN),
                     m.last_landing_s[i].map_or("—".into(), |t| format!("{t:.4}")),
-                    m.max_landing_force_n[i].map_or("—".into(), |f| format!("{:.3}", f / 1e3)),
+                    m.max_landing_force_n[i].map_or("—".into(), |f| format!("{:.3}", f * ff)),
                 ),
             ));
         }
@@ -463,8 +495,9 @@ pub fn render(
         None => String::new(),
         Some((cr, a)) => {
             let mut rows = vec![("criteria".to_string(), criteria_summary(cr))];
+            let (fz, zu) = us.scale(Quantity::Small);
             if let Some(u) = a.allowable_step_m {
-                rows.push(("allowable step u (mm)".into(), format!("{:.2}", u * 1e3)));
+                rows.push((format!("allowable step u ({zu})"), format!("{:.2}", u * fz)));
             }
             if let Some(t) = a.allowable_slope {
                 rows.push((
@@ -474,8 +507,8 @@ pub fn render(
             }
             if let Some(dh) = a.allowable_settlement_m {
                 rows.push((
-                    "allowable settlement Δh = θ·L' (mm)".into(),
-                    format!("{:.2}", dh * 1e3),
+                    format!("allowable settlement Δh = θ·L' ({zu})"),
+                    format!("{:.2}", dh * fz),
                 ));
             }
             rows.push((
@@ -490,8 +523,8 @@ pub fn render(
                 ),
             ));
             rows.push((
-                "F_max at the allowable value (kN)".into(),
-                format!("{:.3}", a.metrics.max_tire_force_n / 1e3),
+                format!("F_max at the allowable value ({fu})"),
+                format!("{:.3}", a.metrics.max_tire_force_n * ff),
             ));
             rows.push((
                 "tire contact at the allowable value".into(),
@@ -522,7 +555,7 @@ pub fn render(
         " — at the allowable value".to_string()
     };
     let mut figs = String::new();
-    for f in report_figures(figures, &at) {
+    for f in report_figures(figures, &at, us) {
         figs += &format!(
             "<figure>{}<figcaption>{}</figcaption></figure>\n",
             svg_string(&f.chart, size)?,
@@ -546,7 +579,7 @@ pub fn render(
 </html>
 "#,
         head = page_start(meta, false),
-        verdict = verdict(r, allowable),
+        verdict = verdict(r, allowable, us, &meta.defaults),
         inputs = table(&inputs),
         metrics = table(&metrics),
     ))

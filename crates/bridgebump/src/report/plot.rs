@@ -26,6 +26,9 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Draw markers at the points too.
     pub markers: bool,
+    /// Draw the line dashed (a trace that runs on top of another, so that
+    /// both stay visible where they coincide).
+    pub dashed: bool,
 }
 
 /// A chart: title, axis labels with units, lines, and reference lines.
@@ -145,7 +148,7 @@ where
             entries.push(Entry {
                 label: s.label.clone(),
                 color: colour(i).to_rgba(),
-                dashed: false,
+                dashed: s.dashed,
             });
         }
     }
@@ -176,11 +179,11 @@ where
     let legend_w = if entries.is_empty() {
         0
     } else {
-        230.min(w / 3)
+        270.min(w / 3)
     };
     let (plot_area, legend_area) = root.split_horizontally(w - legend_w);
     let mut chart = ChartBuilder::on(&plot_area)
-        .caption(&c.title, ("sans-serif", 20))
+        .caption(&c.title, ("sans-serif", 21))
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(70)
@@ -190,20 +193,31 @@ where
         .configure_mesh()
         .x_desc(&c.x_label)
         .y_desc(&c.y_label)
-        .label_style(("sans-serif", 14))
+        .label_style(("sans-serif", 15))
         .x_label_formatter(&|v| if log { log_tick(*v) } else { tick(*v, x1 - x0) })
         .y_label_formatter(&|v| if log { log_tick(*v) } else { tick(*v, y1 - y0) })
-        .axis_desc_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 17))
         .draw()
         .map_err(|e| e.to_string())?;
     for (i, s) in c.series.iter().enumerate() {
         let color = colour(i).to_rgba();
-        chart
-            .draw_series(LineSeries::new(
-                s.points.iter().copied(),
-                color.stroke_width(2),
-            ))
-            .map_err(|e| e.to_string())?;
+        if s.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    s.points.iter().copied(),
+                    8,
+                    6,
+                    color.stroke_width(2),
+                ))
+                .map_err(|e| e.to_string())?;
+        } else {
+            chart
+                .draw_series(LineSeries::new(
+                    s.points.iter().copied(),
+                    color.stroke_width(2),
+                ))
+                .map_err(|e| e.to_string())?;
+        }
         if s.markers {
             chart
                 .draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
@@ -243,7 +257,7 @@ where
                 .map_err(|e| e.to_string())?;
         }
         legend_area
-            .draw(&Text::new(e.label.clone(), (40, y - 7), ("sans-serif", 13)))
+            .draw(&Text::new(e.label.clone(), (40, y - 7), ("sans-serif", 14)))
             .map_err(|e| e.to_string())?;
     }
     if entries.len() > shown {
@@ -252,7 +266,7 @@ where
             .draw(&Text::new(
                 format!("… and {} more series", entries.len() - shown),
                 (4, y - 7),
-                ("sans-serif", 13),
+                ("sans-serif", 14),
             ))
             .map_err(|e| e.to_string())?;
     }
@@ -292,6 +306,7 @@ pub fn svg_string_log(c: &Chart, size: (u32, u32)) -> Result<String> {
                     .filter(|(x, y)| x.is_finite() && y.is_finite())
                     .collect(),
                 markers: s.markers,
+                dashed: s.dashed,
             })
             .collect(),
         h_lines: c.h_lines.iter().map(|(n, y)| (n.clone(), l(*y))).collect(),
@@ -383,6 +398,34 @@ pub fn png_bytes(svg: &str) -> Result<Vec<u8>> {
 mod tests {
     use super::*;
 
+    /// Every text of a chart (title, axis names, ticks, legend) is at least
+    /// 11 px in the SVG, which the pages show at its own size (100 %).
+    #[test]
+    fn chart_text_is_at_least_11_px() {
+        let chart = Chart {
+            title: "Tire forces".into(),
+            x_label: "time (s)".into(),
+            y_label: "tire force (kN)".into(),
+            series: vec![Series {
+                label: "front tire".into(),
+                points: vec![(0.0, 1.0), (1.0, 2.0)],
+                markers: false,
+                dashed: true,
+            }],
+            h_lines: vec![("static".into(), 1.5)],
+            v_lines: vec![("joint".into(), 0.5)],
+        };
+        let svg = svg_string(&chart, (860, 420)).unwrap();
+        let sizes: Vec<f64> = svg
+            .split("font-size=\"")
+            .skip(1)
+            .map(|s| s.split('"').next().unwrap().parse().unwrap())
+            .collect();
+        assert!(sizes.len() > 10, "{} texts", sizes.len());
+        let least = sizes.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(least >= 11.0, "the smallest text is {least} px");
+    }
+
     #[test]
     fn log_ticks_are_the_values() {
         assert_eq!(log_tick(-2.0), "0.010");
@@ -412,6 +455,7 @@ mod tests {
                     label: format!("L' = {i} m"),
                     points: vec![(40.0, 0.1 + 0.001 * i as f64), (120.0, 0.6)],
                     markers: true,
+                    dashed: false,
                 })
                 .collect(),
             h_lines: vec![("limit 1 m/s²".into(), 1.0)],
@@ -450,6 +494,7 @@ mod tests {
                     .map(|i| (i as f64 * 0.1, (i as f64 * 0.3).sin()))
                     .collect(),
                 markers: false,
+                dashed: false,
             }],
             ..Chart::default()
         };

@@ -108,9 +108,10 @@ impl Case {
             w.push(Warning {
                 code: "speed_high",
                 message: format!(
-                    "--speed {} m/s is {:.0} km/h; speeds are in m/s (write e.g. --speed 120km/h or --speed-kmh 120)",
+                    "the speed {} m/s is {:.0} km/h ({:.0} mph), above any road vehicle's: a plain --speed is m/s (write e.g. --speed 120km/h or --speed-kmh 120)",
                     self.speed_m_s,
-                    self.speed_m_s * 3.6
+                    self.speed_m_s * 3.6,
+                    self.speed_m_s / 0.44704
                 ),
             });
         }

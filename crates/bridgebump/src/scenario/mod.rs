@@ -212,6 +212,40 @@ pub const SCENARIO_KEYS: [&str; 38] = [
 ];
 
 impl Scenario {
+    /// The scenario's key values left to bridgebump's defaults, by name
+    /// (`vehicle`, `speed`, `direction`, `approach`, `step`, `slab slope`,
+    /// `slab length`): what the verdict box says was not given. The
+    /// approach's values count only for the approach driven; a profile
+    /// has none.
+    pub fn defaulted(&self) -> Vec<&'static str> {
+        let mut d = Vec::new();
+        if self.vehicle.is_none() && self.vehicle_file.is_none() {
+            d.push("vehicle");
+        }
+        if self.speed_m_s.is_none() && self.speed_kmh.is_none() {
+            d.push("speed");
+        }
+        if self.direction.is_none() {
+            d.push("direction");
+        }
+        if self.profile.is_none() {
+            if self.approach.is_none() {
+                d.push("approach");
+            }
+            if self.approach.as_deref() == Some("slab") {
+                if self.slab_slope.is_none() {
+                    d.push("slab slope");
+                }
+                if self.slab_length_m.is_none() {
+                    d.push("slab length");
+                }
+            } else if self.step_m.is_none() {
+                d.push("step");
+            }
+        }
+        d
+    }
+
     /// Reads a TOML scenario; unknown keys are refused with the nearest valid one.
     pub fn from_toml_file(path: &Path) -> Result<Scenario> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::file(path, e))?;
