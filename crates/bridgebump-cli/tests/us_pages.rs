@@ -61,7 +61,7 @@ fn the_assess_page_and_index_follow_units() {
         "<th>F_max (kip), tire</th>",
         "at station (ft)",
         "station (ft)",
-        "height above the fitted grade line (in)",
+        "height above grade (in)",
         "tire force (kip)",
         "IRI (in/mi)",
     ] {
@@ -88,11 +88,11 @@ fn the_assess_page_and_index_follow_units() {
     // SI, the default: the same page in mm, km/h and kN.
     let (page, index) = assess_pages("si");
     for heading in [
-        "Joint at station 100 m",
+        "Joint at station 100.000 m",
         "<th>speed (km/h)</th>",
         "<th>allowable additional (mm)</th>",
         "<th>F_max (kN), tire</th>",
-        "height above the fitted grade line (mm)",
+        "height above grade (mm)",
         "IRI (m/km)",
         "governs at 100.0 km/h",
         "<tr><td>100.0</td>",

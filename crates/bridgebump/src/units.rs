@@ -551,6 +551,13 @@ impl System {
         format!("{:.1} {unit}", m_s * f)
     }
 
+    /// A station (a joint's, on a page's heading, in a verdict, a chart's
+    /// title): `m` or `ft` to 3 decimals, as surveyed.
+    pub fn station(self, m: f64) -> String {
+        let (f, unit) = self.scale(Quantity::Station);
+        format!("{:.3} {unit}", m * f)
+    }
+
     /// A base length (a straightedge, a moving average, a continuous
     /// index's window): `m` to 3 decimals or `ft` to 2, trailing zeros
     /// dropped (`3.048 m`, `10 ft`, `24.93 ft`).

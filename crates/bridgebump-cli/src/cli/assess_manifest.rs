@@ -341,7 +341,7 @@ fn write_page(
             format!(
                 "Bridge-end assessment: {} at {}",
                 end.file.display(),
-                u.length(end.joint.station_m, 3)
+                u.station(end.joint.station_m)
             ),
             u,
         ),

@@ -131,11 +131,7 @@ pub fn verdict_in(
         ),
         _ => String::new(),
     };
-    let station = if us {
-        format!("{:.3} ft", a.station_m / 0.3048)
-    } else {
-        format!("{:.3} m", a.station_m)
-    };
+    let station = u.station(a.station_m);
     let head = format!("Joint at {station}, {way} ({fitted})");
     let ride = match a.remaining_allowable_settlement_m {
         None if a.already_fails => {

@@ -77,11 +77,11 @@ fn profile_chart(s: &assess::Stretch, f: &assess::ShapeFit, joint: JointSpec, u:
     Chart {
         title: format!(
             "Profile around the joint at {} ({})",
-            u.length(joint.station_m, 2),
+            u.station(joint.station_m),
             s.track
         ),
         x_label: format!("station ({lx})"),
-        y_label: format!("height above the fitted grade line ({lz})"),
+        y_label: format!("height above grade ({lz})"),
         series: vec![
             Series {
                 label: "measured".into(),
@@ -406,7 +406,7 @@ pub fn page(
             .collect();
         body += &format!(
             "<h2>Joint at station {} (deck {} it)</h2>\n",
-            u.length(joint.station_m, 3),
+            u.station(joint.station_m),
             joint.bridge.name()
         );
         body += &verdicts(&mine, o.settlement_rate_m_yr, u);
