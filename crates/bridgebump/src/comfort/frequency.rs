@@ -230,14 +230,21 @@ fn peak_hz(x: &[f64], mean: f64, dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
     let seg = interleave(x, mean, &mut ws.lanes);
     let fine = fine_grid(ws, seg, top.max, df, dt_s);
     let best_amp = fine.iter().map(|p| p.1).fold(0.0, f64::max);
-    let mut best = (f64::NEG_INFINITY, 0.0);
-    for (i, &(f, a)) in fine.iter().enumerate() {
+    let candidate = |i: usize| {
+        let a = fine[i].1;
         let left = i == 0 || fine[i - 1].1 <= a;
         let right = fine.get(i + 1).is_none_or(|q| q.1 <= a);
-        if !(left && right && a >= CANDIDATE_FRACTION * best_amp) {
-            continue;
+        left && right && a >= CANDIDATE_FRACTION * best_amp
+    };
+    let candidates = (0..fine.len()).filter(|&i| candidate(i)).count();
+    let mut best = (f64::NEG_INFINITY, 0.0);
+    for i in (0..fine.len()).filter(|&i| candidate(i)) {
+        let f = refine(ws, seg, fine[i].0, df, dt_s);
+        if candidates == 1 {
+            // The only candidate: its amplitude decides nothing.
+            best = (0.0, f);
+            break;
         }
-        let f = refine(ws, seg, f, df, dt_s);
         let [amp] = dtft_mag(&ws.lanes, seg, [f], dt_s);
         if amp > best.0 {
             best = (amp, f);

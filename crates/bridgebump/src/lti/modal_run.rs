@@ -29,6 +29,22 @@ pub fn run(
     if simd::modal_run(st, outs, zeta, s, ds, affine, n_out, n_steps, y) {
         return;
     }
+    run_portable(st, outs, zeta, s, ds, affine, n_out, n_steps, y);
+}
+
+/// [`run`] without SIMD kernels: the reference they are tested against.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_portable(
+    st: &ModalStep,
+    outs: &ModalOutputs,
+    zeta: &mut [f64],
+    s: &mut [f64],
+    ds: &[f64],
+    affine: AffineOutputs<'_>,
+    n_out: usize,
+    n_steps: usize,
+    y: &mut [f64],
+) {
     for j in 0..n_steps {
         st.advance(zeta, s);
         for (x, d) in s.iter_mut().zip(ds) {
@@ -100,4 +116,91 @@ pub fn filter_step(
         y += c[p] * zeta[p] + c[p + 1] * zeta[p + 1];
     }
     y
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+
+    /// Every kernel of [`run`] the processor has against the portable loop,
+    /// on every vehicle's modal basis with Wk (and Wf), arbitrary states
+    /// and inputs, step counts odd and even (the AVX-512 kernel takes two
+    /// steps a pass): the outputs and the final state agree to 1e-12 of
+    /// their size. The AVX2 kernel must be there on x86-64 (the test
+    /// fails otherwise); the AVX-512 one is checked where the processor
+    /// has it (`cpu_has_avx512`).
+    #[test]
+    fn each_kernel_is_the_portable_recurrence() {
+        assert!(
+            simd::cpu_has_avx2_fma(),
+            "this x86-64 processor lacks AVX2/FMA"
+        );
+        type Kernel = fn(
+            &ModalStep,
+            &ModalOutputs,
+            &mut [f64],
+            &mut [f64],
+            &[f64],
+            AffineOutputs<'_>,
+            usize,
+            usize,
+            &mut [f64],
+        ) -> bool;
+        let mut kernels: Vec<(&str, Kernel)> = vec![("avx2", simd::modal_run_256)];
+        if simd::cpu_has_avx512() {
+            kernels.push(("avx512", simd::modal_run_512));
+        }
+        for vehicle in ["five-dof", "half-car", "three-dof", "quarter-car"] {
+            for msdv in [false, true] {
+                let sc = crate::scenario::Scenario {
+                    vehicle: Some(vehicle.into()),
+                    ..crate::paper::case_two_slab()
+                };
+                let ev = sc.resolve().unwrap().evaluator(msdv).unwrap();
+                let md = ev.model.config(0).modal.as_ref().expect("a modal basis");
+                let (np, n_out) = (md.basis.np, md.out_z.n_outputs());
+                let wave = |k: usize, f: f64| -> Vec<f64> {
+                    (0..np).map(|i| ((i + k) as f64 * f).sin()).collect()
+                };
+                let a: Vec<f64> = (0..n_out).map(|r| 0.3 - r as f64).collect();
+                let d: Vec<f64> = (0..n_out).map(|r| 1e-3 * (r as f64 - 1.5)).collect();
+                for steps in [1, 2, 3, 8, 255, 301] {
+                    let one = |k: Option<Kernel>| {
+                        let (mut zeta, mut s, ds) = (wave(1, 0.7), wave(2, 1.3), wave(3, 0.1));
+                        let mut y = vec![0.0; steps * n_out + 8];
+                        let affine = AffineOutputs {
+                            a: &a,
+                            d: &d,
+                            j0: 5.0,
+                        };
+                        match k {
+                            Some(k) => assert!(k(
+                                &md.step, &md.out_z, &mut zeta, &mut s, &ds, affine, n_out, steps,
+                                &mut y
+                            )),
+                            None => run_portable(
+                                &md.step, &md.out_z, &mut zeta, &mut s, &ds, affine, n_out, steps,
+                                &mut y,
+                            ),
+                        }
+                        y.truncate(steps * n_out);
+                        [y, zeta, s]
+                    };
+                    let want = one(None);
+                    for (name, k) in &kernels {
+                        let got = one(Some(*k));
+                        for (g, w) in got.iter().zip(&want) {
+                            let size = w.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+                            for (i, (p, q)) in g.iter().zip(w).enumerate() {
+                                assert!(
+                                    (p - q).abs() <= 1e-12 * size,
+                                    "{vehicle} {msdv} {name} {steps} steps, [{i}]: {p} vs {q}"
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
 }

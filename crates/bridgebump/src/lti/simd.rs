@@ -109,6 +109,32 @@ unsafe fn wide_avx<K: Kernel>(k: K) -> K::Out {
     k.run::<Fused>()
 }
 
+/// Whether the AVX-512 form of the modal block recurrence runs: the
+/// processor has AVX-512F besides AVX2 and FMA, and the environment says
+/// neither `BRIDGEBUMP_SIMD=off` nor `BRIDGEBUMP_SIMD=avx2` (the latter
+/// keeps the AVX2 kernels, so that both are tested on a machine with
+/// AVX-512). Decided once per process.
+#[inline]
+pub fn has_avx512() -> bool {
+    static USE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *USE.get_or_init(|| {
+        let avx2 = std::env::var("BRIDGEBUMP_SIMD").is_ok_and(|v| v.eq_ignore_ascii_case("avx2"));
+        has_avx2_fma() && cpu_has_avx512() && !avx2
+    })
+}
+
+/// Whether this processor has AVX-512F, whatever `BRIDGEBUMP_SIMD` says.
+pub fn cpu_has_avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// Whether this processor has AVX2 and FMA, whatever `BRIDGEBUMP_SIMD` says.
 pub fn cpu_has_avx2_fma() -> bool {
     #[cfg(target_arch = "x86_64")]
@@ -217,9 +243,9 @@ unsafe fn matvec_avx<const G: usize>(data: &[f64], x: &[f64], out: &mut [f64]) {
     out.copy_from_slice(&buf[..out.len()]);
 }
 
-/// [`super::modal_run::run`]'s AVX2/FMA form: the state held in registers,
-/// rows that end early skipped past their last register; whether it ran
-/// (false: no AVX2/FMA, a shape it does not take — use the portable loop).
+/// [`super::modal_run::run`] on this processor's widest kernel: the
+/// AVX-512 one where [`has_avx512`], else the AVX2/FMA one where
+/// [`has_avx2_fma`]; whether one ran (false: use the portable loop).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn modal_run(
     st: &ModalStep,
@@ -232,9 +258,102 @@ pub(crate) fn modal_run(
     n_steps: usize,
     y: &mut [f64],
 ) -> bool {
+    (has_avx512() && modal_run_512(st, outs, zeta, s, ds, affine, n_out, n_steps, y))
+        || (has_avx2_fma() && modal_run_256(st, outs, zeta, s, ds, affine, n_out, n_steps, y))
+}
+
+/// [`super::modal_run::run`]'s AVX-512 form (whatever `BRIDGEBUMP_SIMD`
+/// says, so that tests can run each kernel): the state in registers of
+/// eight, two steps a pass on its critical path; whether it ran (false: no
+/// AVX-512F, or a shape it does not take).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn modal_run_512(
+    st: &ModalStep,
+    outs: &ModalOutputs,
+    zeta: &mut [f64],
+    s: &mut [f64],
+    ds: &[f64],
+    affine: AffineOutputs<'_>,
+    n_out: usize,
+    n_steps: usize,
+    y: &mut [f64],
+) -> bool {
     let np = zeta.len();
     #[cfg(target_arch = "x86_64")]
-    if has_avx2_fma()
+    if cpu_has_avx512()
+        && cpu_has_avx2_fma()
+        && np.is_multiple_of(4)
+        && np <= 32
+        && n_out <= MAX_AVX_OUTPUTS
+        && outs.np() == np
+        && y.len() >= n_steps * n_out + 8
+    {
+        macro_rules! kernel512 {
+            ($g:tt, $og:tt, $gs:tt, $full:tt) => {
+                // SAFETY: AVX-512F, AVX2 and FMA were detected;
+                // `modal_run_avx512` asserts every length it reads or
+                // writes, and the rows it skips past GS registers of eight
+                // are zero there (they are past GS4 registers of four,
+                // `short_rows`, and 8·GS ≥ 4·GS4).
+                unsafe {
+                    modal_run_avx512::<$g, $og, $gs, $full>(
+                        st,
+                        outs.rows(),
+                        zeta,
+                        s,
+                        ds,
+                        affine,
+                        n_out,
+                        n_steps,
+                        y,
+                    )
+                }
+            };
+        }
+        macro_rules! dispatch512 {
+            ($og:literal) => {
+                by_groups!(np.div_ceil(8), [1, 2, 3], 4, |G| kernel512!(G, $og, G, 0))
+            };
+        }
+        // The shapes of `modal_run_avx`'s list in registers of eight: the
+        // states 4·G4 padded to 8·⌈G4/2⌉, the short rows' 4·GS4 to 8·⌈GS4/2⌉.
+        match (n_out <= 4, outs.row_groups()) {
+            (true, (5, 3, 0b1000)) => kernel512!(3, 1, 2, 0b1000),
+            (true, (4, 2, 0b1000)) => kernel512!(2, 1, 1, 0b1000),
+            (true, (4, 2, 0b0100)) => kernel512!(2, 1, 1, 0b0100),
+            (true, (3, 1, 0b0100)) => kernel512!(2, 1, 1, 0b0100),
+            (true, (6, 2, 0b1100)) => kernel512!(3, 1, 1, 0b1100),
+            (true, (5, 1, 0b1100)) => kernel512!(3, 1, 1, 0b1100),
+            (false, (7, 3, 0b11000)) => kernel512!(4, 2, 2, 0b11000),
+            (false, (6, 2, 0b11000)) => kernel512!(3, 2, 1, 0b11000),
+            (true, _) => dispatch512!(1),
+            (false, _) => dispatch512!(2),
+        }
+        return true;
+    }
+    let _ = (st, outs, zeta, s, ds, affine, n_out, n_steps, y, np);
+    false
+}
+
+/// [`super::modal_run::run`]'s AVX2/FMA form (whatever `BRIDGEBUMP_SIMD`
+/// says): the state held in registers, rows that end early skipped past
+/// their last register; whether it ran (false: no AVX2/FMA, a shape it
+/// does not take).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn modal_run_256(
+    st: &ModalStep,
+    outs: &ModalOutputs,
+    zeta: &mut [f64],
+    s: &mut [f64],
+    ds: &[f64],
+    affine: AffineOutputs<'_>,
+    n_out: usize,
+    n_steps: usize,
+    y: &mut [f64],
+) -> bool {
+    let np = zeta.len();
+    #[cfg(target_arch = "x86_64")]
+    if cpu_has_avx2_fma()
         && np.is_multiple_of(4)
         && np <= 32
         && n_out <= MAX_AVX_OUTPUTS
@@ -401,6 +520,161 @@ unsafe fn modal_run_avx<const G: usize, const OG: usize, const GS: usize, const 
             _mm256_storeu_pd(s.as_mut_ptr().add(4 * g), sv[g]);
         }
     }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+#[allow(clippy::too_many_arguments)]
+/// [`modal_run_avx`] in registers of eight doubles: `G` registers of
+/// states (the 4·G4 states padded with zeros to 8·G), `OG` groups of 4
+/// outputs, the rows outside FULL using only the first `GS` registers.
+/// Each output's eight partial sums are folded to four (one extract, one
+/// add), then reduced four outputs together as in [`modal_run_avx`].
+///
+/// # Safety
+///
+/// The processor must have AVX-512F, AVX2 and FMA. Lengths are asserted;
+/// the rows outside FULL must be zero past 8·GS states, else their
+/// outputs lose those terms.
+unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, const FULL: u8>(
+    st: &ModalStep,
+    rows: &[f64],
+    zeta: &mut [f64],
+    s: &mut [f64],
+    ds: &[f64],
+    affine: AffineOutputs<'_>,
+    n_out: usize,
+    n_steps: usize,
+    y: &mut [f64],
+) {
+    use std::arch::x86_64::*;
+    let n = zeta.len();
+    assert!(n <= 8 * G && 8 * G <= 32);
+    assert!(n_out <= 4 * OG && rows.len() >= n * n_out && y.len() >= n_steps * n_out + 4 * OG);
+    assert!(
+        [st.alpha.len(), st.beta.len(), s.len(), ds.len()]
+            .iter()
+            .all(|&l| l >= n)
+    );
+    // The first n values of v, zero past them, to 32.
+    let padded = |v: &[f64]| -> [f64; 32] {
+        let mut p = [0.0; 32];
+        p[..n].copy_from_slice(&v[..n]);
+        p
+    };
+    let load = |p: &[f64; 32], g: usize| -> __m512d {
+        // SAFETY: 8g + 7 < 8G <= 32 (asserted).
+        unsafe { _mm512_loadu_pd(p.as_ptr().add(8 * g)) }
+    };
+    let (pa, pb, pd) = (padded(&st.alpha), padded(&st.beta), padded(ds));
+    let a: [__m512d; G] = std::array::from_fn(|g| load(&pa, g));
+    let b: [__m512d; G] = std::array::from_fn(|g| load(&pb, g));
+    let d: [__m512d; G] = std::array::from_fn(|g| load(&pd, g));
+    let (pz, ps) = (padded(zeta), padded(s));
+    let mut z: [__m512d; G] = std::array::from_fn(|g| load(&pz, g));
+    let mut sv: [__m512d; G] = std::array::from_fn(|g| load(&ps, g));
+    // Output rows, each padded to 8·G, and zero rows to 4·OG.
+    let c: [[[__m512d; G]; 4]; OG] = std::array::from_fn(|og| {
+        std::array::from_fn(|r| {
+            let row = og * 4 + r;
+            if row < n_out {
+                let p = padded(&rows[row * n..(row + 1) * n]);
+                std::array::from_fn(|g| load(&p, g))
+            } else {
+                [_mm512_setzero_pd(); G]
+            }
+        })
+    });
+    // The affine part, padded with zeros to 4·OG outputs.
+    let pad = |v: &[f64], og: usize| -> __m256d {
+        let lane = |r: usize| v.get(og * 4 + r).copied().filter(|_| og * 4 + r < n_out);
+        let l: [f64; 4] = std::array::from_fn(|r| lane(r).unwrap_or(0.0));
+        // SAFETY: l has 4 entries.
+        unsafe { _mm256_loadu_pd(l.as_ptr()) }
+    };
+    let oa: [__m256d; OG] = std::array::from_fn(|og| pad(affine.a, og));
+    let od: [__m256d; OG] = std::array::from_fn(|og| pad(affine.d, og));
+    let one = _mm256_set1_pd(1.0);
+    let mut jv = _mm256_set1_pd(affine.j0);
+    // Two steps at once on the critical path: z_{j+2} = A²z_j + w_j with
+    // w_j = (A + I)s_j + d, itself a ramp (w_{j+2} = w_j + 2(A + I)d);
+    // z_{j+1} = Az_j + s_j beside it, off the path (it only feeds outputs).
+    let swap = |v: __m512d| _mm512_permute_pd::<0b0101_0101>(v);
+    let a2: [__m512d; G] =
+        std::array::from_fn(|g| _mm512_fmadd_pd(a[g], a[g], _mm512_mul_pd(b[g], swap(b[g]))));
+    let b2: [__m512d; G] =
+        std::array::from_fn(|g| _mm512_mul_pd(b[g], _mm512_add_pd(a[g], swap(a[g]))));
+    let ap: [__m512d; G] = std::array::from_fn(|g| _mm512_add_pd(a[g], _mm512_set1_pd(1.0)));
+    let apply = |g: usize, m: &[__m512d; G], v: __m512d, plus: __m512d| {
+        _mm512_fmadd_pd(m[g], v, _mm512_fmadd_pd(b[g], swap(v), plus))
+    };
+    let mut w: [__m512d; G] = std::array::from_fn(|g| apply(g, &ap, sv[g], d[g]));
+    let dw: [__m512d; G] = std::array::from_fn(|g| {
+        let ad = apply(g, &ap, d[g], _mm512_setzero_pd());
+        _mm512_add_pd(ad, ad)
+    });
+    let d2: [__m512d; G] = std::array::from_fn(|g| _mm512_add_pd(d[g], d[g]));
+    let mut next: [__m512d; G] = z;
+    for j in 0..n_steps {
+        if j % 2 == 0 {
+            if j + 1 < n_steps {
+                for g in 0..G {
+                    let zs = swap(z[g]);
+                    next[g] = _mm512_fmadd_pd(a2[g], z[g], _mm512_fmadd_pd(b2[g], zs, w[g]));
+                    z[g] = _mm512_fmadd_pd(a[g], z[g], _mm512_fmadd_pd(b[g], zs, sv[g]));
+                    w[g] = _mm512_add_pd(w[g], dw[g]);
+                    sv[g] = _mm512_add_pd(sv[g], d2[g]);
+                }
+            } else {
+                // The last of an odd count: one step.
+                for g in 0..G {
+                    let zs = swap(z[g]);
+                    z[g] = _mm512_fmadd_pd(a[g], z[g], _mm512_fmadd_pd(b[g], zs, sv[g]));
+                    sv[g] = _mm512_add_pd(sv[g], d[g]);
+                }
+            }
+        } else {
+            z = next;
+        }
+        for (og, cg) in c.iter().enumerate() {
+            let dot = |r: usize| {
+                let row = og * 4 + r;
+                let groups = if row < 8 && FULL >> row & 1 == 1 {
+                    G
+                } else {
+                    GS
+                };
+                let mut acc = _mm512_mul_pd(cg[r][0], z[0]);
+                for g in 1..groups {
+                    acc = _mm512_fmadd_pd(cg[r][g], z[g], acc);
+                }
+                _mm256_add_pd(
+                    _mm512_castpd512_pd256(acc),
+                    _mm512_extractf64x4_pd::<1>(acc),
+                )
+            };
+            let (p0, p1, p2, p3) = (dot(0), dot(1), dot(2), dot(3));
+            let t0 = _mm256_hadd_pd(p0, p1);
+            let t1 = _mm256_hadd_pd(p2, p3);
+            let lo = _mm256_permute2f128_pd(t0, t1, 0x20);
+            let hi = _mm256_permute2f128_pd(t0, t1, 0x31);
+            let sum = _mm256_add_pd(_mm256_add_pd(lo, hi), _mm256_fmadd_pd(jv, od[og], oa[og]));
+            let at = j * n_out + og * 4;
+            // SAFETY: at + 4 <= n_steps·n_out + 4·OG <= y.len() (asserted).
+            unsafe { _mm256_storeu_pd(y.as_mut_ptr().add(at), sum) };
+        }
+        jv = _mm256_add_pd(jv, one);
+    }
+    let (mut pz, mut ps) = ([0.0; 32], [0.0; 32]);
+    for g in 0..G {
+        // SAFETY: 8g + 7 < 8G <= 32.
+        unsafe {
+            _mm512_storeu_pd(pz.as_mut_ptr().add(8 * g), z[g]);
+            _mm512_storeu_pd(ps.as_mut_ptr().add(8 * g), sv[g]);
+        }
+    }
+    zeta.copy_from_slice(&pz[..n]);
+    s[..n].copy_from_slice(&ps[..n]);
 }
 
 /// [`super::modal_run::filter_run`]'s AVX2/FMA form (up to 16 states in
