@@ -377,6 +377,98 @@ pub fn report_figures(r: &RunRecord, at: &str, u: System) -> Vec<Figure> {
     v
 }
 
+/// The modes table of a report.
+fn modes_table(modes: &[Mode]) -> String {
+    let mut modal = String::from(
+        "<table>\n<tr><th>damped frequency (Hz)</th><th>undamped frequency (Hz)</th><th>damping ratio</th><th>dominant coordinate</th><th>note</th></tr>\n",
+    );
+    for md in modes {
+        let (z, note) = match (md.damping_ratio, md.time_constant_s) {
+            (Some(z), _) => (format!("{z:.4}"), String::new()),
+            (None, Some(tc)) => ("—".into(), format!("overdamped, time constant {tc:.5} s")),
+            _ => ("—".into(), String::new()),
+        };
+        let damped = if md.overdamped {
+            "overdamped".to_string()
+        } else {
+            format!("{:.4}", md.damped_frequency_hz)
+        };
+        modal += &format!(
+            "<tr><td>{damped}</td><td>{:.4}</td><td>{}</td><td>{} ({})</td><td>{}</td></tr>\n",
+            md.undamped_frequency_hz,
+            z,
+            escape(&md.dominant_dof),
+            coordinate(&md.dominant_dof),
+            escape(&note)
+        );
+    }
+    modal += "</table>\n";
+    modal
+}
+
+/// The allowable section of a report (empty without criteria), forces in
+/// `us`'s units.
+fn allowable_section(allowable: Option<(&Criteria, &Allowable)>, us: System) -> String {
+    let (ff, fu) = us.scale(Quantity::Force);
+    match allowable {
+        None => String::new(),
+        Some((cr, a)) => {
+            let mut rows = vec![("criteria".to_string(), criteria_summary(cr))];
+            let (fz, zu) = us.scale(Quantity::Small);
+            if let Some(u) = a.allowable_step_m {
+                rows.push((format!("allowable step u ({zu})"), format!("{:.2}", u * fz)));
+            }
+            if let Some(t) = a.allowable_slope {
+                rows.push((
+                    "allowable slab slope θ".into(),
+                    format!("{t:.5} (1/{:.0})", 1.0 / t),
+                ));
+            }
+            if let Some(dh) = a.allowable_settlement_m {
+                rows.push((
+                    format!("allowable settlement Δh = θ·L' ({zu})"),
+                    format!("{:.2}", dh * fz),
+                ));
+            }
+            rows.push((
+                "governing criterion".into(),
+                governing_label(a.governing).into(),
+            ));
+            rows.push((
+                "MTVV at the allowable value (m/s²)".into(),
+                format!(
+                    "{:.4} at {:.3} Hz",
+                    a.metrics.mtvv_m_s2, a.metrics.frequency_hz
+                ),
+            ));
+            rows.push((
+                format!("F_max at the allowable value ({fu})"),
+                format!("{:.3}", a.metrics.max_tire_force_n * ff),
+            ));
+            rows.push((
+                "tire contact at the allowable value".into(),
+                a.metrics.contact_sentence(),
+            ));
+            rows.push((
+                "simulations".into(),
+                format!(
+                    "{} ({})",
+                    a.simulations,
+                    if a.method == crate::design::allowable::Method::Superposition {
+                        "superposition: the response is affine in the settlement"
+                    } else {
+                        "root finder on full simulations"
+                    }
+                ),
+            ));
+            format!(
+                "<h2>Allowable differential settlement</h2>\n{}",
+                table(&rows)
+            )
+        }
+    }
+}
+
 /// Renders the report page of `r` (the figures are of `figures`, the
 /// allowable case when one was solved), with its `modes` and, if given, the
 /// allowable answer under `criteria`, and `extra` (HTML sections, e.g. a
@@ -467,87 +559,8 @@ pub fn render(
             ));
         }
     }
-    let mut modal = String::from(
-        "<table>\n<tr><th>damped frequency (Hz)</th><th>undamped frequency (Hz)</th><th>damping ratio</th><th>dominant coordinate</th><th>note</th></tr>\n",
-    );
-    for md in modes {
-        let (z, note) = match (md.damping_ratio, md.time_constant_s) {
-            (Some(z), _) => (format!("{z:.4}"), String::new()),
-            (None, Some(tc)) => ("—".into(), format!("overdamped, time constant {tc:.5} s")),
-            _ => ("—".into(), String::new()),
-        };
-        let damped = if md.overdamped {
-            "overdamped".to_string()
-        } else {
-            format!("{:.4}", md.damped_frequency_hz)
-        };
-        modal += &format!(
-            "<tr><td>{damped}</td><td>{:.4}</td><td>{}</td><td>{} ({})</td><td>{}</td></tr>\n",
-            md.undamped_frequency_hz,
-            z,
-            escape(&md.dominant_dof),
-            coordinate(&md.dominant_dof),
-            escape(&note)
-        );
-    }
-    modal += "</table>\n";
-    let allow = match allowable {
-        None => String::new(),
-        Some((cr, a)) => {
-            let mut rows = vec![("criteria".to_string(), criteria_summary(cr))];
-            let (fz, zu) = us.scale(Quantity::Small);
-            if let Some(u) = a.allowable_step_m {
-                rows.push((format!("allowable step u ({zu})"), format!("{:.2}", u * fz)));
-            }
-            if let Some(t) = a.allowable_slope {
-                rows.push((
-                    "allowable slab slope θ".into(),
-                    format!("{t:.5} (1/{:.0})", 1.0 / t),
-                ));
-            }
-            if let Some(dh) = a.allowable_settlement_m {
-                rows.push((
-                    format!("allowable settlement Δh = θ·L' ({zu})"),
-                    format!("{:.2}", dh * fz),
-                ));
-            }
-            rows.push((
-                "governing criterion".into(),
-                governing_label(a.governing).into(),
-            ));
-            rows.push((
-                "MTVV at the allowable value (m/s²)".into(),
-                format!(
-                    "{:.4} at {:.3} Hz",
-                    a.metrics.mtvv_m_s2, a.metrics.frequency_hz
-                ),
-            ));
-            rows.push((
-                format!("F_max at the allowable value ({fu})"),
-                format!("{:.3}", a.metrics.max_tire_force_n * ff),
-            ));
-            rows.push((
-                "tire contact at the allowable value".into(),
-                a.metrics.contact_sentence(),
-            ));
-            rows.push((
-                "simulations".into(),
-                format!(
-                    "{} ({})",
-                    a.simulations,
-                    if a.method == crate::design::allowable::Method::Superposition {
-                        "superposition: the response is affine in the settlement"
-                    } else {
-                        "root finder on full simulations"
-                    }
-                ),
-            ));
-            format!(
-                "<h2>Allowable differential settlement</h2>\n{}",
-                table(&rows)
-            )
-        }
-    };
+    let modal = modes_table(modes);
+    let allow = allowable_section(allowable, us);
     let size = (860, 440);
     let at = if std::ptr::eq(r, figures) {
         String::new()
