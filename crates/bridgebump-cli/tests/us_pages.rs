@@ -36,9 +36,9 @@ fn assess_pages(units: &str) -> (String, String) {
     (page, index)
 }
 
-#[test]
-fn the_assess_page_and_index_follow_units() {
-    let v = json(&[
+/// The same assessment as JSON (SI).
+fn assess_json() -> serde_json::Value {
+    json(&[
         "assess",
         "--input",
         &example("bridge_end.erd"),
@@ -49,7 +49,12 @@ fn the_assess_page_and_index_follow_units() {
         "--speeds-kmh",
         "100",
         "--json",
-    ]);
+    ])
+}
+
+#[test]
+fn the_assess_page_and_index_follow_units() {
+    let v = assess_json();
     let remaining_m = v["joints"][0]["remaining_allowable_settlement_m"]
         .as_f64()
         .unwrap();
@@ -108,18 +113,7 @@ fn the_assess_page_and_index_follow_units() {
 /// largest force while the lighter front tire is loaded more in proportion.
 #[test]
 fn f_max_and_the_dynamic_load_factor_name_their_tires() {
-    let v = json(&[
-        "assess",
-        "--input",
-        &example("bridge_end.erd"),
-        "--joint",
-        "100",
-        "--direction",
-        "down",
-        "--speeds-kmh",
-        "100",
-        "--json",
-    ]);
+    let v = assess_json();
     let r = &v["joints"][0]["response"][0];
     assert_eq!(r["max_tire_force_tire"], "rear", "{r}");
     assert_eq!(r["dynamic_load_factor_tire"], "front", "{r}");

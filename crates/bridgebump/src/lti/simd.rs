@@ -262,6 +262,25 @@ pub(crate) fn modal_run(
         || (has_avx2_fma() && modal_run_256(st, outs, zeta, s, ds, affine, n_out, n_steps, y))
 }
 
+/// Whether the vectorised modal kernels take this block: a whole number
+/// of registers of four states, at most 32 states and
+/// [`MAX_AVX_OUTPUTS`] outputs, rows padded to the state, and the slack of
+/// one register of outputs past the last step in `y` (`y_len`).
+#[cfg(target_arch = "x86_64")]
+fn kernel_takes(
+    outs: &ModalOutputs,
+    np: usize,
+    n_out: usize,
+    n_steps: usize,
+    y_len: usize,
+) -> bool {
+    np.is_multiple_of(4)
+        && np <= 32
+        && n_out <= MAX_AVX_OUTPUTS
+        && outs.np() == np
+        && y_len >= n_steps * n_out + 8
+}
+
 /// [`super::modal_run::run`]'s AVX-512 form (whatever `BRIDGEBUMP_SIMD`
 /// says, so that tests can run each kernel): the state in registers of
 /// eight, two steps a pass on its critical path; whether it ran (false: no
@@ -280,14 +299,7 @@ pub(crate) fn modal_run_512(
 ) -> bool {
     let np = zeta.len();
     #[cfg(target_arch = "x86_64")]
-    if cpu_has_avx512()
-        && cpu_has_avx2_fma()
-        && np.is_multiple_of(4)
-        && np <= 32
-        && n_out <= MAX_AVX_OUTPUTS
-        && outs.np() == np
-        && y.len() >= n_steps * n_out + 8
-    {
+    if cpu_has_avx512() && cpu_has_avx2_fma() && kernel_takes(outs, np, n_out, n_steps, y.len()) {
         macro_rules! kernel512 {
             ($g:tt, $og:tt, $gs:tt, $full:tt) => {
                 // SAFETY: AVX-512F, AVX2 and FMA were detected;
@@ -353,13 +365,7 @@ pub(crate) fn modal_run_256(
 ) -> bool {
     let np = zeta.len();
     #[cfg(target_arch = "x86_64")]
-    if cpu_has_avx2_fma()
-        && np.is_multiple_of(4)
-        && np <= 32
-        && n_out <= MAX_AVX_OUTPUTS
-        && outs.np() == np
-        && y.len() >= n_steps * n_out + 8
-    {
+    if cpu_has_avx2_fma() && kernel_takes(outs, np, n_out, n_steps, y.len()) {
         // One call of the kernel: G registers of states, OG of outputs, the
         // rows outside FULL using only the first GS (GS = G, FULL = 0: all).
         macro_rules! kernel {
