@@ -123,9 +123,17 @@ fn modal_kernel_8000_steps(bencher: divan::Bencher) {
                 d: &d,
                 j0: 1.0,
             };
-            modal_run::run(
-                &md.step, &md.out_z, &mut zeta, &mut s, &ds, affine, 4, m, &mut y,
-            );
+            modal_run::run(modal_run::ModalRun {
+                st: &md.step,
+                outs: &md.out_z,
+                zeta: &mut zeta,
+                s: &mut s,
+                ds: &ds,
+                affine,
+                n_out: 4,
+                n_steps: m,
+                y: &mut y,
+            });
         }
         divan::black_box(y[5])
     });

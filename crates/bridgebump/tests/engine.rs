@@ -882,9 +882,17 @@ fn skipping_the_structural_zeros_changes_no_bit() {
                         d: &d,
                         j0: 5.0,
                     };
-                    bridgebump::lti::modal_run::run(
-                        &md.step, outs, &mut zeta, &mut s, &ds, affine, n_out, steps, &mut y,
-                    );
+                    bridgebump::lti::modal_run::run(bridgebump::lti::modal_run::ModalRun {
+                        st: &md.step,
+                        outs,
+                        zeta: &mut zeta,
+                        s: &mut s,
+                        ds: &ds,
+                        affine,
+                        n_out,
+                        n_steps: steps,
+                        y: &mut y,
+                    });
                     (y, zeta, s)
                 })
                 .collect();

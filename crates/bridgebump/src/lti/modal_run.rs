@@ -7,54 +7,58 @@
 use super::modal::{AffineOutputs, ModalOutputs, ModalStep};
 use super::simd;
 
-/// `n_steps` steps `ζ ← α⊙ζ + β⊙swap(ζ) + s`, `s ← s + ds` (the input term
-/// of the next step), with the state held in registers (AVX2), the
-/// outputs of step j (0-based) — the modal outputs plus `affine` — written
-/// to `y[j·n_out .. (j+1)·n_out]`. `zeta` and `s` are updated in place.
-#[allow(clippy::too_many_arguments)]
-pub fn run(
-    st: &ModalStep,
-    outs: &ModalOutputs,
-    zeta: &mut [f64],
-    s: &mut [f64],
-    ds: &[f64],
-    affine: AffineOutputs<'_>,
-    n_out: usize,
-    n_steps: usize,
-    y: &mut [f64],
-) {
-    assert!(y.len() >= n_steps * n_out);
-    assert!(affine.a.len() >= n_out && affine.d.len() >= n_out);
+/// One run of the modal recurrence (docs/model.md §3.2): `n_steps` steps
+/// `ζ ← α⊙ζ + β⊙swap(ζ) + s`, `s ← s + ds` (the input term of the next
+/// step), the outputs of step j (0-based) — the modal outputs `outs` plus
+/// `affine` — written to `y[j·n_out .. (j+1)·n_out]`; `zeta` and `s` are
+/// updated in place.
+pub struct ModalRun<'a> {
+    /// The recurrence's 2×2 blocks.
+    pub st: &'a ModalStep,
+    /// The output rows.
+    pub outs: &'a ModalOutputs,
+    /// The modal state ζ.
+    pub zeta: &'a mut [f64],
+    /// The input term of the next step.
+    pub s: &'a mut [f64],
+    /// Its increment per step.
+    pub ds: &'a [f64],
+    /// The outputs' affine part.
+    pub affine: AffineOutputs<'a>,
+    /// Outputs per step.
+    pub n_out: usize,
+    /// Steps.
+    pub n_steps: usize,
+    /// The outputs, `n_steps·n_out` of them (8 more let the SIMD kernels
+    /// store whole registers).
+    pub y: &'a mut [f64],
+}
+
+/// Runs `r` with the state held in registers (AVX-512 or AVX2 where the
+/// processor has them, else the portable loop).
+pub fn run(mut r: ModalRun<'_>) {
+    assert!(r.y.len() >= r.n_steps * r.n_out);
+    assert!(r.affine.a.len() >= r.n_out && r.affine.d.len() >= r.n_out);
     let _ftz = simd::FlushSubnormals::new();
-    if simd::modal_run(st, outs, zeta, s, ds, affine, n_out, n_steps, y) {
+    if simd::modal_run(&mut r) {
         return;
     }
-    run_portable(st, outs, zeta, s, ds, affine, n_out, n_steps, y);
+    run_portable(&mut r);
 }
 
 /// [`run`] without SIMD kernels: the reference they are tested against.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn run_portable(
-    st: &ModalStep,
-    outs: &ModalOutputs,
-    zeta: &mut [f64],
-    s: &mut [f64],
-    ds: &[f64],
-    affine: AffineOutputs<'_>,
-    n_out: usize,
-    n_steps: usize,
-    y: &mut [f64],
-) {
-    for j in 0..n_steps {
-        st.advance(zeta, s);
-        for (x, d) in s.iter_mut().zip(ds) {
+pub(crate) fn run_portable(r: &mut ModalRun<'_>) {
+    let n_out = r.n_out;
+    for j in 0..r.n_steps {
+        r.st.advance(r.zeta, r.s);
+        for (x, d) in r.s.iter_mut().zip(r.ds) {
             *x += *d;
         }
-        let yj = &mut y[j * n_out..(j + 1) * n_out];
-        outs.apply(zeta, yj);
-        let jj = affine.j0 + j as f64;
-        for (r, v) in yj.iter_mut().enumerate() {
-            *v += affine.a[r] + jj * affine.d[r];
+        let yj = &mut r.y[j * n_out..(j + 1) * n_out];
+        r.outs.apply(r.zeta, yj);
+        let jj = r.affine.j0 + j as f64;
+        for (k, v) in yj.iter_mut().enumerate() {
+            *v += r.affine.a[k] + jj * r.affine.d[k];
         }
     }
 }
@@ -135,17 +139,7 @@ mod tests {
             simd::cpu_has_avx2_fma(),
             "this x86-64 processor lacks AVX2/FMA"
         );
-        type Kernel = fn(
-            &ModalStep,
-            &ModalOutputs,
-            &mut [f64],
-            &mut [f64],
-            &[f64],
-            AffineOutputs<'_>,
-            usize,
-            usize,
-            &mut [f64],
-        ) -> bool;
+        type Kernel = fn(&mut ModalRun<'_>) -> bool;
         let mut kernels: Vec<(&str, Kernel)> = vec![("avx2", simd::modal_run_256)];
         if simd::cpu_has_avx512() {
             kernels.push(("avx512", simd::modal_run_512));
@@ -173,15 +167,20 @@ mod tests {
                             d: &d,
                             j0: 5.0,
                         };
+                        let mut r = ModalRun {
+                            st: &md.step,
+                            outs: &md.out_z,
+                            zeta: &mut zeta,
+                            s: &mut s,
+                            ds: &ds,
+                            affine,
+                            n_out,
+                            n_steps: steps,
+                            y: &mut y,
+                        };
                         match k {
-                            Some(k) => assert!(k(
-                                &md.step, &md.out_z, &mut zeta, &mut s, &ds, affine, n_out, steps,
-                                &mut y
-                            )),
-                            None => run_portable(
-                                &md.step, &md.out_z, &mut zeta, &mut s, &ds, affine, n_out, steps,
-                                &mut y,
-                            ),
+                            Some(k) => assert!(k(&mut r)),
+                            None => run_portable(&mut r),
                         }
                         y.truncate(steps * n_out);
                         [y, zeta, s]

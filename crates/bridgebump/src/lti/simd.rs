@@ -12,7 +12,10 @@
 
 #![allow(unsafe_code)]
 
-use super::modal::{AffineOutputs, ModalOutputs, ModalStep};
+#[cfg(target_arch = "x86_64")]
+use super::modal::ModalOutputs;
+use super::modal::ModalStep;
+use super::modal_run::ModalRun;
 
 /// The most outputs the vectorised kernel computes per step (rider
 /// acceleration, two tire forces, up to three filtered accelerations).
@@ -246,20 +249,8 @@ unsafe fn matvec_avx<const G: usize>(data: &[f64], x: &[f64], out: &mut [f64]) {
 /// [`super::modal_run::run`] on this processor's widest kernel: the
 /// AVX-512 one where [`has_avx512`], else the AVX2/FMA one where
 /// [`has_avx2_fma`]; whether one ran (false: use the portable loop).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn modal_run(
-    st: &ModalStep,
-    outs: &ModalOutputs,
-    zeta: &mut [f64],
-    s: &mut [f64],
-    ds: &[f64],
-    affine: AffineOutputs<'_>,
-    n_out: usize,
-    n_steps: usize,
-    y: &mut [f64],
-) -> bool {
-    (has_avx512() && modal_run_512(st, outs, zeta, s, ds, affine, n_out, n_steps, y))
-        || (has_avx2_fma() && modal_run_256(st, outs, zeta, s, ds, affine, n_out, n_steps, y))
+pub(crate) fn modal_run(r: &mut ModalRun<'_>) -> bool {
+    (has_avx512() && modal_run_512(r)) || (has_avx2_fma() && modal_run_256(r))
 }
 
 /// Whether the vectorised modal kernels take this block: a whole number
@@ -285,21 +276,13 @@ fn kernel_takes(
 /// says, so that tests can run each kernel): the state in registers of
 /// eight, two steps a pass on its critical path; whether it ran (false: no
 /// AVX-512F, or a shape it does not take).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn modal_run_512(
-    st: &ModalStep,
-    outs: &ModalOutputs,
-    zeta: &mut [f64],
-    s: &mut [f64],
-    ds: &[f64],
-    affine: AffineOutputs<'_>,
-    n_out: usize,
-    n_steps: usize,
-    y: &mut [f64],
-) -> bool {
-    let np = zeta.len();
+pub(crate) fn modal_run_512(r: &mut ModalRun<'_>) -> bool {
+    let np = r.zeta.len();
     #[cfg(target_arch = "x86_64")]
-    if cpu_has_avx512() && cpu_has_avx2_fma() && kernel_takes(outs, np, n_out, n_steps, y.len()) {
+    if cpu_has_avx512()
+        && cpu_has_avx2_fma()
+        && kernel_takes(r.outs, np, r.n_out, r.n_steps, r.y.len())
+    {
         macro_rules! kernel512 {
             ($g:tt, $og:tt, $gs:tt, $full:tt) => {
                 // SAFETY: AVX-512F, AVX2 and FMA were detected;
@@ -307,19 +290,7 @@ pub(crate) fn modal_run_512(
                 // writes, and the rows it skips past GS registers of eight
                 // are zero there (they are past GS4 registers of four,
                 // `short_rows`, and 8·GS ≥ 4·GS4).
-                unsafe {
-                    modal_run_avx512::<$g, $og, $gs, $full>(
-                        st,
-                        outs.rows(),
-                        zeta,
-                        s,
-                        ds,
-                        affine,
-                        n_out,
-                        n_steps,
-                        y,
-                    )
-                }
+                unsafe { modal_run_avx512::<$g, $og, $gs, $full>(r) }
             };
         }
         macro_rules! dispatch512 {
@@ -329,7 +300,7 @@ pub(crate) fn modal_run_512(
         }
         // The shapes of `modal_run_avx`'s list in registers of eight: the
         // states 4·G4 padded to 8·⌈G4/2⌉, the short rows' 4·GS4 to 8·⌈GS4/2⌉.
-        match (n_out <= 4, outs.row_groups()) {
+        match (r.n_out <= 4, r.outs.row_groups()) {
             (true, (5, 3, 0b1000)) => kernel512!(3, 1, 2, 0b1000),
             (true, (4, 2, 0b1000)) => kernel512!(2, 1, 1, 0b1000),
             (true, (4, 2, 0b0100)) => kernel512!(2, 1, 1, 0b0100),
@@ -343,7 +314,7 @@ pub(crate) fn modal_run_512(
         }
         return true;
     }
-    let _ = (st, outs, zeta, s, ds, affine, n_out, n_steps, y, np);
+    let _ = (r, np);
     false
 }
 
@@ -351,21 +322,10 @@ pub(crate) fn modal_run_512(
 /// says): the state held in registers, rows that end early skipped past
 /// their last register; whether it ran (false: no AVX2/FMA, a shape it
 /// does not take).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn modal_run_256(
-    st: &ModalStep,
-    outs: &ModalOutputs,
-    zeta: &mut [f64],
-    s: &mut [f64],
-    ds: &[f64],
-    affine: AffineOutputs<'_>,
-    n_out: usize,
-    n_steps: usize,
-    y: &mut [f64],
-) -> bool {
-    let np = zeta.len();
+pub(crate) fn modal_run_256(r: &mut ModalRun<'_>) -> bool {
+    let np = r.zeta.len();
     #[cfg(target_arch = "x86_64")]
-    if cpu_has_avx2_fma() && kernel_takes(outs, np, n_out, n_steps, y.len()) {
+    if cpu_has_avx2_fma() && kernel_takes(r.outs, np, r.n_out, r.n_steps, r.y.len()) {
         // One call of the kernel: G registers of states, OG of outputs, the
         // rows outside FULL using only the first GS (GS = G, FULL = 0: all).
         macro_rules! kernel {
@@ -373,19 +333,7 @@ pub(crate) fn modal_run_256(
                 // SAFETY: AVX2 and FMA were detected; `modal_run_avx` asserts
                 // every length it reads or writes, and the rows it skips past
                 // GS registers are zero there (found so by `short_rows`).
-                unsafe {
-                    modal_run_avx::<$g, $og, $gs, $full>(
-                        st,
-                        outs.rows(),
-                        zeta,
-                        s,
-                        ds,
-                        affine,
-                        n_out,
-                        n_steps,
-                        y,
-                    )
-                }
+                unsafe { modal_run_avx::<$g, $og, $gs, $full>(r) }
             };
         }
         // Rows of the leading states of a cascade alone (the rider and the
@@ -403,7 +351,7 @@ pub(crate) fn modal_run_256(
         }
         // The shapes of the vehicles with Wk (and Wf): five-dof, half-car,
         // three-dof, quarter-car.
-        match (n_out <= 4, outs.row_groups()) {
+        match (r.n_out <= 4, r.outs.row_groups()) {
             (true, (5, 3, 0b1000)) => short!(5, 1, 3, 0b1000),
             (true, (4, 2, 0b1000)) => short!(4, 1, 2, 0b1000),
             (true, (4, 2, 0b0100)) => short!(4, 1, 2, 0b0100),
@@ -417,13 +365,12 @@ pub(crate) fn modal_run_256(
         }
         return true;
     }
-    let _ = (st, outs, zeta, s, ds, affine, n_out, n_steps, y, np);
+    let _ = (r, np);
     false
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-#[allow(clippy::too_many_arguments)]
 /// `G` groups of 4 states, `OG` groups of 4 outputs: the outputs of a step
 /// are 4·OG dot products reduced together (two horizontal adds and a lane
 /// swap per group of four) instead of one horizontal sum each.
@@ -434,17 +381,12 @@ pub(crate) fn modal_run_256(
 /// outside FULL must be zero past GS groups (`short_rows` finds them so),
 /// else their outputs lose those terms.
 unsafe fn modal_run_avx<const G: usize, const OG: usize, const GS: usize, const FULL: u8>(
-    st: &ModalStep,
-    rows: &[f64],
-    zeta: &mut [f64],
-    s: &mut [f64],
-    ds: &[f64],
-    affine: AffineOutputs<'_>,
-    n_out: usize,
-    n_steps: usize,
-    y: &mut [f64],
+    r: &mut ModalRun<'_>,
 ) {
     use std::arch::x86_64::*;
+    let (st, rows, ds, affine) = (r.st, r.outs.rows(), r.ds, r.affine);
+    let (n_out, n_steps) = (r.n_out, r.n_steps);
+    let (zeta, s, y) = (&mut *r.zeta, &mut *r.s, &mut *r.y);
     let n = 4 * G;
     assert!(n_out <= 4 * OG && rows.len() >= n * n_out && y.len() >= n_steps * n_out + 4 * OG);
     assert!(
@@ -530,7 +472,6 @@ unsafe fn modal_run_avx<const G: usize, const OG: usize, const GS: usize, const 
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-#[allow(clippy::too_many_arguments)]
 /// [`modal_run_avx`] in registers of eight doubles: `G` registers of
 /// states (the 4·G4 states padded with zeros to 8·G), `OG` groups of 4
 /// outputs, the rows outside FULL using only the first `GS` registers.
@@ -543,17 +484,12 @@ unsafe fn modal_run_avx<const G: usize, const OG: usize, const GS: usize, const 
 /// the rows outside FULL must be zero past 8·GS states, else their
 /// outputs lose those terms.
 unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, const FULL: u8>(
-    st: &ModalStep,
-    rows: &[f64],
-    zeta: &mut [f64],
-    s: &mut [f64],
-    ds: &[f64],
-    affine: AffineOutputs<'_>,
-    n_out: usize,
-    n_steps: usize,
-    y: &mut [f64],
+    r: &mut ModalRun<'_>,
 ) {
     use std::arch::x86_64::*;
+    let (st, rows, ds, affine) = (r.st, r.outs.rows(), r.ds, r.affine);
+    let (n_out, n_steps) = (r.n_out, r.n_steps);
+    let (zeta, s, y) = (&mut *r.zeta, &mut *r.s, &mut *r.y);
     let n = zeta.len();
     assert!(n <= 8 * G && 8 * G <= 32);
     assert!(n_out <= 4 * OG && rows.len() >= n * n_out && y.len() >= n_steps * n_out + 4 * OG);

@@ -33,21 +33,21 @@ impl Crossing<'_> {
         while done < n_block {
             let m = (n_block - done).min(BLOCK);
             let s = &mut self.modal;
-            crate::lti::modal_run::run(
-                &md.step,
-                &md.out_z,
-                &mut s.zeta,
-                &mut s.sj[..np],
-                &s.ds,
-                modal::AffineOutputs {
+            crate::lti::modal_run::run(crate::lti::modal_run::ModalRun {
+                st: &md.step,
+                outs: &md.out_z,
+                zeta: &mut s.zeta,
+                s: &mut s.sj[..np],
+                ds: &s.ds,
+                affine: modal::AffineOutputs {
                     a: &s.o_a,
                     d: &s.d_o,
                     j0: (done + 1) as f64,
                 },
                 n_out,
-                m,
-                &mut s.ybuf,
-            );
+                n_steps: m,
+                y: &mut s.ybuf,
+            });
             let jj = (done + 1) as f64;
             for i in 0..nt {
                 s.xi_k[i] = s.road_a[i] + jj * dt * self.rate[i];
