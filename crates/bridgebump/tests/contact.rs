@@ -4,6 +4,8 @@
 //! `M q̈ + C_s q̇ + K_s q = Σ a_i (F_i − P_i)`, `F_i = max(0, F_lin,i)` — not
 //! the solver's state space, modal form or exponentials.
 
+mod common;
+
 use bridgebump::comfort::{Averaging, MetricsAccumulator, Weighting};
 use bridgebump::profile::{Direction, Profile};
 use bridgebump::ride::{ComfortOptions, Evaluator};
@@ -48,14 +50,14 @@ fn truck(kind: VehicleKind) -> Multibody {
 }
 
 fn drive(profile: &Profile, lead_m: f64, duration_s: f64, contact: TireContact) -> Drive {
-    Drive {
-        travel: profile.travel(Direction::Down),
-        speed_m_s: 33.33,
-        lead_in_m: lead_m,
-        duration_s: Some(duration_s),
-        step_impulse: StepImpulse::Include,
-        tire_contact: contact,
-    }
+    common::drive(
+        profile,
+        Direction::Down,
+        33.33,
+        lead_m,
+        Some(duration_s),
+        contact,
+    )
 }
 
 fn solver_trace(mb: &Multibody, d: &Drive, dt: f64) -> Trace {
@@ -879,14 +881,7 @@ fn rolling_circle_forces_follow_the_arc() {
         (0.05, Direction::Up),
     ] {
         let road = Envelope::RollingCircle { radius_m: r }.apply(&Profile::step(step_m, 0.0));
-        let d = |contact| Drive {
-            travel: road.travel(dir),
-            speed_m_s: v,
-            lead_in_m: 0.5,
-            duration_s: Some(duration),
-            step_impulse: StepImpulse::Include,
-            tire_contact: contact,
-        };
+        let d = |contact| common::drive(&road, dir, v, 0.5, Some(duration), contact);
         let linear = solver_trace(&mb, &d(TireContact::Linear), dt);
         let model = Model::new(mb.clone(), Roadway::default(), dt).unwrap();
         let mut ev = Evaluator::new(model, ComfortOptions::default()).unwrap();

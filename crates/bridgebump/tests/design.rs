@@ -1,5 +1,7 @@
 //! Allowable-settlement search and sweeps.
 
+mod common;
+
 use bridgebump::design::allowable::dynamic_load_factor;
 use bridgebump::design::{
     Criteria, Governing, Grid, LimitCurve, MtvvLimit, Outcome, SearchOptions, Task, allowable,
@@ -493,7 +495,7 @@ fn superposition_equals_the_full_search() {
 fn a_search_seeded_by_superposition_finds_the_same_root() {
     use bridgebump::design::allowable::{Family, solve as solve_family};
     use bridgebump::profile::{Direction, Profile};
-    use bridgebump::solver::{Drive, StepImpulse, TireContact};
+
     let case = Scenario::default().resolve().unwrap();
     let drive_at = |x: f64| {
         let pts = [
@@ -504,14 +506,14 @@ fn a_search_seeded_by_superposition_finds_the_same_root() {
             (150.0, -x),
         ];
         let profile = Profile::from_points(&pts, "test").unwrap();
-        Drive {
-            travel: profile.travel(Direction::Down),
-            speed_m_s: 27.78,
-            lead_in_m: 10.0,
-            duration_s: None,
-            step_impulse: StepImpulse::Include,
-            tire_contact: TireContact::Unilateral,
-        }
+        common::drive(
+            &profile,
+            Direction::Down,
+            27.78,
+            10.0,
+            None,
+            bridgebump::solver::TireContact::Unilateral,
+        )
     };
     let family = Family {
         drive_at: &drive_at,

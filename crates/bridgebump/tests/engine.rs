@@ -2,10 +2,10 @@
 //! matrices written out literally, and a fixed-step RK4 integration of the
 //! paper's eqs. (1)–(5) written out literally.
 
+mod common;
+
 use bridgebump::profile::{Direction, Profile};
-use bridgebump::solver::{
-    Compliance, Drive, Model, Roadway, StateSpace, StepImpulse, forced_response,
-};
+use bridgebump::solver::{Compliance, Model, Roadway, StateSpace, forced_response};
 use bridgebump::vehicle::{Contact, Multibody, VehicleKind, VehicleParams};
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -383,14 +383,14 @@ fn check_against_rk4(profile: Profile, duration: f64, roadway: Option<(f64, bool
         },
     };
     let model = Model::new(Multibody::preset(VehicleKind::FiveDof, &p), rw, dt).unwrap();
-    let drive = Drive {
-        travel: profile.travel(Direction::Down),
-        speed_m_s: v,
-        lead_in_m: 0.0,
-        duration_s: Some(duration),
-        step_impulse: StepImpulse::Include,
-        tire_contact: bridgebump::solver::TireContact::Linear,
-    };
+    let drive = common::drive(
+        &profile,
+        Direction::Down,
+        v,
+        0.0,
+        Some(duration),
+        bridgebump::solver::TireContact::Linear,
+    );
     let resp = forced_response(&model, &drive).unwrap();
     let n = resp.time_s.len();
     let rk = rk4_reference(&p, &profile, v, dt, n, 40, roadway);
@@ -437,14 +437,14 @@ fn run(
     roadway: Roadway,
 ) -> bridgebump::solver::TimeResponse {
     let model = Model::new(Multibody::preset(kind, p), roadway, 1e-3).unwrap();
-    let drive = Drive {
-        travel: profile.travel(dir),
-        speed_m_s: 20.0,
-        lead_in_m: 0.0,
-        duration_s: Some(4.0),
-        step_impulse: StepImpulse::Include,
-        tire_contact: bridgebump::solver::TireContact::Linear,
-    };
+    let drive = common::drive(
+        profile,
+        dir,
+        20.0,
+        0.0,
+        Some(4.0),
+        bridgebump::solver::TireContact::Linear,
+    );
     forced_response(&model, &drive).unwrap()
 }
 
@@ -455,14 +455,14 @@ fn static_equilibrium_at_rest() {
     let p = VehicleParams::paper_truck();
     for kind in VehicleKind::ALL {
         let model = Model::new(Multibody::preset(kind, &p), Roadway::default(), 1e-3).unwrap();
-        let drive = Drive {
-            travel: Profile::step(0.0, 0.0).travel(Direction::Down),
-            speed_m_s: 10.0,
-            lead_in_m: 100.0,
-            duration_s: Some(2.0),
-            step_impulse: StepImpulse::Include,
-            tire_contact: bridgebump::solver::TireContact::Linear,
-        };
+        let drive = common::drive(
+            &Profile::step(0.0, 0.0),
+            Direction::Down,
+            10.0,
+            100.0,
+            Some(2.0),
+            bridgebump::solver::TireContact::Linear,
+        );
         let r = forced_response(&model, &drive).unwrap();
         let loads = p.static_loads_n(kind);
         for (i, t) in ["front", "rear"].iter().enumerate().take(loads.len()) {
@@ -660,14 +660,14 @@ fn modal_stepping_equals_dense_stepping() {
                     modal_used += (0..(1 << model.n_tires()))
                         .filter(|&m| model.config(m).modal.is_some())
                         .count();
-                    let drive = Drive {
-                        travel: profile.travel(dir),
-                        speed_m_s: 25.0,
-                        lead_in_m: 1.3,
-                        duration_s: Some(3.0),
-                        step_impulse: StepImpulse::Include,
-                        tire_contact: bridgebump::solver::TireContact::Linear,
-                    };
+                    let drive = common::drive(
+                        &profile,
+                        dir,
+                        25.0,
+                        1.3,
+                        Some(3.0),
+                        bridgebump::solver::TireContact::Linear,
+                    );
                     let mut a = Outs {
                         dense: true,
                         v: Vec::new(),
@@ -707,14 +707,7 @@ proptest::proptest! {
         let kind = VehicleKind::ALL[kind];
         let p = VehicleParams::paper_truck();
         let model = Model::new(Multibody::preset(kind, &p), Roadway::default(), 1e-3).unwrap();
-        let drive = |step: f64| Drive {
-            travel: Profile::step(step, 0.0).travel(Direction::Down),
-            speed_m_s: speed,
-            lead_in_m: lead,
-            duration_s: Some(2.0),
-            step_impulse: StepImpulse::Include,
-            tire_contact: bridgebump::solver::TireContact::Linear,
-        };
+        let drive = |step: f64| common::drive(&Profile::step(step, 0.0), Direction::Down, speed, lead, Some(2.0), bridgebump::solver::TireContact::Linear);
         let a = forced_response(&model, &drive(u)).unwrap();
         let b = forced_response(&model, &drive(2.5 * u)).unwrap();
         let (ra, rb) = (a.get("rider_acc_m_s2").unwrap(), b.get("rider_acc_m_s2").unwrap());
@@ -817,14 +810,14 @@ fn compliant_pavement_matches_an_independent_integration() {
             dt,
         )
         .unwrap();
-        let drive = Drive {
-            travel: Profile::step(u, 0.0).travel(Direction::Down),
-            speed_m_s: v,
-            lead_in_m: 0.0,
-            duration_s: Some(2.0),
-            step_impulse: StepImpulse::Include,
-            tire_contact: bridgebump::solver::TireContact::Linear,
-        };
+        let drive = common::drive(
+            &Profile::step(u, 0.0),
+            Direction::Down,
+            v,
+            0.0,
+            Some(2.0),
+            bridgebump::solver::TireContact::Linear,
+        );
         let r = forced_response(&model, &drive).unwrap();
         let n = r.time_s.len();
         let (acc, force) = quarter_car_compliant_rk4(u, k, c_road, dt, n);

@@ -6,10 +6,12 @@
 //!
 //! `BRIDGEBUMP_FUZZ_SECONDS=600 cargo test --release --test fuzz -- --nocapture`
 
+mod common;
+
 use bridgebump::comfort::{Analyser, ComfortOptions, record::parse_record};
 use bridgebump::profile::{Direction, Profile};
 use bridgebump::scenario::Scenario;
-use bridgebump::solver::{Drive, Model, Roadway, StepImpulse, simulate};
+use bridgebump::solver::{Model, Roadway, simulate};
 use bridgebump::vehicle::{Multibody, VehicleKind, VehicleParams};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
@@ -72,14 +74,14 @@ fn drive_over(profile: &Profile) {
     )
     .unwrap();
     for dir in [Direction::Down, Direction::Up] {
-        let d = Drive {
-            travel: profile.travel(dir),
-            speed_m_s: 20.0,
-            lead_in_m: 0.5,
-            duration_s: Some(0.5),
-            step_impulse: StepImpulse::Include,
-            tire_contact: bridgebump::solver::TireContact::Linear,
-        };
+        let d = common::drive(
+            profile,
+            dir,
+            20.0,
+            0.5,
+            Some(0.5),
+            bridgebump::solver::TireContact::Linear,
+        );
         let mut rec = Vec::new();
         let _ = simulate(&model, &d, &mut Rec(&mut rec));
     }

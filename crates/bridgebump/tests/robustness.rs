@@ -4,21 +4,23 @@
 //! pitch equation), and the decoupling of a symmetric half-car into two
 //! quarter cars.
 
+mod common;
+
 use bridgebump::comfort::{Analyser, ComfortOptions};
 use bridgebump::profile::{Direction, Profile};
 use bridgebump::ride::Evaluator;
-use bridgebump::solver::{Drive, Model, Observer, Roadway, Sample, StepImpulse, forced_response};
+use bridgebump::solver::{Drive, Model, Observer, Roadway, Sample, forced_response};
 use bridgebump::vehicle::{Multibody, VehicleKind, VehicleParams};
 
 fn drive(profile: &Profile, speed: f64, lead: f64, duration: f64) -> Drive {
-    Drive {
-        travel: profile.travel(Direction::Down),
-        speed_m_s: speed,
-        lead_in_m: lead,
-        duration_s: Some(duration),
-        step_impulse: StepImpulse::Include,
-        tire_contact: bridgebump::solver::TireContact::Linear,
-    }
+    common::drive(
+        profile,
+        Direction::Down,
+        speed,
+        lead,
+        Some(duration),
+        bridgebump::solver::TireContact::Linear,
+    )
 }
 
 fn evaluate(kind: VehicleKind, p: &VehicleParams, d: &Drive) -> bridgebump::ride::RunMetrics {
@@ -184,14 +186,14 @@ fn exact_weighting_does_not_alias_a_stiff_seat_point() {
         ..Roadway::default()
     };
     let profile = Profile::slab(0.00191, 11.504, 0.0);
-    let d = Drive {
-        travel: profile.travel(Direction::Up),
-        speed_m_s: 10.239,
-        lead_in_m: 0.0,
-        duration_s: Some(6.0),
-        step_impulse: StepImpulse::Include,
-        tire_contact: bridgebump::solver::TireContact::Linear,
-    };
+    let d = common::drive(
+        &profile,
+        Direction::Up,
+        10.239,
+        0.0,
+        Some(6.0),
+        bridgebump::solver::TireContact::Linear,
+    );
     let model = Model::new(Multibody::preset(VehicleKind::HalfCar, &p), roadway, 1e-3).unwrap();
     let mut ev = Evaluator::new(model, ComfortOptions::default()).unwrap();
     let exact = ev.evaluate(&d).unwrap();
@@ -253,13 +255,15 @@ fn largest_tire_force_after_a_jump_does_not_depend_on_the_lead_in() {
     // Reference: the largest force of a 10 µs record.
     let p = VehicleParams::paper_truck();
     let profile = Profile::step(0.02, 0.0);
-    let up = |lead: f64| Drive {
-        travel: profile.travel(Direction::Up),
-        speed_m_s: 25.0,
-        lead_in_m: lead,
-        duration_s: Some(3.0),
-        step_impulse: StepImpulse::Include,
-        tire_contact: bridgebump::solver::TireContact::Linear,
+    let up = |lead: f64| {
+        common::drive(
+            &profile,
+            Direction::Up,
+            25.0,
+            lead,
+            Some(3.0),
+            bridgebump::solver::TireContact::Linear,
+        )
     };
     let fine = {
         let model = Model::new(
@@ -391,14 +395,14 @@ fn largest_tire_force_between_samples_is_refined() {
     p.c2 = 0.0;
     p.c3 = 0.0;
     let profile = Profile::slab(0.04, 2.0, 0.0);
-    let d = Drive {
-        travel: profile.travel(Direction::Up),
-        speed_m_s: 30.0,
-        lead_in_m: 0.3,
-        duration_s: Some(0.5),
-        step_impulse: StepImpulse::Include,
-        tire_contact: bridgebump::solver::TireContact::Linear,
-    };
+    let d = common::drive(
+        &profile,
+        Direction::Up,
+        30.0,
+        0.3,
+        Some(0.5),
+        bridgebump::solver::TireContact::Linear,
+    );
     let record_max = |dt: f64| {
         let model = Model::new(
             Multibody::preset(VehicleKind::QuarterCar, &p),
