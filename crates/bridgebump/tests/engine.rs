@@ -932,3 +932,79 @@ fn the_front_wheel_is_at_the_joint_when_it_crosses_the_step() {
         assert!((on - want).abs() < 1e-9, "{dir}: {on}");
     }
 }
+
+/// Every kernel of `modal_run::run` the processor has against the portable loop,
+/// on every vehicle's modal basis with Wk (and Wf), arbitrary states
+/// and inputs, step counts odd and even (the AVX-512 kernel takes two
+/// steps a pass): the outputs and the final state agree to 1e-12 of
+/// their size. The AVX2 kernel must be there on x86-64 (the test
+/// fails otherwise); the AVX-512 one is checked where the processor
+/// has it (`cpu_has_avx512`).
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn each_kernel_is_the_portable_recurrence() {
+    use bridgebump::lti::modal_run::{ModalKernel, ModalRun, run_with};
+    use bridgebump::lti::simd;
+    assert!(
+        simd::cpu_has_avx2_fma(),
+        "this x86-64 processor lacks AVX2/FMA"
+    );
+    let mut kernels = vec![ModalKernel::Avx2];
+    if simd::cpu_has_avx512() {
+        kernels.push(ModalKernel::Avx512);
+    }
+    for vehicle in ["five-dof", "half-car", "three-dof", "quarter-car"] {
+        for msdv in [false, true] {
+            let sc = bridgebump::scenario::Scenario {
+                vehicle: Some(vehicle.into()),
+                ..bridgebump::paper::case_two_slab()
+            };
+            let ev = sc.resolve().unwrap().evaluator(msdv).unwrap();
+            let md = ev.model.config(0).modal.as_ref().expect("a modal basis");
+            let (np, n_out) = (md.basis.np, md.out_z.n_outputs());
+            let wave = |k: usize, f: f64| -> Vec<f64> {
+                (0..np).map(|i| ((i + k) as f64 * f).sin()).collect()
+            };
+            let a: Vec<f64> = (0..n_out).map(|r| 0.3 - r as f64).collect();
+            let d: Vec<f64> = (0..n_out).map(|r| 1e-3 * (r as f64 - 1.5)).collect();
+            for steps in [1, 2, 3, 8, 255, 301] {
+                let one = |k: ModalKernel| {
+                    let (mut zeta, mut s, ds) = (wave(1, 0.7), wave(2, 1.3), wave(3, 0.1));
+                    let mut y = vec![0.0; steps * n_out + 8];
+                    let affine = bridgebump::lti::modal::AffineOutputs {
+                        a: &a,
+                        d: &d,
+                        j0: 5.0,
+                    };
+                    let r = ModalRun {
+                        st: &md.step,
+                        outs: &md.out_z,
+                        zeta: &mut zeta,
+                        s: &mut s,
+                        ds: &ds,
+                        affine,
+                        n_out,
+                        n_steps: steps,
+                        y: &mut y,
+                    };
+                    assert!(run_with(k, r), "{k:?} did not run");
+                    y.truncate(steps * n_out);
+                    [y, zeta, s]
+                };
+                let want = one(ModalKernel::Portable);
+                for &k in &kernels {
+                    let got = one(k);
+                    for (g, w) in got.iter().zip(&want) {
+                        let size = w.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+                        for (i, (p, q)) in g.iter().zip(w).enumerate() {
+                            assert!(
+                                (p - q).abs() <= 1e-12 * size,
+                                "{vehicle} {msdv} {k:?} {steps} steps, [{i}]: {p} vs {q}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

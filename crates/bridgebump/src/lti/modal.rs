@@ -526,6 +526,33 @@ pub struct AffineOutputs<'a> {
     pub j0: f64,
 }
 
+/// One run of the modal recurrence (docs/model.md §3.2): `n_steps` steps
+/// `ζ ← α⊙ζ + β⊙swap(ζ) + s`, `s ← s + ds` (the input term of the next
+/// step), the outputs of step j (0-based) — the modal outputs `outs` plus
+/// `affine` — written to `y[j·n_out .. (j+1)·n_out]`; `zeta` and `s` are
+/// updated in place.
+pub struct ModalRun<'a> {
+    /// The recurrence's 2×2 blocks.
+    pub st: &'a ModalStep,
+    /// The output rows.
+    pub outs: &'a ModalOutputs,
+    /// The modal state ζ.
+    pub zeta: &'a mut [f64],
+    /// The input term of the next step.
+    pub s: &'a mut [f64],
+    /// Its increment per step.
+    pub ds: &'a [f64],
+    /// The outputs' affine part.
+    pub affine: AffineOutputs<'a>,
+    /// Outputs per step.
+    pub n_out: usize,
+    /// Steps.
+    pub n_steps: usize,
+    /// The outputs, `n_steps·n_out` of them (8 more let the SIMD kernels
+    /// store whole registers).
+    pub y: &'a mut [f64],
+}
+
 /// `(G, GS, FULL)` of output rows (`n_out` rows of `np` coefficients): G
 /// registers of 4 states; the rows in the bit mask FULL need all of them,
 /// the others only the first GS (their coefficients past are exact zeros);

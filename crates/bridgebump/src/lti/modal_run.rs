@@ -4,35 +4,9 @@
 //! kernel in [`super::simd`] where the processor has one, with the scalar
 //! form here as the fallback and the reference.
 
-use super::modal::{AffineOutputs, ModalOutputs, ModalStep};
+pub use super::modal::ModalRun;
+use super::modal::ModalStep;
 use super::simd;
-
-/// One run of the modal recurrence (docs/model.md §3.2): `n_steps` steps
-/// `ζ ← α⊙ζ + β⊙swap(ζ) + s`, `s ← s + ds` (the input term of the next
-/// step), the outputs of step j (0-based) — the modal outputs `outs` plus
-/// `affine` — written to `y[j·n_out .. (j+1)·n_out]`; `zeta` and `s` are
-/// updated in place.
-pub struct ModalRun<'a> {
-    /// The recurrence's 2×2 blocks.
-    pub st: &'a ModalStep,
-    /// The output rows.
-    pub outs: &'a ModalOutputs,
-    /// The modal state ζ.
-    pub zeta: &'a mut [f64],
-    /// The input term of the next step.
-    pub s: &'a mut [f64],
-    /// Its increment per step.
-    pub ds: &'a [f64],
-    /// The outputs' affine part.
-    pub affine: AffineOutputs<'a>,
-    /// Outputs per step.
-    pub n_out: usize,
-    /// Steps.
-    pub n_steps: usize,
-    /// The outputs, `n_steps·n_out` of them (8 more let the SIMD kernels
-    /// store whole registers).
-    pub y: &'a mut [f64],
-}
 
 /// Runs `r` with the state held in registers (AVX-512 or AVX2 where the
 /// processor has them, else the portable loop).
@@ -46,8 +20,37 @@ pub fn run(mut r: ModalRun<'_>) {
     run_portable(&mut r);
 }
 
+/// An implementation of [`run`]: the portable loop or one of the SIMD
+/// kernels (tests and benchmarks compare them).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModalKernel {
+    /// The scalar loop, on any processor.
+    Portable,
+    /// The AVX2/FMA kernel (x86-64 with AVX2 and FMA).
+    Avx2,
+    /// The AVX-512 kernel (x86-64 with AVX-512F).
+    Avx512,
+}
+
+/// Runs `r` with `kernel`, whatever `BRIDGEBUMP_SIMD` says; whether it ran
+/// (false: the processor lacks the kernel, or the kernel does not take the
+/// block's shape; nothing was written).
+pub fn run_with(kernel: ModalKernel, mut r: ModalRun<'_>) -> bool {
+    assert!(r.y.len() >= r.n_steps * r.n_out);
+    assert!(r.affine.a.len() >= r.n_out && r.affine.d.len() >= r.n_out);
+    let _ftz = simd::FlushSubnormals::new();
+    match kernel {
+        ModalKernel::Portable => {
+            run_portable(&mut r);
+            true
+        }
+        ModalKernel::Avx2 => simd::modal_run_256(&mut r),
+        ModalKernel::Avx512 => simd::modal_run_512(&mut r),
+    }
+}
+
 /// [`run`] without SIMD kernels: the reference they are tested against.
-pub(crate) fn run_portable(r: &mut ModalRun<'_>) {
+fn run_portable(r: &mut ModalRun<'_>) {
     let n_out = r.n_out;
     for j in 0..r.n_steps {
         r.st.advance(r.zeta, r.s);
@@ -120,86 +123,4 @@ pub fn filter_step(
         y += c[p] * zeta[p] + c[p + 1] * zeta[p + 1];
     }
     y
-}
-
-#[cfg(all(test, target_arch = "x86_64"))]
-mod tests {
-    use super::*;
-
-    /// Every kernel of [`run`] the processor has against the portable loop,
-    /// on every vehicle's modal basis with Wk (and Wf), arbitrary states
-    /// and inputs, step counts odd and even (the AVX-512 kernel takes two
-    /// steps a pass): the outputs and the final state agree to 1e-12 of
-    /// their size. The AVX2 kernel must be there on x86-64 (the test
-    /// fails otherwise); the AVX-512 one is checked where the processor
-    /// has it (`cpu_has_avx512`).
-    #[test]
-    fn each_kernel_is_the_portable_recurrence() {
-        assert!(
-            simd::cpu_has_avx2_fma(),
-            "this x86-64 processor lacks AVX2/FMA"
-        );
-        type Kernel = fn(&mut ModalRun<'_>) -> bool;
-        let mut kernels: Vec<(&str, Kernel)> = vec![("avx2", simd::modal_run_256)];
-        if simd::cpu_has_avx512() {
-            kernels.push(("avx512", simd::modal_run_512));
-        }
-        for vehicle in ["five-dof", "half-car", "three-dof", "quarter-car"] {
-            for msdv in [false, true] {
-                let sc = crate::scenario::Scenario {
-                    vehicle: Some(vehicle.into()),
-                    ..crate::paper::case_two_slab()
-                };
-                let ev = sc.resolve().unwrap().evaluator(msdv).unwrap();
-                let md = ev.model.config(0).modal.as_ref().expect("a modal basis");
-                let (np, n_out) = (md.basis.np, md.out_z.n_outputs());
-                let wave = |k: usize, f: f64| -> Vec<f64> {
-                    (0..np).map(|i| ((i + k) as f64 * f).sin()).collect()
-                };
-                let a: Vec<f64> = (0..n_out).map(|r| 0.3 - r as f64).collect();
-                let d: Vec<f64> = (0..n_out).map(|r| 1e-3 * (r as f64 - 1.5)).collect();
-                for steps in [1, 2, 3, 8, 255, 301] {
-                    let one = |k: Option<Kernel>| {
-                        let (mut zeta, mut s, ds) = (wave(1, 0.7), wave(2, 1.3), wave(3, 0.1));
-                        let mut y = vec![0.0; steps * n_out + 8];
-                        let affine = AffineOutputs {
-                            a: &a,
-                            d: &d,
-                            j0: 5.0,
-                        };
-                        let mut r = ModalRun {
-                            st: &md.step,
-                            outs: &md.out_z,
-                            zeta: &mut zeta,
-                            s: &mut s,
-                            ds: &ds,
-                            affine,
-                            n_out,
-                            n_steps: steps,
-                            y: &mut y,
-                        };
-                        match k {
-                            Some(k) => assert!(k(&mut r)),
-                            None => run_portable(&mut r),
-                        }
-                        y.truncate(steps * n_out);
-                        [y, zeta, s]
-                    };
-                    let want = one(None);
-                    for (name, k) in &kernels {
-                        let got = one(Some(*k));
-                        for (g, w) in got.iter().zip(&want) {
-                            let size = w.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
-                            for (i, (p, q)) in g.iter().zip(w).enumerate() {
-                                assert!(
-                                    (p - q).abs() <= 1e-12 * size,
-                                    "{vehicle} {msdv} {name} {steps} steps, [{i}]: {p} vs {q}"
-                                );
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
 }

@@ -14,8 +14,7 @@
 
 #[cfg(target_arch = "x86_64")]
 use super::modal::ModalOutputs;
-use super::modal::ModalStep;
-use super::modal_run::ModalRun;
+use super::modal::{ModalRun, ModalStep};
 
 /// The most outputs the vectorised kernel computes per step (rider
 /// acceleration, two tire forces, up to three filtered accelerations).
