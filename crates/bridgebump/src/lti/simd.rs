@@ -40,6 +40,32 @@ macro_rules! by_groups {
     };
 }
 
+/// `match` on the output shape of a modal block (`$r`: a [`ModalRun`]):
+/// the shapes of the vehicles with Wk (and Wf) — five-dof, half-car,
+/// three-dof, quarter-car — each `$kernel!(G4, OG, GS4, FULL)` in
+/// registers of four states (G4 registers, OG groups of 4 outputs, the rows
+/// outside FULL using only the first GS4), any other shape `$other!(OG)`.
+/// Rows of the leading states of a cascade alone (the rider and the tires,
+/// not the filters: [`super::modal::Modal`] puts the filters' modes last)
+/// have exact zeros past their first registers: those are skipped.
+#[cfg(target_arch = "x86_64")]
+macro_rules! by_shape {
+    ($r:expr, $kernel:ident, $other:ident) => {
+        match ($r.n_out <= 4, $r.outs.row_groups()) {
+            (true, (5, 3, 0b1000)) => $kernel!(5, 1, 3, 0b1000),
+            (true, (4, 2, 0b1000)) => $kernel!(4, 1, 2, 0b1000),
+            (true, (4, 2, 0b0100)) => $kernel!(4, 1, 2, 0b0100),
+            (true, (3, 1, 0b0100)) => $kernel!(3, 1, 1, 0b0100),
+            (true, (6, 2, 0b1100)) => $kernel!(6, 1, 2, 0b1100),
+            (true, (5, 1, 0b1100)) => $kernel!(5, 1, 1, 0b1100),
+            (false, (7, 3, 0b11000)) => $kernel!(7, 2, 3, 0b11000),
+            (false, (6, 2, 0b11000)) => $kernel!(6, 2, 2, 0b11000),
+            (true, _) => $other!(1),
+            (false, _) => $other!(2),
+        }
+    };
+}
+
 /// Whether the AVX2/FMA kernels run: the processor has AVX2 and FMA and
 /// the environment does not say `BRIDGEBUMP_SIMD=off` (which forces the
 /// portable scalar kernels everywhere, so that they are tested on any
@@ -282,35 +308,34 @@ pub(crate) fn modal_run_512(r: &mut ModalRun<'_>) -> bool {
         && cpu_has_avx2_fma()
         && kernel_takes(r.outs, np, r.n_out, r.n_steps, r.y.len())
     {
+        // A shape of registers of four in registers of eight: 4·G4 states
+        // padded to 8·⌈G4/2⌉, the short rows' 4·GS4 to 8·⌈GS4/2⌉.
         macro_rules! kernel512 {
-            ($g:tt, $og:tt, $gs:tt, $full:tt) => {
+            ($g4:literal, $og:literal, $gs4:literal, $full:literal) => {
                 // SAFETY: AVX-512F, AVX2 and FMA were detected;
                 // `modal_run_avx512` asserts every length it reads or
                 // writes, and the rows it skips past GS registers of eight
                 // are zero there (they are past GS4 registers of four,
-                // `short_rows`, and 8·GS ≥ 4·GS4).
-                unsafe { modal_run_avx512::<$g, $og, $gs, $full>(r) }
+                // `short_rows`, and 8·⌈GS4/2⌉ ≥ 4·GS4).
+                unsafe {
+                    modal_run_avx512::<
+                        { usize::div_ceil($g4, 2) },
+                        $og,
+                        { usize::div_ceil($gs4, 2) },
+                        $full,
+                    >(r)
+                }
             };
         }
         macro_rules! dispatch512 {
             ($og:literal) => {
-                by_groups!(np.div_ceil(8), [1, 2, 3], 4, |G| kernel512!(G, $og, G, 0))
+                by_groups!(np.div_ceil(8), [1, 2, 3], 4, |G| {
+                    // SAFETY: as above, with no row skipped (GS = G).
+                    unsafe { modal_run_avx512::<G, $og, G, 0>(r) }
+                })
             };
         }
-        // The shapes of `modal_run_avx`'s list in registers of eight: the
-        // states 4·G4 padded to 8·⌈G4/2⌉, the short rows' 4·GS4 to 8·⌈GS4/2⌉.
-        match (r.n_out <= 4, r.outs.row_groups()) {
-            (true, (5, 3, 0b1000)) => kernel512!(3, 1, 2, 0b1000),
-            (true, (4, 2, 0b1000)) => kernel512!(2, 1, 1, 0b1000),
-            (true, (4, 2, 0b0100)) => kernel512!(2, 1, 1, 0b0100),
-            (true, (3, 1, 0b0100)) => kernel512!(2, 1, 1, 0b0100),
-            (true, (6, 2, 0b1100)) => kernel512!(3, 1, 1, 0b1100),
-            (true, (5, 1, 0b1100)) => kernel512!(3, 1, 1, 0b1100),
-            (false, (7, 3, 0b11000)) => kernel512!(4, 2, 2, 0b11000),
-            (false, (6, 2, 0b11000)) => kernel512!(3, 2, 1, 0b11000),
-            (true, _) => dispatch512!(1),
-            (false, _) => dispatch512!(2),
-        }
+        by_shape!(r, kernel512, dispatch512);
         return true;
     }
     let _ = (r, np);
@@ -335,37 +360,48 @@ pub(crate) fn modal_run_256(r: &mut ModalRun<'_>) -> bool {
                 unsafe { modal_run_avx::<$g, $og, $gs, $full>(r) }
             };
         }
-        // Rows of the leading states of a cascade alone (the rider and the
-        // tires, not the filters: [`Modal`] puts the filters' modes last)
-        // have exact zeros past their first registers: those are skipped.
-        macro_rules! short {
-            ($g:literal, $og:literal, $gs:literal, $full:literal) => {
-                kernel!($g, $og, $gs, $full)
-            };
-        }
         macro_rules! dispatch {
             ($og:literal) => {
                 by_groups!(np / 4, [1, 2, 3, 4, 5, 6, 7], 8, |G| kernel!(G, $og, G, 0))
             };
         }
-        // The shapes of the vehicles with Wk (and Wf): five-dof, half-car,
-        // three-dof, quarter-car.
-        match (r.n_out <= 4, r.outs.row_groups()) {
-            (true, (5, 3, 0b1000)) => short!(5, 1, 3, 0b1000),
-            (true, (4, 2, 0b1000)) => short!(4, 1, 2, 0b1000),
-            (true, (4, 2, 0b0100)) => short!(4, 1, 2, 0b0100),
-            (true, (3, 1, 0b0100)) => short!(3, 1, 1, 0b0100),
-            (true, (6, 2, 0b1100)) => short!(6, 1, 2, 0b1100),
-            (true, (5, 1, 0b1100)) => short!(5, 1, 1, 0b1100),
-            (false, (7, 3, 0b11000)) => short!(7, 2, 3, 0b11000),
-            (false, (6, 2, 0b11000)) => short!(6, 2, 2, 0b11000),
-            (true, _) => dispatch!(1),
-            (false, _) => dispatch!(2),
-        }
+        by_shape!(r, kernel, dispatch);
         return true;
     }
     let _ = (r, np);
     false
+}
+
+/// The four lanes of output group `og` of an affine part `v` (zeros past
+/// `n_out` outputs).
+#[cfg(target_arch = "x86_64")]
+fn affine_lanes(v: &[f64], og: usize, n_out: usize) -> [f64; 4] {
+    std::array::from_fn(|r| {
+        let i = og * 4 + r;
+        if i < n_out {
+            v.get(i).copied().unwrap_or(0.0)
+        } else {
+            0.0
+        }
+    })
+}
+
+/// Four outputs' partial sums (`p[r]`, four lanes each) reduced to one
+/// register of the four sums, `plus` added: two horizontal adds and a lane
+/// swap, shared by the modal kernels.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn reduce4(
+    p: [std::arch::x86_64::__m256d; 4],
+    plus: std::arch::x86_64::__m256d,
+) -> std::arch::x86_64::__m256d {
+    use std::arch::x86_64::*;
+    let t0 = _mm256_hadd_pd(p[0], p[1]);
+    let t1 = _mm256_hadd_pd(p[2], p[3]);
+    let lo = _mm256_permute2f128_pd(t0, t1, 0x20);
+    let hi = _mm256_permute2f128_pd(t0, t1, 0x31);
+    _mm256_add_pd(_mm256_add_pd(lo, hi), plus)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -416,8 +452,7 @@ unsafe fn modal_run_avx<const G: usize, const OG: usize, const GS: usize, const 
     });
     // The affine part, padded with zeros to 4·OG outputs.
     let pad = |v: &[f64], og: usize| -> __m256d {
-        let lane = |r: usize| v.get(og * 4 + r).copied().filter(|_| og * 4 + r < n_out);
-        let l: [f64; 4] = std::array::from_fn(|r| lane(r).unwrap_or(0.0));
+        let l = affine_lanes(v, og, n_out);
         // SAFETY: l has 4 entries.
         unsafe { _mm256_loadu_pd(l.as_ptr()) }
     };
@@ -445,12 +480,10 @@ unsafe fn modal_run_avx<const G: usize, const OG: usize, const GS: usize, const 
                 }
                 acc
             };
-            let (p0, p1, p2, p3) = (dot(0), dot(1), dot(2), dot(3));
-            let t0 = _mm256_hadd_pd(p0, p1);
-            let t1 = _mm256_hadd_pd(p2, p3);
-            let lo = _mm256_permute2f128_pd(t0, t1, 0x20);
-            let hi = _mm256_permute2f128_pd(t0, t1, 0x31);
-            let sum = _mm256_add_pd(_mm256_add_pd(lo, hi), _mm256_fmadd_pd(jv, od[og], oa[og]));
+            let sum = reduce4(
+                [dot(0), dot(1), dot(2), dot(3)],
+                _mm256_fmadd_pd(jv, od[og], oa[og]),
+            );
             // A full 4-lane store: lanes past this step's outputs land in
             // the next step's slots, which its own stores overwrite (y has
             // 4·OG doubles of slack past the last step, asserted).
@@ -528,8 +561,7 @@ unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, con
     });
     // The affine part, padded with zeros to 4·OG outputs.
     let pad = |v: &[f64], og: usize| -> __m256d {
-        let lane = |r: usize| v.get(og * 4 + r).copied().filter(|_| og * 4 + r < n_out);
-        let l: [f64; 4] = std::array::from_fn(|r| lane(r).unwrap_or(0.0));
+        let l = affine_lanes(v, og, n_out);
         // SAFETY: l has 4 entries.
         unsafe { _mm256_loadu_pd(l.as_ptr()) }
     };
@@ -594,12 +626,10 @@ unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, con
                     _mm512_extractf64x4_pd::<1>(acc),
                 )
             };
-            let (p0, p1, p2, p3) = (dot(0), dot(1), dot(2), dot(3));
-            let t0 = _mm256_hadd_pd(p0, p1);
-            let t1 = _mm256_hadd_pd(p2, p3);
-            let lo = _mm256_permute2f128_pd(t0, t1, 0x20);
-            let hi = _mm256_permute2f128_pd(t0, t1, 0x31);
-            let sum = _mm256_add_pd(_mm256_add_pd(lo, hi), _mm256_fmadd_pd(jv, od[og], oa[og]));
+            let sum = reduce4(
+                [dot(0), dot(1), dot(2), dot(3)],
+                _mm256_fmadd_pd(jv, od[og], oa[og]),
+            );
             let at = j * n_out + og * 4;
             // SAFETY: at + 4 <= n_steps·n_out + 4·OG <= y.len() (asserted).
             unsafe { _mm256_storeu_pd(y.as_mut_ptr().add(at), sum) };
