@@ -521,10 +521,7 @@ impl System {
 
     /// A small length (step, settlement), `mm` or `in`.
     pub fn small_length(self, m: f64) -> String {
-        match self {
-            System::Si => format!("{:.1} mm", m * 1e3),
-            System::Us => format!("{:.2} in", m / IN),
-        }
+        format!("{} {}", self.small_number(m), self.scale(Quantity::Small).1)
     }
 
     /// A speed, `km/h` or `mph`, with the SI m/s beside it.
@@ -570,7 +567,8 @@ impl System {
     }
 
     /// A small length as a bare number (a table cell under a heading that
-    /// names the unit): mm to 1 decimal or in to 2, as [`System::small_length`].
+    /// names the unit): mm to 1 decimal or in to 2 ([`System::small_length`]
+    /// adds the unit).
     pub fn small_number(self, m: f64) -> String {
         match self {
             System::Si => format!("{:.1}", m * 1e3),

@@ -57,17 +57,9 @@ pub(crate) fn side_grades(x_m: &[f64], z_m: &[f64], f: &ShapeFit) -> (Option<f64
 pub fn fit_warnings(e: &Equivalent, u: crate::units::System) -> Vec<String> {
     let mut w = Vec::new();
     let mm = |v: f64| u.small_length(v);
-    let f = ShapeFit {
-        a_m: 0.0,
-        grade: e.grade,
-        step_m: e.step_m,
-        slab_slope: e.slab_slope,
-        slab_length_m: e.slab_length_m,
-        residual_rms_m: e.residual_rms_m,
-    };
     let range_m = e.slab_length_range_m;
     let (lo, hi) = range_m;
-    let l = f.slab_length_m;
+    let l = e.slab_length_m;
     if (l - lo).abs() <= 1e-9 * lo.max(1.0) || (l - hi).abs() <= 1e-9 * hi.max(1.0) {
         let (k, unit) = u.scale(crate::units::Quantity::Station);
         w.push(format!(
@@ -77,25 +69,25 @@ pub fn fit_warnings(e: &Equivalent, u: crate::units::System) -> Vec<String> {
             hi * k
         ));
     }
-    let shape = f.step_m.abs().max(f.slab_settlement_m().abs());
-    if f.residual_rms_m > RESIDUAL_SHARE_WARNED * shape {
+    let shape = e.step_m.abs().max(e.slab_settlement_m.abs());
+    if e.residual_rms_m > RESIDUAL_SHARE_WARNED * shape {
         w.push(format!(
             "the residual ({} RMS) is large against the fitted shape (largest height {}): the step and slab explain little of this profile",
-            mm(f.residual_rms_m),
+            mm(e.residual_rms_m),
             mm(shape)
         ));
     }
     // Below half the last printed digit (0.05 mm) a sign is rounding.
-    if f.slab_settlement_m() < -5e-5 {
+    if e.slab_settlement_m < -5e-5 {
         w.push(format!(
             "the fitted slab rises by {} away from the joint (heave, not settlement)",
-            mm(-f.slab_settlement_m())
+            mm(-e.slab_settlement_m)
         ));
     }
-    if f.step_m < -5e-5 {
+    if e.step_m < -5e-5 {
         w.push(format!(
             "the fitted step rises by {} at the joint (the approach is above the deck)",
-            mm(-f.step_m)
+            mm(-e.step_m)
         ));
     }
     if let (Some(deck), Some(far)) = (e.deck_side_grade, e.far_side_grade)

@@ -51,14 +51,14 @@ pub(crate) fn peak_mri(
     s: &Stretch,
     base_m: f64,
 ) -> Result<Option<(f64, f64)>> {
-    Ok(continuous_both(m, base_m)?.and_then(|(c, left, right, _)| {
-        let v: Vec<f64> = left
-            .iter()
-            .zip(&right)
-            .map(|(p, q)| 0.5 * (p + q))
-            .collect();
-        peak_in(s, &c, &v)
-    }))
+    Ok(continuous_both(m, base_m)?.and_then(|(c, left, right, _)| mri_peak(s, &c, &left, &right)))
+}
+
+/// The largest MRI (the mean of the `left` and `right` continuous IRI at
+/// centres `c`) inside the stretch: (station, m/km).
+fn mri_peak(s: &Stretch, c: &[f64], left: &[f64], right: &[f64]) -> Option<(f64, f64)> {
+    let v: Vec<f64> = left.iter().zip(right).map(|(p, q)| 0.5 * (p + q)).collect();
+    peak_in(s, c, &v)
 }
 
 /// The continuous IRI over `base_m` of the driven track (taken over the
@@ -158,17 +158,10 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
         .collect();
     // MRI and HRI when the profile has both wheel paths.
     let (mri, hri) = match continuous_both(m, o.base_length_m)? {
-        Some((c, left, right, mean)) => {
-            let v: Vec<f64> = left
-                .iter()
-                .zip(&right)
-                .map(|(p, q)| 0.5 * (p + q))
-                .collect();
-            (
-                peak_in(s, &c, &v).map(|p| p.1),
-                peak_in(s, &c, &mean).map(|p| p.1),
-            )
-        }
+        Some((c, left, right, mean)) => (
+            mri_peak(s, &c, &left, &right),
+            peak_in(s, &c, &mean).map(|p| p.1),
+        ),
         None => (None, None),
     };
     let se = indices::straightedge(&driven, o.straightedge_m)?;
@@ -184,7 +177,8 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
         base_samples: (base / m.dx_m).round() as usize,
         peak_continuous_iri_m_km: peak,
         peak_at_m: peak_at,
-        peak_continuous_mri_m_km: mri,
+        peak_continuous_mri_m_km: mri.map(|p| p.1),
+        peak_mri_at_m: mri.map(|p| p.0),
         peak_continuous_hri_m_km: hri,
         alr_threshold_m_km: o.alr_threshold_m_km,
         localized_roughness: localized,

@@ -144,7 +144,13 @@ pub fn prepare(
     let stretch = stretch(m, o.track.as_deref(), joints[i], &others, o.window_m)?;
     let (fit, equivalent) = equivalent(&stretch, o.slab_length_range_m)?;
     let indices = joint_indices(m, &stretch, o)?;
-    let rules = super::rules::evaluate(&o.rules, m, &stretch, &equivalent, joints[i].station_m)?;
+    let rules = super::rules::evaluate(
+        &o.rules,
+        m,
+        &stretch,
+        (&equivalent, &indices),
+        joints[i].station_m,
+    )?;
     let roads = Roads::new(&stretch, &fit, o.shape, case)?;
     Ok(Prepared {
         stretch,

@@ -4,7 +4,7 @@
 //! stretch, or for `iowa-alr` the continuous MRI of both wheel paths); the
 //! limits are SI here (`unit`: `m` or `m/km`) and may be given with units.
 
-use super::{Equivalent, Stretch};
+use super::{Equivalent, JointIndices, Stretch};
 use crate::error::{Error, Result};
 use crate::measured::MeasuredProfile;
 use crate::units::{self, Kind};
@@ -207,22 +207,23 @@ pub fn evaluate(
     rules: &[(Rule, f64)],
     m: &MeasuredProfile,
     s: &Stretch,
-    eq: &Equivalent,
+    (eq, ix): (&Equivalent, &JointIndices),
     joint_m: f64,
 ) -> Result<Vec<RuleResult>> {
     let driven = super::driven_profile(m, s);
     rules
         .iter()
         .map(|&(rule, limit)| {
-            let (value, at_m) = value_of(rule, (m, &driven, s), eq, joint_m).map_err(|e| {
-                Error::invalid(
-                    "--rules",
-                    format!(
-                        "{} cannot be checked here ({e}); leave it out of --rules",
-                        rule.name()
-                    ),
-                )
-            })?;
+            let (value, at_m) =
+                value_of(rule, (m, &driven, s), (eq, ix), joint_m).map_err(|e| {
+                    Error::invalid(
+                        "--rules",
+                        format!(
+                            "{} cannot be checked here ({e}); leave it out of --rules",
+                            rule.name()
+                        ),
+                    )
+                })?;
             Ok(RuleResult {
                 rule: rule.name().to_string(),
                 source: rule.source().to_string(),
@@ -241,17 +242,28 @@ pub fn evaluate(
 fn value_of(
     rule: Rule,
     (m, driven, s): (&MeasuredProfile, &MeasuredProfile, &Stretch),
-    eq: &Equivalent,
+    (eq, ix): (&Equivalent, &JointIndices),
     joint_m: f64,
 ) -> Result<(f64, Option<f64>)> {
     use crate::roughness::indices;
     let at = |x: f64| x.is_finite().then_some(x);
+    // The indices already taken over the same base (the defaults: 25 ft)
+    // are not taken again.
+    let same = |base_m: f64| (base_m - FEET_25_M).abs() <= 1e-12;
     Ok(match rule {
         Rule::FhwaStraightedge => {
             let (_, gap, x) = indices::straightedge_gap(driven, FEET_10_M)?.remove(0);
             (gap, at(x))
         }
         Rule::FhwaStep => (eq.step_m.abs(), Some(joint_m)),
+        Rule::TxdotBump if same(ix.moving_average_m) => (
+            ix.moving_average_deviation_max_m,
+            at(ix.moving_average_at_m),
+        ),
+        Rule::TxdotBump if same(ix.moving_average_m) => (
+            ix.moving_average_deviation_max_m,
+            at(ix.moving_average_at_m),
+        ),
         Rule::TxdotBump => {
             let (_, dev, x) = indices::moving_average_defects(
                 driven,
@@ -265,6 +277,13 @@ fn value_of(
             (rise.max(0.0), at(x))
         }
         // Both wheel paths' MRI; a profile of one track: its IRI.
+        Rule::IowaAlr if same(ix.requested_base_length_m) => {
+            match (ix.peak_continuous_mri_m_km, ix.peak_continuous_iri_m_km) {
+                (Some(v), _) => (v, ix.peak_mri_at_m),
+                (None, Some(v)) => (v, ix.peak_at_m),
+                (None, None) => (0.0, None),
+            }
+        }
         Rule::IowaAlr => match super::peak_mri(m, s, FEET_25_M)? {
             Some((x, v)) => (v, Some(x)),
             None => match super::peak_iri(m, s, FEET_25_M)? {

@@ -169,6 +169,8 @@ pub struct JointIndices {
     pub peak_at_m: Option<f64>,
     /// Largest continuous MRI (mean of the left and right IRI), m/km.
     pub peak_continuous_mri_m_km: Option<f64>,
+    /// Its window centre, m.
+    pub peak_mri_at_m: Option<f64>,
     /// Largest continuous HRI (IRI of the mean profile), m/km.
     pub peak_continuous_hri_m_km: Option<f64>,
     /// The continuous-IRI threshold used, m/km.

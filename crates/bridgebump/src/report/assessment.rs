@@ -339,31 +339,44 @@ fn fit_table(a: &JointAssessment, u: System) -> String {
                 ),
             },
         ),
-        (
-            format!(
-                "rolling straightedge {}: largest deviation ({sm}), limit {}",
-                u.base_length(ix.straightedge_m),
-                u.small_length(ix.straightedge_limit_m)
-            ),
-            format!(
-                "{} at {} {st}",
-                u.small_number(ix.straightedge_max_m),
-                station(u, ix.straightedge_at_m)
-            ),
+        deviation_row(
+            u,
+            "rolling straightedge",
+            (ix.straightedge_m, ix.straightedge_limit_m),
+            (ix.straightedge_max_m, ix.straightedge_at_m),
         ),
-        (
-            format!(
-                "moving average {}: largest deviation ({sm}), limit {}",
-                u.base_length(ix.moving_average_m),
-                u.small_length(ix.moving_average_limit_m)
-            ),
-            format!(
-                "{} at {} {st}",
-                u.small_number(ix.moving_average_deviation_max_m),
-                station(u, ix.moving_average_at_m)
-            ),
+        deviation_row(
+            u,
+            "moving average",
+            (ix.moving_average_m, ix.moving_average_limit_m),
+            (ix.moving_average_deviation_max_m, ix.moving_average_at_m),
         ),
     ])
+}
+
+/// A deviation check's row of the fit table: `what` over its base with its
+/// limit (`(base_m, limit_m)`), the largest deviation and its station
+/// (`(max_m, at_m)`), in `u`'s units.
+fn deviation_row(
+    u: System,
+    what: &str,
+    (base_m, limit_m): (f64, f64),
+    (max_m, at_m): (f64, f64),
+) -> (String, String) {
+    (
+        format!(
+            "{what} {}: largest deviation ({}), limit {}",
+            u.base_length(base_m),
+            u.scale(Quantity::Small).1,
+            u.small_length(limit_m)
+        ),
+        format!(
+            "{} at {} {}",
+            u.small_number(max_m),
+            station(u, at_m),
+            u.scale(Quantity::Station).1
+        ),
+    )
 }
 
 /// The tables of one direction, in `u`'s units (the fit and indices once,
