@@ -56,32 +56,42 @@ def test_type_error_for_values_of_no_kind():
 
 
 def _slow():
-    # About 0.3 s of solver time: a long record over a rough road.
-    return bb.run(history=False, duration_s=30, roughness="C", seed=1, dt_s=0.0005)
+    # About 0.2 s of solver time: a long record over a rough road.
+    return bb.run(history=False, duration_s=300, roughness="C", seed=1, dt_s=0.0005)
 
 
-def _ratio():
+def _ticks_during(call):
+    """How many times a Python thread that wakes every millisecond ran while
+    `call` was inside its one C or Rust call. A call that holds the GIL lets
+    it run at most once (if the interpreter switched just before the call);
+    a call that releases it lets it run about once a millisecond."""
+    ticks = []
+    stop = threading.Event()
+
+    def ticker():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=ticker)
+    t.start()
+    time.sleep(0.01)
     t0 = time.perf_counter()
-    _slow()
-    _slow()
-    sequential = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    threads = [threading.Thread(target=_slow) for _ in range(2)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    return (time.perf_counter() - t0) / sequential
+    call()
+    t1 = time.perf_counter()
+    stop.set()
+    t.join()
+    return sum(1 for x in ticks if t0 < x < t1), t1 - t0
 
 
-def test_two_threads_run_two_simulations_at_once():
-    import os
-
-    if (os.cpu_count() or 1) < 2:
-        pytest.skip("one core: two threads cannot run at once")
-    _slow()  # warm up
-    # With the GIL held two threads take as long as one after the other
-    # (ratio >= 1) in every attempt; the best of three keeps a busy machine
-    # from failing it.
-    best = min(_ratio() for _ in range(3))
-    assert best < 0.8, best
+def test_a_simulation_releases_the_gil():
+    # The control: a sort of floats is one C call that holds the GIL
+    # throughout, so the ticker cannot run inside it. This shows the count
+    # tells the two apart on this machine; no timing threshold is involved.
+    data = [((i * 7919) % 1000003) * 0.5 for i in range(1_000_000)]
+    held, held_s = _ticks_during(lambda: sorted(data))
+    assert held <= 3, (held, held_s)
+    released, released_s = _ticks_during(_slow)
+    # The ticker wakes every millisecond of a call of about 0.2 s; twenty
+    # wakes is what even a busy single core gives a sleeping thread.
+    assert released >= 20, (released, released_s)
