@@ -59,6 +59,23 @@ fn text(e: bridgebump::Error) -> String {
     e.to_string()
 }
 
+/// The plausibility warnings of `case`, their settings named by keywords.
+fn warnings_of(case: &bridgebump::scenario::Case) -> Vec<bridgebump::scenario::Warning> {
+    let mut ws = case.warnings();
+    for w in &mut ws {
+        w.message = in_keywords(&w.message, Vocabulary::Scenario, &scenario::keys());
+    }
+    ws
+}
+
+/// `texts` (warnings of `iri` and `assess`) with their settings named by
+/// keywords.
+fn flag_words(texts: &mut [String]) {
+    for t in texts {
+        *t = in_keywords(t, Vocabulary::Flags, &scenario::keys());
+    }
+}
+
 /// One crossing: (`run --json` text, the time history as named arrays or
 /// `None`).
 #[pyfunction]
@@ -71,7 +88,7 @@ fn run<'py>(
     let sc = scenario::read(scenario)?;
     let (json, cols) = detached(py, Vocabulary::Scenario, || {
         let case = sc.resolve().map_err(text)?;
-        let warnings = case.warnings();
+        let warnings = warnings_of(&case);
         let drive = case.drive();
         let m = case
             .evaluator(true)
@@ -122,7 +139,7 @@ fn allowable(
             sc.slab_slope.is_some(),
         )
         .map_err(text)?;
-        let warnings = case.warnings();
+        let warnings = warnings_of(&case);
         let cr = bridgebump::design::Criteria::from_settings(&sc.criteria).map_err(text)?;
         if let Some(file) = fleet {
             let (f, a) = bridgebump::fleet::run::from_file(&file, &case, &cr, percentile, threads)
@@ -207,7 +224,8 @@ fn iri(py: Python<'_>, path: PathBuf, options: &Bound<'_, PyDict>) -> PyResult<S
     )
     .map_err(InputError::new_err)?;
     detached(py, Vocabulary::Flags, move || {
-        let survey = s.survey(&path).map_err(text)?;
+        let mut survey = s.survey(&path).map_err(text)?;
+        flag_words(&mut survey.warnings);
         Ok(survey.to_json(&path.display().to_string()).to_string())
     })
 }
@@ -251,7 +269,8 @@ fn assess(
     let s = assess_settings(options)?;
     detached(py, Vocabulary::Flags, move || {
         let p = s.plan().map_err(text)?;
-        let loaded = p.load(&path, &joints).map_err(text)?;
+        let mut loaded = p.load(&path, &joints).map_err(text)?;
+        flag_words(&mut loaded.warnings);
         let results = loaded.assess(&p).map_err(text)?;
         let fleet = match fleet {
             Some(file) => Some(
@@ -321,6 +340,8 @@ fn assess_rows(
             &p.options,
             threads,
             |row, outcome| {
+                let outcome =
+                    outcome.map_err(|e| in_keywords(&e, Vocabulary::Flags, &scenario::keys()));
                 out.extend(man.result_rows(row, &outcome, directions));
                 Ok(())
             },

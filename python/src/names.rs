@@ -3,10 +3,10 @@
 //!
 //! Keywords are the scenario file's keys for `run`, `allowable` and
 //! `sweep` (`speed_kmh`, `slab_length_m`, `params` for `[set]`) and the
-//! command's flag names with underscores for `iri` and `assess`
-//! (`segment`, `settlement_rate`). The core's messages still name the
-//! command line's flags (`--speed-kmh: …`); [`in_keywords`] renames each
-//! flag to the keyword that sets the same value.
+//! command's settings without their units for `iri` and `assess`
+//! (`segment`, `settlement_rate`). The core's messages name each setting
+//! by its key in backticks (`` `speed_kmh`: … ``); [`in_keywords`] names
+//! each by the keyword that sets it.
 
 use bridgebump::error::nearest;
 use serde::de::DeserializeOwned;
@@ -21,78 +21,46 @@ pub enum Vocabulary {
     Flags,
 }
 
-/// Scenario keys whose command-line flag is not the key with `-` for `_`
-/// and its unit dropped.
-const SCENARIO_FLAGS: [(&str, &str); 6] = [
-    ("--speed", "speed_m_s"),
-    ("--left", "left_track"),
-    ("--right", "right_track"),
-    ("--roughness-gd", "roughness_gd_m3"),
-    ("--mtvv-limit", "mtvv_limit_m_s2"),
-    ("--input", "path"),
-];
-
-/// Unit suffixes of scenario keys, longest first.
+/// Unit suffixes of settings keys, longest first.
 const SUFFIXES: [&str; 7] = ["_n_s_m", "_m_s2", "_n_m", "_m3", "_m_s", "_m", "_s"];
 
-/// The keyword of a flag (`--slab-length` → `slab_length_m`).
-pub fn keyword(flag: &str, vocabulary: Vocabulary, scenario_keys: &[&str]) -> String {
-    let plain = flag.trim_start_matches('-').replace('-', "_");
-    match (flag, vocabulary) {
-        ("--set", _) => return "params".into(),
-        ("--input", _) => return "path".into(),
-        (_, Vocabulary::Flags) => return plain,
+/// The keyword that sets the setting `key` (`bridgebump::error`'s module
+/// docs): the scenario key itself for `run`, `allowable` and `sweep`
+/// (`slab_length_m`), the key without its unit for `iri` and `assess`
+/// (`window`, `dt`), `params['k3']` for `set.k3`, `path` for the input.
+pub fn keyword(key: &str, vocabulary: Vocabulary, scenario_keys: &[&str]) -> String {
+    if let Some(name) = key.strip_prefix("set.") {
+        return format!("params['{name}']");
+    }
+    match key {
+        "set" => return "params".into(),
+        "input" => return "path".into(),
         _ => {}
     }
-    if let Some((_, k)) = SCENARIO_FLAGS.iter().find(|(f, _)| *f == flag) {
-        return k.to_string();
+    if vocabulary == Vocabulary::Scenario && scenario_keys.contains(&key) {
+        return key.to_string();
     }
-    if scenario_keys.contains(&plain.as_str()) {
-        return plain;
+    let plain = match key {
+        "left_track" => "left",
+        "right_track" => "right",
+        _ => SUFFIXES
+            .iter()
+            .find_map(|s| key.strip_suffix(s))
+            .unwrap_or(key),
+    };
+    if vocabulary == Vocabulary::Flags || scenario_keys.contains(&plain) {
+        return plain.to_string();
     }
     SUFFIXES
         .iter()
         .map(|s| format!("{plain}{s}"))
         .find(|k| scenario_keys.contains(&k.as_str()))
-        .unwrap_or(plain)
+        .unwrap_or_else(|| plain.to_string())
 }
 
-/// `message` with every `--flag` renamed to its keyword, and `--set NAME`
-/// to `params['NAME']`.
+/// `message` with every setting's key named by its keyword.
 pub fn in_keywords(message: &str, vocabulary: Vocabulary, scenario_keys: &[&str]) -> String {
-    let mut out = String::with_capacity(message.len());
-    let mut rest = message;
-    while let Some(i) = rest.find("--") {
-        let (before, from) = rest.split_at(i);
-        out.push_str(before);
-        let end = from[2..]
-            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
-            .map_or(from.len(), |e| e + 2);
-        let flag = &from[..end];
-        if flag.len() <= 2 {
-            out.push_str(flag);
-            rest = &from[end..];
-            continue;
-        }
-        let kw = keyword(flag, vocabulary, scenario_keys);
-        rest = &from[end..];
-        if kw == "params" {
-            // `--set k3` names one parameter.
-            let name: String = rest
-                .trim_start()
-                .chars()
-                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-                .collect();
-            if rest.starts_with(' ') && !name.is_empty() {
-                out.push_str(&format!("params['{name}']"));
-                rest = &rest[1 + name.len()..];
-                continue;
-            }
-        }
-        out.push_str(&kw);
-    }
-    out.push_str(rest);
-    out
+    bridgebump::error::in_words(message, |key| keyword(key, vocabulary, scenario_keys))
 }
 
 /// Reads settings of type `T` from keywords; an unknown keyword is refused

@@ -95,3 +95,29 @@ def test_a_simulation_releases_the_gil():
     # The ticker wakes every millisecond of a call of about 0.2 s; twenty
     # wakes is what even a busy single core gives a sleeping thread.
     assert released >= 20, (released, released_s)
+
+
+def _warned(call):
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        call()
+    return [str(w.message) for w in caught if issubclass(w.category, bb.BridgebumpWarning)]
+
+
+def test_warnings_name_the_keyword_not_the_flag(work):
+    import os
+
+    said = _warned(lambda: bb.run(speed_m_s=150, history=False))
+    assert any("a plain speed_m_s is m/s" in m and "speed_kmh 120" in m for m in said), said
+    old = os.getcwd()
+    os.chdir(work)
+    try:
+        # 25 reads as metres: the warning says how to write feet, by keyword.
+        said += _warned(lambda: bb.iri("sample_profile.erd", continuous=25))
+    finally:
+        os.chdir(old)
+    assert any(m.startswith("continuous 25 reads as 25 m") for m in said), said
+    for m in said:
+        assert "`" not in m and "--" not in m, m

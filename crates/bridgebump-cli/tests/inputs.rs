@@ -21,6 +21,7 @@ fn one_line_error(args: &[&str], needle: &str) {
     assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
     let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("warning:")).collect();
     assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
+    assert_eq!(common::unsaid_key(&err), None, "{args:?}: {err}");
     assert!(
         lines[0].contains(needle),
         "{args:?}: '{}' should name {needle}",

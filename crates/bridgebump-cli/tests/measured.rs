@@ -381,5 +381,5 @@ fn wheel_paths_named_on_the_command_line() {
         .name_wheel_paths(Some("nope"), None)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("--left") && e.contains("nope"), "{e}");
+    assert!(e.contains("`left_track`") && e.contains("nope"), "{e}");
 }

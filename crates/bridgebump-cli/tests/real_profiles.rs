@@ -85,7 +85,7 @@ fn irregular_stations_are_refused_with_line_station_and_remedy() {
     std::fs::write(&path, s).unwrap();
     let e = read(&path, &ReadOptions::default()).unwrap_err();
     assert!(e.contains("line 59") && e.contains("46.94 ft"), "{e}");
-    assert!(e.contains("--resample"), "{e}");
+    assert!(e.contains("`resample_m`"), "{e}");
     // Within half the last digit (0.005 ft) but beyond 1 % of the spacing
     // (0.0082 ft) is the larger bound: 0.008 ft off is accepted.
     let mut s = String::from("station_ft,left_in\n");
@@ -119,7 +119,7 @@ fn uneven_files_are_resampled_linearly() {
     let path = dir.join("u.csv");
     std::fs::write(&path, &s).unwrap();
     let e = read(&path, &ReadOptions::default()).unwrap_err();
-    assert!(e.contains("--resample"), "{e}");
+    assert!(e.contains("`resample_m`"), "{e}");
     let opts = ReadOptions {
         resample_m: Some(0.05),
         ..Default::default()
@@ -224,7 +224,7 @@ fn header_less_whitespace_and_european_files_are_read() {
     }
     // Without --columns a header-less file says what is expected.
     let e = read(&dir.join("tab.txt"), &ReadOptions::default()).unwrap_err();
-    assert!(e.contains("--columns station_m,left_mm"), "{e}");
+    assert!(e.contains("`columns` station_m,left_mm"), "{e}");
 }
 
 #[test]

@@ -1,15 +1,23 @@
-//! The library's error type: every message names the flag, key, parameter or
+//! The library's error type: every message names the setting, parameter or
 //! line at fault and says what would be accepted.
+//!
+//! A setting is named by its key in backticks (`` `slab_length_m` ``,
+//! `` `set.k3` `` for a vehicle parameter): the field of the typed settings
+//! (a scenario file's key, `AssessSettings`' field) the value came from.
+//! The library never names a command-line flag or a Python keyword; each
+//! front end renders the keys in its own words with [`in_words`] (the
+//! command line's `--slab-length`, Python's `slab_length_m`).
 
 use thiserror::Error;
 
 /// Everything that can go wrong when a case is set up or run.
 #[derive(Debug, Error)]
 pub enum Error {
-    /// A parameter, flag or key has a value outside its valid range.
-    #[error("{name}: {message}")]
+    /// A setting or parameter has a value outside its valid range.
+    #[error("{}: {message}", in_backticks(name))]
     Invalid {
-        /// The flag, key or parameter name as the user typed it.
+        /// The setting's key (module docs), without backticks; or the
+        /// words for a value that no setting holds (`sample interval`).
         name: String,
         /// What is wrong and what would be accepted.
         message: String,
@@ -60,7 +68,60 @@ impl Error {
 /// The library's result type.
 pub type Result<T> = std::result::Result<T, Error>;
 
-/// Checks that `value` is finite; `name` is the flag or key reported.
+/// Whether `name` is a setting's key: a lower-case identifier
+/// (`slab_length_m`) or a vehicle parameter `set.NAME` (`set.k3`,
+/// `set.sprung.mass_kg`).
+pub fn is_key(name: &str) -> bool {
+    let ident = |k: &str| {
+        k.starts_with(|c: char| c.is_ascii_lowercase())
+            && k.chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+    };
+    match name.strip_prefix("set.") {
+        Some(p) => {
+            !p.is_empty()
+                && p.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.')
+        }
+        None => ident(name),
+    }
+}
+
+/// A setting's key in backticks; other words as they are.
+fn in_backticks(name: &str) -> String {
+    if is_key(name) {
+        format!("`{name}`")
+    } else {
+        name.to_string()
+    }
+}
+
+/// `text` with every setting's key in backticks (`` `speed_m_s` ``,
+/// `` `set.k3` ``) replaced by `word(key)`: how a front end says a
+/// library message in its own words (module docs). Other backticked text
+/// (a unit suffix such as `` `_m_s2` ``) is left as it is.
+pub fn in_words(text: &str, word: impl Fn(&str) -> String) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(i) = rest.find('`') {
+        out.push_str(&rest[..i]);
+        let after = &rest[i + 1..];
+        match after.find('`') {
+            Some(j) if is_key(&after[..j]) => {
+                out.push_str(&word(&after[..j]));
+                rest = &after[j + 1..];
+            }
+            _ => {
+                out.push('`');
+                rest = after;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Checks that `value` is finite; `name` is the setting's key reported.
 pub fn finite(name: &str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
@@ -128,6 +189,28 @@ mod tests {
             Some("speed_m_s")
         );
         assert_eq!(nearest("zzzzzzzz", &["speed_m_s", "step_m"]), None);
+    }
+
+    #[test]
+    fn keys_in_words() {
+        let flag = |k: &str| format!("--{}", k.replace('_', "-"));
+        assert_eq!(
+            in_words("`speed_kmh`: give either `speed` or `speed_kmh`", flag),
+            "--speed-kmh: give either --speed or --speed-kmh"
+        );
+        // A parameter path, a unit suffix and an unpaired backtick.
+        assert_eq!(in_words("`set.k3`", |k| k.to_uppercase()), "SET.K3");
+        assert_eq!(
+            in_words("in m/s² (`_m_s2`) or `", flag),
+            "in m/s² (`_m_s2`) or `"
+        );
+        let e = Error::invalid("dt_s", "must be > 0, got 0");
+        assert_eq!(e.to_string(), "`dt_s`: must be > 0, got 0");
+        // Words that name no setting, and a file's key path, stay bare.
+        let e = Error::invalid("sample interval", "must be > 0, got 0");
+        assert_eq!(e.to_string(), "sample interval: must be > 0, got 0");
+        assert!(!is_key("vehicles[1].preset") && !is_key("body.mass_kg"));
+        assert!(is_key("set.sprung.mass_kg") && is_key("tau_s"));
     }
 
     #[test]

@@ -53,11 +53,11 @@ pub fn extension(path: &Path) -> String {
 }
 
 /// Checks, before any work, that `path` can be written: its folder exists
-/// and it is not a folder itself. `flag` names the option.
-pub fn check_output_path(flag: &str, path: &Path) -> Result<()> {
+/// and it is not a folder itself. `key` names the option.
+pub fn check_output_path(key: &str, path: &Path) -> Result<()> {
     if path.is_dir() {
         return Err(Error::invalid(
-            flag,
+            key,
             format!("{} is a folder, not a file", path.display()),
         ));
     }
@@ -67,7 +67,7 @@ pub fn check_output_path(flag: &str, path: &Path) -> Result<()> {
         .unwrap_or(Path::new("."));
     if !dir.is_dir() {
         return Err(Error::invalid(
-            flag,
+            key,
             format!(
                 "{}: the folder {} does not exist",
                 path.display(),
@@ -82,12 +82,12 @@ pub fn check_output_path(flag: &str, path: &Path) -> Result<()> {
 /// extension is one of `kinds` (`csv`, `html`): a CSV written to
 /// `out.xlsx` would not open in the program its name promises. A target
 /// that exists and is not a regular file (`/dev/null`) is accepted.
-pub fn check_output_kind(flag: &str, path: &Path, kinds: &[&str]) -> Result<()> {
-    check_output_path(flag, path)?;
+pub fn check_output_kind(key: &str, path: &Path, kinds: &[&str]) -> Result<()> {
+    check_output_path(key, path)?;
     let special = std::fs::metadata(path).is_ok_and(|m| !m.is_file());
     if !special && !kinds.contains(&extension(path).as_str()) {
         return Err(Error::invalid(
-            flag,
+            key,
             format!("{}: write a .{} file", path.display(), kinds.join(" or .")),
         ));
     }

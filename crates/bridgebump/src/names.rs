@@ -19,8 +19,8 @@ macro_rules! named {
                 }
             }
 
-            /// Parses a word (trimmed, any case); `what` names the field,
-            /// key or flag in the error.
+            /// Parses a word (trimmed, any case); `what` is the
+            /// setting's key in the error.
             pub fn parse(what: &str, s: &str) -> $crate::error::Result<Self> {
                 let t = s.trim();
                 if let Some(v) = Self::ALL.iter().find(|v| v.name().eq_ignore_ascii_case(t)) {
@@ -103,7 +103,7 @@ mod tests {
             .to_string();
         assert_eq!(
             e,
-            "tire_contact: expected 'unilateral' or 'linear', got 'unilatral' (did you mean 'unilateral'?)"
+            "`tire_contact`: expected 'unilateral' or 'linear', got 'unilatral' (did you mean 'unilateral'?)"
         );
         assert!(serde_json::from_str::<TireContact>("\"x\"").is_err());
     }

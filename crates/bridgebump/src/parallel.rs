@@ -14,7 +14,7 @@ pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
         && !(1..=MAX_THREADS).contains(&n)
     {
         return Err(Error::invalid(
-            "--threads",
+            "threads",
             format!("give 1 to {MAX_THREADS} worker threads, got {n}"),
         ));
     }
@@ -23,5 +23,5 @@ pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
         b = b.num_threads(n);
     }
     b.build()
-        .map_err(|e| Error::invalid("--threads", e.to_string()))
+        .map_err(|e| Error::invalid("threads", e.to_string()))
 }

@@ -1,7 +1,7 @@
 //! Quantities as people type them: a plain number in the documented SI unit,
 //! or a number with a unit suffix (`10mm`, `0.4in`, `120km/h`, `75mph`,
 //! `25ft`, `6e6N/m`, `1/200` or `0.5%` for slopes). Every value is returned in
-//! SI; an error names the flag or key, the value and the units accepted.
+//! SI; an error names the setting's key, the value and the units accepted.
 
 use crate::error::{Error, Result};
 
@@ -186,7 +186,7 @@ pub fn station_parser(s: &str) -> std::result::Result<f64, String> {
     })
 }
 
-/// Parses `text` as a quantity of `kind` for `name` (the flag or key); returns SI.
+/// Parses `text` as a quantity of `kind` for `name` (the setting's key); returns SI.
 pub fn parse(name: &str, text: &str, kind: Kind) -> Result<f64> {
     let t: String = text
         .chars()
@@ -374,14 +374,14 @@ mod tests {
     #[test]
     fn stations() {
         let ft = 0.3048;
-        assert!((parse_station("--joint", "12+34.50").unwrap() - 1234.5 * ft).abs() < 1e-12);
-        assert!((parse_station("--joint", "0+50ft").unwrap() - 50.0 * ft).abs() < 1e-12);
-        assert_eq!(parse_station("--joint", "120.5").unwrap(), 120.5);
-        assert!((parse_station("--joint", "1234ft").unwrap() - 1234.0 * ft).abs() < 1e-12);
-        assert_eq!(parse_station("--joint", "1e+2").unwrap(), 100.0);
-        assert!(parse_station("--joint", "12+345").is_err());
-        let e = parse_station("--joint", "abc").unwrap_err().to_string();
-        assert!(e.contains("--joint") && e.contains("12+34.50"), "{e}");
+        assert!((parse_station("joint", "12+34.50").unwrap() - 1234.5 * ft).abs() < 1e-12);
+        assert!((parse_station("joint", "0+50ft").unwrap() - 50.0 * ft).abs() < 1e-12);
+        assert_eq!(parse_station("joint", "120.5").unwrap(), 120.5);
+        assert!((parse_station("joint", "1234ft").unwrap() - 1234.0 * ft).abs() < 1e-12);
+        assert_eq!(parse_station("joint", "1e+2").unwrap(), 100.0);
+        assert!(parse_station("joint", "12+345").is_err());
+        let e = parse_station("joint", "abc").unwrap_err().to_string();
+        assert!(e.contains("joint") && e.contains("12+34.50"), "{e}");
     }
 
     fn close(a: f64, b: f64) -> bool {
@@ -425,24 +425,24 @@ mod tests {
             ("37432kg·m²", Kind::Inertia, 37432.0),
         ];
         for &(t, k, v) in cases {
-            let got = parse("--x", t, k).unwrap();
+            let got = parse("x", t, k).unwrap();
             assert!(close(got, v), "{t}: {got} vs {v}");
         }
     }
 
     #[test]
-    fn errors_name_the_flag_value_and_unit() {
-        let e = parse("--step", "10 parsecs", Kind::Length)
+    fn errors_name_the_key_value_and_unit() {
+        let e = parse("step", "10 parsecs", Kind::Length)
             .unwrap_err()
             .to_string();
-        assert!(e.starts_with("--step: '10 parsecs'"), "{e}");
+        assert!(e.starts_with("`step`: '10 parsecs'"), "{e}");
         assert!(
             e.contains("in m") && e.contains("mm") && e.contains("ft"),
             "{e}"
         );
-        assert!(parse("--speed", "120km/s", Kind::Speed).is_err());
-        assert!(parse("--slab-slope", "1/0", Kind::Slope).is_err());
-        assert!(!parse("--step", "10mm", Kind::Length).unwrap().is_nan());
+        assert!(parse("speed", "120km/s", Kind::Speed).is_err());
+        assert!(parse("slab_slope", "1/0", Kind::Slope).is_err());
+        assert!(!parse("step", "10mm", Kind::Length).unwrap().is_nan());
     }
 }
 
@@ -641,7 +641,7 @@ mod system_tests {
         assert_eq!(us.small_length(0.0254), "1.00 in");
         assert_eq!(us.speed(0.44704 * 75.0), "75.0 mph (33.53 m/s)");
         assert_eq!(us.force(4_448.221_615_260_5), "1.000 kip");
-        assert!(System::parse("--units", "metric").is_err());
+        assert!(System::parse("units", "metric").is_err());
         assert_eq!(us.speed_short(0.44704 * 74.6), "74.6 mph");
         assert_eq!(System::Si.speed_short(100.0 / 3.6), "100.0 km/h");
         assert_eq!(us.base_length(3.048), "10 ft");

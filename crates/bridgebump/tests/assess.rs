@@ -294,7 +294,7 @@ fn windows_stop_at_the_other_joint_and_gaps_are_named() {
     let e = assess::stretch(&m, None, j, &[], 40.0)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("105 m") && e.contains("--window"), "{e}");
+    assert!(e.contains("105 m") && e.contains("`window`"), "{e}");
 }
 
 #[test]

@@ -322,7 +322,7 @@ fn set_reaches_a_description_by_symbol() {
     .resolve()
     .unwrap_err()
     .to_string();
-    assert!(e.contains("--set m") && e.contains("sprung.mass_kg"), "{e}");
+    assert!(e.contains("`set.m`") && e.contains("sprung.mass_kg"), "{e}");
 }
 
 #[test]

@@ -31,7 +31,7 @@ impl UnitsArg {
     /// The parsed system.
     pub(crate) fn system(&self) -> Result<units::System> {
         Ok(match &self.units {
-            Some(s) => units::System::parse("--units", s)?,
+            Some(s) => units::System::parse("units", s)?,
             None => units::System::Si,
         })
     }
@@ -255,7 +255,7 @@ pub(crate) fn parse_set(items: &[String]) -> Result<std::collections::BTreeMap<S
             bail!("--set: expected NAME=VALUE, got '{it}'");
         };
         let k = k.trim();
-        let v = units::parse(&format!("--set {k}"), v, units::param_kind(k))?;
+        let v = units::parse(&format!("set.{k}"), v, units::param_kind(k))?;
         m.insert(k.to_string(), v);
     }
     Ok(m)

@@ -213,7 +213,8 @@ pub(crate) fn cmd_assess(c: AssessCmd) -> Result<()> {
         .input
         .as_ref()
         .expect("clap requires --input or --manifest");
-    let loaded = p.load(input, &c.joint)?;
+    let mut loaded = p.load(input, &c.joint)?;
+    super::flags::all_in_flags(&mut loaded.warnings);
     for w in &loaded.warnings {
         eprintln!("warning: {w}");
     }

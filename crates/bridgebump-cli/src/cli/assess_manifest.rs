@@ -150,7 +150,7 @@ pub(crate) fn run(
         None
     };
     if let Some(mut results) = results {
-        let out_err = |e: anyhow::Error| bridgebump::Error::invalid("--output", e.to_string());
+        let out_err = |e: anyhow::Error| bridgebump::Error::invalid("output", e.to_string());
         let sink = std::cell::RefCell::new(&mut results);
         manifest::run(
             &todo,
@@ -161,6 +161,7 @@ pub(crate) fn run(
             &p.options,
             threads,
             |row, outcome| {
+                let outcome = outcome.map_err(|e| super::flags::in_flags(&e));
                 for r in man.result_rows(row, &outcome, ndir) {
                     sink.borrow_mut().write(&r).map_err(out_err)?;
                 }

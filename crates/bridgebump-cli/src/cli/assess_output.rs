@@ -24,7 +24,7 @@ pub(crate) fn output_kind(p: &Option<PathBuf>) -> Result<Output> {
         }
         return Ok(Output::Dir(p.clone()));
     }
-    bridgebump::io::check_output_path("--output", p)?;
+    bridgebump::io::check_output_path("output", p)?;
     match bridgebump::io::extension(p).as_str() {
         "csv" => Ok(Output::Csv(p.clone())),
         "html" | "htm" => Ok(Output::Html(p.clone())),

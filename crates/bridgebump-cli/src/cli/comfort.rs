@@ -28,18 +28,18 @@ pub(crate) struct ComfortCmd {
 
 pub(crate) fn cmd_comfort(c: ComfortCmd) -> Result<()> {
     if let Some(f) = c.fs {
-        bridgebump::error::positive("--fs", f)?;
+        bridgebump::error::positive("fs", f)?;
     }
     let rec = comfort::record::read_record(&c.input, c.column.as_deref(), c.fs)?;
     let weighting = match &c.comfort.weighting {
-        Some(w) => Weighting::parse("--weighting", w)?,
+        Some(w) => Weighting::parse("weighting", w)?,
         None => Some(Weighting::Wk),
     };
     let averaging = match &c.comfort.averaging {
-        Some(a) => Averaging::parse("--averaging", a)?,
+        Some(a) => Averaging::parse("averaging", a)?,
         None => Averaging::Linear,
     };
-    let tau = bridgebump::error::positive("--tau", c.comfort.tau.unwrap_or(1.0))?;
+    let tau = bridgebump::error::positive("tau", c.comfort.tau.unwrap_or(1.0))?;
     let options = comfort::ComfortOptions {
         weighting,
         averaging,

@@ -24,10 +24,10 @@ pub(crate) struct FleetArgs<'a> {
 /// Runs the fleet and prints or writes what was asked.
 pub(crate) fn run(args: FleetArgs<'_>, case: &Case, cr: &Criteria, u: System) -> Result<()> {
     if let Some(p) = args.output {
-        bridgebump::io::check_output_kind("--output", p, &["csv", "txt"])?;
+        bridgebump::io::check_output_kind("output", p, &["csv", "txt"])?;
     }
     if let Some(p) = args.plot {
-        bridgebump::report::plot::check_chart_path("--plot", p)?;
+        bridgebump::report::plot::check_chart_path("plot", p)?;
     }
     super::args::check_threads(args.threads)?;
     let (fleet, a) = from_file(args.file, case, cr, args.percentile, args.threads)?;

@@ -139,10 +139,10 @@ fn plot(
 
 pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
     if let Some(p) = &c.output {
-        bridgebump::io::check_output_kind("--output", p, &["csv", "txt"])?;
+        bridgebump::io::check_output_kind("output", p, &["csv", "txt"])?;
     }
     if let Some(p) = &c.plot {
-        bridgebump::report::plot::check_chart_path("--plot", p)?;
+        bridgebump::report::plot::check_chart_path("plot", p)?;
     }
     let u = c.units.system()?;
     let settings = IriSettings {
@@ -158,7 +158,8 @@ pub(crate) fn cmd_iri(c: IriCmd) -> Result<()> {
         resample: c.read.resample,
         columns: c.read.columns.clone(),
     };
-    let survey = settings.survey(&c.input)?;
+    let mut survey = settings.survey(&c.input)?;
+    super::flags::all_in_flags(&mut survey.warnings);
     for w in &survey.warnings {
         eprintln!("warning: {w}");
     }

@@ -23,6 +23,7 @@ mod assess;
 mod assess_manifest;
 mod assess_output;
 mod comfort;
+mod flags;
 mod fleet;
 mod iri;
 mod manifest_results;
@@ -148,10 +149,13 @@ pub(crate) enum Command {
     Weighting(WeightingCmd),
 }
 
-/// Prints the plausibility warnings of `case`, one line each, on stderr.
+/// Prints the plausibility warnings of `case`, one line each, on stderr,
+/// and returns them in the command line's words (their settings named by
+/// flags, as the JSON documents carry them).
 pub(crate) fn print_warnings(case: &Case) -> Vec<bridgebump::scenario::Warning> {
-    let ws = case.warnings();
-    for w in &ws {
+    let mut ws = case.warnings();
+    for w in &mut ws {
+        w.message = flags::in_flags(&w.message);
         eprintln!("warning: {}", w.message);
     }
     ws
@@ -277,7 +281,7 @@ pub fn main() {
             std::process::exit(0);
         }
         let _ = std::io::stdout().flush();
-        eprintln!("error: {e:#}");
+        eprintln!("error: {}", flags::in_flags(&format!("{e:#}")));
         std::process::exit(2);
     }
 }

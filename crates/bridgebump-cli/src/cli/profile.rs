@@ -134,7 +134,7 @@ pub(crate) fn cmd_profile(c: ProfileCmd) -> Result<()> {
 
 /// `profile convert`: a profile rewritten in the format of `--output`.
 fn cmd_convert(a: ConvertArgs) -> Result<()> {
-    bridgebump::io::check_output_path("--output", &a.output)?;
+    bridgebump::io::check_output_path("output", &a.output)?;
     check_binary(a.binary, &a.output)?;
     let (p, provenance) = MeasuredProfile::read_with(&a.input, &a.read.options())?;
     p.write(&a.output, a.binary)?;
@@ -153,24 +153,24 @@ fn cmd_convert(a: ConvertArgs) -> Result<()> {
 
 /// `profile synth`: a random ISO 8608 profile written to `--output`.
 fn cmd_synth(a: SynthArgs) -> Result<()> {
-    bridgebump::io::check_output_path("--output", &a.output)?;
+    bridgebump::io::check_output_path("output", &a.output)?;
     let mut r = match (&a.class, a.gd) {
         (Some(_), Some(_)) => bail!("--gd: give either --class or --gd, not both"),
-        (Some(cl), None) => Roughness::class("--class", cl)?,
+        (Some(cl), None) => Roughness::class("class", cl)?,
         (None, Some(g)) => Roughness {
-            gd_n0_m3: bridgebump::error::positive("--gd", g)?,
+            gd_n0_m3: bridgebump::error::positive("gd", g)?,
             waviness: 2.0,
             band_cycles_m: BAND_CYCLES_M,
         },
         (None, None) => bail!("--class: give an ISO 8608 class (A–H) or --gd"),
     };
     if let Some(w) = a.waviness {
-        r.waviness = bridgebump::error::finite("--waviness", w)?;
+        r.waviness = bridgebump::error::finite("waviness", w)?;
     }
     check_binary(a.binary, &a.output)?;
-    r.validate("--gd")?;
-    let dx = bridgebump::error::positive("--dx", a.dx.unwrap_or(0.05))?;
-    let length = bridgebump::error::positive("--length", a.length)?;
+    r.validate("gd")?;
+    let dx = bridgebump::error::positive("dx", a.dx.unwrap_or(0.05))?;
+    let length = bridgebump::error::positive("length", a.length)?;
     if dx > length {
         bail!(
             "--dx: {dx} m is longer than --length {length} m; a profile needs at least two samples"
@@ -208,13 +208,13 @@ fn cmd_synth(a: SynthArgs) -> Result<()> {
         }
         Some(j) => {
             let side = match &a.bridge {
-                Some(b) => bridgebump::assess::Side::parse("--bridge", b)?,
+                Some(b) => bridgebump::assess::Side::parse("bridge", b)?,
                 None => bridgebump::assess::Side::Before,
             };
-            let l = bridgebump::error::positive("--slab-length", a.slab_length.unwrap_or(10.0))?;
-            let step = bridgebump::error::finite("--step", a.step.unwrap_or(0.0))?;
+            let l = bridgebump::error::positive("slab_length", a.slab_length.unwrap_or(10.0))?;
+            let step = bridgebump::error::finite("step", a.step.unwrap_or(0.0))?;
             let settle =
-                bridgebump::error::finite("--slab-settlement", a.slab_settlement.unwrap_or(0.0))?;
+                bridgebump::error::finite("slab_settlement", a.slab_settlement.unwrap_or(0.0))?;
             let f = bridgebump::assess::ShapeFit {
                 a_m: 0.0,
                 grade: 0.0,
@@ -287,13 +287,13 @@ fn cmd_synth(a: SynthArgs) -> Result<()> {
 /// `profile psd`: the spectrum of a profile, its ISO 8608 class and fits.
 fn cmd_psd(a: PsdArgs) -> Result<()> {
     if let Some(o) = &a.output {
-        bridgebump::io::check_output_kind("--output", o, &["csv", "txt"])?;
+        bridgebump::io::check_output_kind("output", o, &["csv", "txt"])?;
     }
     if let Some(o) = &a.plot {
-        bridgebump::report::plot::check_chart_path("--plot", o)?;
+        bridgebump::report::plot::check_chart_path("plot", o)?;
     }
     let (p, _) = MeasuredProfile::read_with(&a.input, &a.read.options())?;
-    p.validate("--input")?;
+    p.validate("input")?;
     let t = match &a.track {
         Some(n) => p.track(n)?,
         None => &p.tracks[0],
@@ -320,7 +320,7 @@ fn cmd_psd(a: PsdArgs) -> Result<()> {
     };
     let seg = match a.segment {
         Some(l) => {
-            let k = (bridgebump::error::positive("--segment", l)? / p.dx_m).round();
+            let k = (bridgebump::error::positive("segment", l)? / p.dx_m).round();
             if !(16.0..=p.len() as f64).contains(&k) {
                 bail!(
                     "--segment: {l} m is {k} samples; give between 16 samples ({} m) and the profile's length ({} m)",
@@ -360,7 +360,7 @@ fn cmd_psd(a: PsdArgs) -> Result<()> {
             markers: false,
             dashed: false,
         };
-        let centre = spectrum::class_centre_m3("--plot", class)?;
+        let centre = spectrum::class_centre_m3("plot", class)?;
         let chart = Chart {
             title: format!(
                 "Displacement PSD of {} ({}): ISO 8608 class {class}",

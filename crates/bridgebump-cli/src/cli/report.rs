@@ -47,7 +47,7 @@ pub(crate) struct ReportCmd {
 }
 
 pub(crate) fn cmd_report(c: ReportCmd) -> Result<()> {
-    bridgebump::io::check_output_kind("--output", &c.out, &["html", "htm"])?;
+    bridgebump::io::check_output_kind("output", &c.out, &["html", "htm"])?;
     if let Some(d) = &c.date {
         check_date(d)?;
     }

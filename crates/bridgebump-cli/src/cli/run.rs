@@ -111,7 +111,7 @@ pub(crate) fn print_contact(case: &Case, m: &RunMetrics, u: units::System) {
 pub(crate) fn cmd_run(c: RunCmd) -> Result<()> {
     let u = c.units.system()?;
     if let Some(p) = &c.csv {
-        bridgebump::io::check_output_kind("--output", p, &["csv", "txt"])?;
+        bridgebump::io::check_output_kind("output", p, &["csv", "txt"])?;
     }
     let case = c.case.scenario()?.resolve()?;
     let warnings = print_warnings(&case);

@@ -64,10 +64,10 @@ pub(crate) fn cmd_sweep(c: SweepCmd) -> Result<()> {
     use bridgebump::design::sweep::{header, row};
     use std::io::IsTerminal;
     if let Some(p) = &c.plot {
-        bridgebump::report::plot::check_chart_path("--plot", p)?;
+        bridgebump::report::plot::check_chart_path("plot", p)?;
     }
     if let Some(p) = &c.output {
-        bridgebump::io::check_output_kind("--output", p, &["csv", "txt"])?;
+        bridgebump::io::check_output_kind("output", p, &["csv", "txt"])?;
     }
     let sc = c.case.scenario()?;
     let base = sc.resolve()?;

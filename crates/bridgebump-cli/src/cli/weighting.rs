@@ -18,7 +18,7 @@ pub(crate) struct WeightingCmd {
 }
 
 pub(crate) fn cmd_weighting(c: WeightingCmd) -> Result<()> {
-    let Some(w) = Weighting::parse("--name", &c.name)? else {
+    let Some(w) = Weighting::parse("name", &c.name)? else {
         bail!("--name: 'none' has no weighting factors; give Wk, Wd, Wf, Wc, We, Wj or Wb");
     };
     let freqs: Vec<f64> = match &c.frequencies {

@@ -72,6 +72,15 @@ pub fn files_under(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
+/// A library key in backticks that reached the user instead of its flag
+/// (`` `slab_length_m` `` for `--slab-length`; `bridgebump::error`).
+pub fn unsaid_key(text: &str) -> Option<&str> {
+    text.split('`')
+        .skip(1)
+        .step_by(2)
+        .find(|k| k.starts_with(|c: char| c.is_ascii_lowercase()))
+}
+
 /// Runs `args` in `dir` (the current folder) and checks a refusal: exit
 /// code 1 or 2, one line on stderr starting `error:` and naming `needle`
 /// (case-insensitive), no panic, nothing on stdout that looks like a
@@ -102,6 +111,10 @@ pub fn refusal(dir: &Path, args: &[String], needle: &str) -> Result<String, Stri
         Some("the line does not start with 'error: '".into())
     } else if !lines[0].to_lowercase().contains(&needle.to_lowercase()) {
         Some(format!("the message does not name '{needle}'"))
+    } else if let Some(key) = unsaid_key(&err) {
+        Some(format!(
+            "a setting's key left unsaid: `{key}` (not its flag)"
+        ))
     } else if after != before {
         Some(format!("files left on disk: {after:?} (before {before:?})"))
     } else {

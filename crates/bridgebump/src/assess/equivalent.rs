@@ -63,7 +63,7 @@ pub fn fit_warnings(e: &Equivalent, u: crate::units::System) -> Vec<String> {
     if (l - lo).abs() <= 1e-9 * lo.max(1.0) || (l - hi).abs() <= 1e-9 * hi.max(1.0) {
         let (k, unit) = u.scale(crate::units::Quantity::Station);
         w.push(format!(
-            "the fitted slab length {:.2} {unit} is an end of the searched range {:.2}–{:.2} {unit}: the best fit may lie outside it (widen --slab-length-range, or the window)",
+            "the fitted slab length {:.2} {unit} is an end of the searched range {:.2}–{:.2} {unit}: the best fit may lie outside it (widen the slab-length range, or the window)",
             l * k,
             lo * k,
             hi * k
@@ -94,7 +94,7 @@ pub fn fit_warnings(e: &Equivalent, u: crate::units::System) -> Vec<String> {
         && (deck - far).abs() > GRADE_BREAK_WARNED
     {
         w.push(format!(
-            "a grade break or vertical curve in the window: the deck side's grade is {:.2} %, the road's beyond the slab {:.2} % (one grade, {:.2} %, is fitted to both, so the step and slab may take up the difference; narrow --window)",
+            "a grade break or vertical curve in the window: the deck side's grade is {:.2} %, the road's beyond the slab {:.2} % (one grade, {:.2} %, is fitted to both, so the step and slab may take up the difference; narrow the window)",
             deck * 100.0,
             far * 100.0,
             e.grade * 100.0
@@ -131,14 +131,14 @@ pub fn stretch(
     others: &[f64],
     window_m: f64,
 ) -> Result<Stretch> {
-    m.validate("--input")?;
-    crate::error::positive("--window", window_m)?;
+    m.validate("input")?;
+    crate::error::positive("window", window_m)?;
     let (name, z) = crate::measured::track_heights(m, track)?;
     let last = m.start_m + m.length_m();
     let j = joint.station_m;
     if !(j > m.start_m && j < last) {
         return Err(Error::invalid(
-            "--joint",
+            "joint",
             format!(
                 "station {j} m is not inside the profile ({} m to {last} m)",
                 m.start_m
@@ -163,9 +163,9 @@ pub fn stretch(
         let station = m.start_m + k as f64 * m.dx_m;
         if !zk.is_finite() {
             return Err(Error::invalid(
-                "--input",
+                "input",
                 format!(
-                    "track {name} has a missing sample at station {station} m, {:.1} m from the joint at {j} m; narrow --window",
+                    "track {name} has a missing sample at station {station} m, {:.1} m from the joint at {j} m; narrow `window`",
                     station - j
                 ),
             ));
@@ -198,9 +198,9 @@ pub fn equivalent(s: &Stretch, range_m: (f64, f64)) -> Result<(ShapeFit, Equival
     let hi = range_m.1.min(last - 2.0);
     if hi <= range_m.0 {
         return Err(Error::invalid(
-            "--window",
+            "window",
             format!(
-                "the window reaches {last:.1} m past the joint: too short for slabs of {} m or more (widen --window or move the other joint)",
+                "the window reaches {last:.1} m past the joint: too short for slabs of {} m or more (widen `window` or move the other joint)",
                 range_m.0
             ),
         ));
@@ -209,7 +209,7 @@ pub fn equivalent(s: &Stretch, range_m: (f64, f64)) -> Result<(ShapeFit, Equival
     const DECK_SIDE_M: f64 = 5.0;
     if s.x_m[0] > -DECK_SIDE_M {
         return Err(Error::invalid(
-            "--joint",
+            "joint",
             format!(
                 "the profile reaches only {:.1} m onto the bridge side of the joint; the fit needs {DECK_SIDE_M} m (is the side of the deck right? see :before|:after)",
                 -s.x_m[0]

@@ -137,20 +137,20 @@ pub fn fit(x_m: &[f64], z_m: &[f64], slab_length_range_m: (f64, f64)) -> Result<
     let n = x_m.len();
     if n != z_m.len() || n < 8 {
         return Err(Error::invalid(
-            "--window",
+            "window",
             "the fit needs at least 8 samples around the joint",
         ));
     }
     if !(lo > 0.0 && hi > lo) {
         return Err(Error::invalid(
-            "--slab-length-range",
+            "slab_length_range",
             format!("{lo}:{hi} m: give 0 < MIN < MAX"),
         ));
     }
     let last = x_m[n - 1];
     if x_m[0] >= 0.0 || last <= hi {
         return Err(Error::invalid(
-            "--window",
+            "window",
             format!(
                 "the fit window ({:.2} m to {last:.2} m from the joint) must reach before the joint and beyond the longest slab ({hi} m)",
                 x_m[0]
@@ -191,7 +191,7 @@ pub fn fit(x_m: &[f64], z_m: &[f64], slab_length_range_m: (f64, f64)) -> Result<
     }
     if !best_ss.is_finite() {
         return Err(Error::invalid(
-            "--window",
+            "window",
             "the fit is singular: too few samples on the slab or beyond it",
         ));
     }

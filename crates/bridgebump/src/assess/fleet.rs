@@ -95,7 +95,7 @@ pub fn assess_fleet(
     use rayon::prelude::*;
     if !(percentile > 0.0 && percentile < 100.0) {
         return Err(Error::invalid(
-            "--percentile",
+            "percentile",
             format!("give a percentile above 0 and below 100, got {percentile}"),
         ));
     }

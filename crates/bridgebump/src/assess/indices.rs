@@ -141,7 +141,7 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
         Some(o.base_length_m),
         o.alr_threshold_m_km,
     )
-    .map_err(|e| rename(e, "--continuous", "--base-length"))?;
+    .map_err(|e| rename(e, "continuous", "base_length"))?;
     let base = ix
         .continuous
         .as_ref()
@@ -168,7 +168,7 @@ pub fn joint_indices(m: &MeasuredProfile, s: &Stretch, o: &Options) -> Result<Jo
     let (_, se_max, se_at) = se[0].clone();
     let (_, ma_max, ma_at) =
         indices::moving_average_defects(&driven, o.moving_average_m, o.moving_average_limit_m)
-            .map_err(|e| rename(e, "--txdot-base", "--moving-average"))?;
+            .map_err(|e| rename(e, "txdot_base", "moving_average"))?;
     Ok(JointIndices {
         track: s.track.clone(),
         window_m: s.stations_m,

@@ -26,13 +26,13 @@ impl AssessPlan {
     pub fn load(&self, path: &Path, joints: &[String]) -> Result<Loaded> {
         if joints.is_empty() {
             return Err(Error::invalid(
-                "--joint",
-                "give the station of at least one joint (e.g. --joint 100 or --joint 3+28.08:after)",
+                "joint",
+                "give the station of at least one joint (e.g. `joint` 100 or `joint` 3+28.08:after)",
             ));
         }
         let joints = joints
             .iter()
-            .map(|s| parse_joint("--joint", s, self.default_side))
+            .map(|s| parse_joint("joint", s, self.default_side))
             .collect::<Result<Vec<_>>>()?;
         let (mut profile, provenance) = MeasuredProfile::read_with(path, &self.options.read)?;
         profile.name_wheel_paths(self.left.as_deref(), self.right.as_deref())?;
@@ -42,16 +42,13 @@ impl AssessPlan {
         let feet = crate::roughness::iri::feet_warning;
         let warnings = crate::roughness::iri::spacing_warning(profile.dx_m)
             .into_iter()
+            .chain(feet("base_length", given(o.base_length_m, d.base_length_m)))
             .chain(feet(
-                "--base-length",
-                given(o.base_length_m, d.base_length_m),
-            ))
-            .chain(feet(
-                "--straightedge",
+                "straightedge",
                 given(o.straightedge_m, d.straightedge_m),
             ))
             .chain(feet(
-                "--moving-average",
+                "moving_average",
                 given(o.moving_average_m, d.moving_average_m),
             ))
             .collect();

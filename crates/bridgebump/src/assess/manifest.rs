@@ -52,37 +52,29 @@ pub const RESULT_COLUMNS: [&str; 27] = [
     "verdict",
 ];
 
-/// A row's error in the manifest's words: the command-line flags that a
-/// manifest column sets for the row (`--joint` → `joint_m`, `--mtvv-limit`
-/// → `mtvv_limit_m_s2`, …) renamed to that column.
+/// A row's error in the manifest's words: the settings that a manifest
+/// column sets for the row (`joint` → `column joint_m`, `mtvv_limit_m_s2`,
+/// …) named as that column; every other key is left for the front end to
+/// name (`bridgebump::error::in_words`).
 pub fn in_column_words(message: &str) -> String {
-    const NAMES: [(&str, &str); 8] = [
-        ("--mtvv-limit-curve", "mtvv_limit_curve"),
-        ("--mtvv-limit", "mtvv_limit_m_s2"),
-        ("--max-tire-force-n", "max_tire_force_n"),
-        ("--max-dynamic-load-factor", "max_dynamic_load_factor"),
-        ("--no-lift-off", "no_lift_off"),
-        ("--joint", "joint_m"),
-        ("--track", "track"),
-        ("--bridge", "bridge"),
+    const COLUMNS: [(&str, &str); 10] = [
+        ("mtvv_limit_curve", "mtvv_limit_curve"),
+        ("mtvv_limit", "mtvv_limit_m_s2"),
+        ("mtvv_limit_m_s2", "mtvv_limit_m_s2"),
+        ("max_tire_force_n", "max_tire_force_n"),
+        ("max_dynamic_load_factor", "max_dynamic_load_factor"),
+        ("no_lift_off", "no_lift_off"),
+        ("joint", "joint_m"),
+        ("joint_m", "joint_m"),
+        ("track", "track"),
+        ("bridge", "bridge"),
     ];
-    let mut out = message.to_string();
-    for (flag, column) in NAMES {
-        let mut at = 0;
-        while let Some(i) = out[at..].find(flag) {
-            let i = at + i;
-            let end = i + flag.len();
-            // Whole flags only (`--mtvv-limit` is not `--mtvv-limit-curve`).
-            let next = out[end..].chars().next();
-            if next.is_some_and(|c| c.is_ascii_alphanumeric() || c == '-') {
-                at = end;
-                continue;
-            }
-            out.replace_range(i..end, &format!("column {column}"));
-            at = i + column.len();
-        }
-    }
-    out
+    crate::error::in_words(message, |key| {
+        COLUMNS
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map_or(format!("`{key}`"), |(_, c)| format!("column {c}"))
+    })
 }
 
 /// One row of a manifest, as read.

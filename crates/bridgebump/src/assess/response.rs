@@ -12,7 +12,7 @@ use crate::scenario::Case;
 use crate::solver::Drive;
 use crate::vehicle::VehicleKind;
 
-/// An error of a shared routine renamed to the flag of this command.
+/// An error of a shared routine renamed to the key of this command's setting.
 pub(crate) fn rename(e: Error, from: &str, to: &str) -> Error {
     match e {
         Error::Invalid { name, message } if name == from => Error::Invalid {
@@ -47,7 +47,7 @@ impl Roads {
     pub fn new(s: &Stretch, f: &ShapeFit, shape: Shape, case: &Case) -> Result<Roads> {
         if let Envelope::RollingCircle { .. } = case.tire_envelope {
             return Err(Error::invalid(
-                "--tire-envelope",
+                "tire_envelope",
                 "assess adds settlement to the measured road, which needs an envelope linear in the road: use footprint (the default) or point",
             ));
         }
@@ -57,7 +57,7 @@ impl Roads {
             .zip(&s.z_m)
             .map(|(&x, &z)| (x, z - f.a_m - f.grade * x))
             .collect();
-        let raw = Profile::from_points(&pts, "--input")?;
+        let raw = Profile::from_points(&pts, "input")?;
         let measured = crate::profile::envelope::simplified(
             &case.tire_envelope.apply_to_measured(&raw),
             Case::MEASURED_ROAD_TOLERANCE_M,
@@ -75,7 +75,7 @@ impl Roads {
                 (ends(measured.breaks.first()), 0.0),
                 (ends(measured.breaks.last()), 0.0),
             ],
-            "--window",
+            "window",
         )?;
         let mut trial_alone = frame.plus(&unit, TRIAL_M);
         trial_alone.pavement_from_x_m = measured.pavement_from_x_m;
@@ -182,12 +182,12 @@ pub fn assess(
 ) -> Result<Vec<JointAssessment>> {
     if o.speeds_m_s.is_empty() || o.vehicles.is_empty() || o.directions.is_empty() {
         return Err(Error::invalid(
-            "--speeds",
+            "speeds",
             "needs at least one speed, vehicle and direction",
         ));
     }
     for &v in &o.speeds_m_s {
-        crate::error::positive("--speeds", v)?;
+        crate::error::positive("speeds", v)?;
     }
     let mut evaluators = Vec::new();
     let mut tires = Vec::new();

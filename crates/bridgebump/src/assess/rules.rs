@@ -69,7 +69,7 @@ impl Rule {
                 "Florida DOT ride-quality bump criterion: no bump over 0.3 in (7.6 mm) above a 25 ft chord (the rise of the profile at the chord's midpoint; check the limit against your edition of the FDOT specifications)"
             }
             Rule::IowaAlr => {
-                "Iowa DOT Standard Specifications Section 2317 (Primary and Interstate Pavement Smoothness): areas of localized roughness from the continuous MRI over 25 ft (ProVAL); the threshold is your edition's (Table 2317.05-1): the default 250 in/mi (3.95 m/km) is bridgebump's, give yours with --rule-limit iowa-alr=VALUE"
+                "Iowa DOT Standard Specifications Section 2317 (Primary and Interstate Pavement Smoothness): areas of localized roughness from the continuous MRI over 25 ft (ProVAL); the threshold is your edition's (Table 2317.05-1): the default 250 in/mi (3.95 m/km) is bridgebump's; set yours as this rule's limit (iowa-alr=VALUE)"
             }
         }
     }
@@ -159,7 +159,7 @@ pub fn apply_limits(what: &str, s: &str, rules: &mut [(Rule, f64)]) -> Result<()
             Error::invalid(
                 what,
                 format!(
-                    "{} is not among the rules checked (see --rules)",
+                    "{} is not among the rules checked (see `rules`)",
                     rule.name()
                 ),
             )
@@ -217,9 +217,9 @@ pub fn evaluate(
             let (value, at_m) =
                 value_of(rule, (m, &driven, s), (eq, ix), joint_m).map_err(|e| {
                     Error::invalid(
-                        "--rules",
+                        "rules",
                         format!(
-                            "{} cannot be checked here ({e}); leave it out of --rules",
+                            "{} cannot be checked here ({e}); leave it out of `rules`",
                             rule.name()
                         ),
                     )

@@ -170,12 +170,12 @@ impl Settings {
         let template = sc.resolve()?;
         if template.described.is_some() {
             return Err(Error::invalid(
-                "--vehicle-file",
-                "assess drives the presets of --vehicles; a described vehicle is assessed through a fleet (--fleet with [[vehicles]] vehicle_file)",
+                "vehicle_file",
+                "assess drives the presets of `vehicles`; a described vehicle is assessed through a fleet (`fleet` with [[vehicles]] vehicle_file)",
             ));
         }
         let default_side = match &self.bridge {
-            Some(s) => Side::parse("--bridge", s)?,
+            Some(s) => Side::parse("bridge", s)?,
             None => Side::Before,
         };
         Ok(AssessPlan {
@@ -201,73 +201,73 @@ impl Settings {
         if let Some(s) = &self.speeds_kmh {
             if self.speeds.is_some() {
                 return Err(Error::invalid(
-                    "--speeds-kmh",
-                    "give either --speeds or --speeds-kmh, not both",
+                    "speeds_kmh",
+                    "give either `speeds` or `speeds_kmh`, not both",
                 ));
             }
-            o.speeds_m_s = parse_axis_with_units("--speeds-kmh", s, Kind::Speed, 1.0 / 3.6)?;
+            o.speeds_m_s = parse_axis_with_units("speeds_kmh", s, Kind::Speed, 1.0 / 3.6)?;
         } else if let Some(s) = &self.speeds {
-            o.speeds_m_s = parse_axis_with_units("--speeds", s, Kind::Speed, 1.0)?;
+            o.speeds_m_s = parse_axis_with_units("speeds", s, Kind::Speed, 1.0)?;
         }
         if let Some(s) = &self.vehicles {
             o.vehicles = s
                 .split(',')
-                .map(|v| VehicleKind::parse("--vehicles", v.trim()))
+                .map(|v| VehicleKind::parse("vehicles", v.trim()))
                 .collect::<Result<Vec<_>>>()?;
         }
         o.directions = match self.direction.as_deref().unwrap_or("both") {
             "both" => vec![Direction::Down, Direction::Up],
-            d => vec![Direction::parse("--direction", d)?],
+            d => vec![Direction::parse("direction", d)?],
         };
         if let Some(s) = &self.shape {
-            o.shape = Shape::parse("--shape", s)?;
+            o.shape = Shape::parse("shape", s)?;
         }
         if let Some(r) = self.settlement_rate {
             if !(r.is_finite() && r > 0.0) {
                 return Err(Error::invalid(
-                    "--settlement-rate",
+                    "settlement_rate",
                     format!("{r} m/year must be positive"),
                 ));
             }
             o.settlement_rate_m_yr = Some(r);
         }
         if let Some(w) = self.window {
-            o.window_m = positive("--window", w)?;
+            o.window_m = positive("window", w)?;
         }
         if let Some(s) = &self.slab_length_range {
             o.slab_length_range_m = slab_length_range(s)?;
         }
         if let Some(b) = self.base_length {
-            o.base_length_m = positive("--base-length", b)?;
+            o.base_length_m = positive("base_length", b)?;
         }
-        o.alr_threshold_m_km = self.alr.map(|a| positive("--alr", a)).transpose()?;
-        for (flag, given, field) in [
-            ("--straightedge", self.straightedge, &mut o.straightedge_m),
+        o.alr_threshold_m_km = self.alr.map(|a| positive("alr", a)).transpose()?;
+        for (key, given, field) in [
+            ("straightedge", self.straightedge, &mut o.straightedge_m),
             (
-                "--straightedge-limit",
+                "straightedge_limit",
                 self.straightedge_limit,
                 &mut o.straightedge_limit_m,
             ),
             (
-                "--moving-average",
+                "moving_average",
                 self.moving_average,
                 &mut o.moving_average_m,
             ),
             (
-                "--moving-average-limit",
+                "moving_average_limit",
                 self.moving_average_limit,
                 &mut o.moving_average_limit_m,
             ),
         ] {
             if let Some(v) = given {
-                *field = positive(flag, v)?;
+                *field = positive(key, v)?;
             }
         }
         if let Some(r) = &self.rules {
-            o.rules = super::rules::parse_rules("--rules", r)?;
+            o.rules = super::rules::parse_rules("rules", r)?;
         }
         if let Some(l) = &self.rule_limit {
-            super::rules::apply_limits("--rule-limit", l, &mut o.rules)?;
+            super::rules::apply_limits("rule_limit", l, &mut o.rules)?;
         }
         o.track = self.track.clone();
         o.read = ReadOptions {
@@ -279,31 +279,31 @@ impl Settings {
 }
 
 /// Parses a joint `STATION[:before|after]` (a station in m, with a unit,
-/// or `12+34.50`); without a side, `default`. `flag` names the input.
-pub fn parse_joint(flag: &str, s: &str, default: Side) -> Result<super::JointSpec> {
+/// or `12+34.50`); without a side, `default`. `key` names the input.
+pub fn parse_joint(key: &str, s: &str, default: Side) -> Result<super::JointSpec> {
     let (st, side) = match s.rsplit_once(':') {
-        Some((a, b)) => (a, Side::parse(flag, b)?),
+        Some((a, b)) => (a, Side::parse(key, b)?),
         None => (s, default),
     };
     Ok(super::JointSpec {
-        station_m: units::parse_station(flag, st)?,
+        station_m: units::parse_station(key, st)?,
         bridge: side,
     })
 }
 
 /// Parses `MIN:MAX` (lengths, m or with units) with 0 < MIN < MAX.
 fn slab_length_range(s: &str) -> Result<(f64, f64)> {
-    const FLAG: &str = "--slab-length-range";
+    const KEY: &str = "slab_length_range";
     let (a, b) = s
         .split_once(':')
-        .ok_or_else(|| Error::invalid(FLAG, "expected MIN:MAX, e.g. 2:30"))?;
+        .ok_or_else(|| Error::invalid(KEY, "expected MIN:MAX, e.g. 2:30"))?;
     let (lo, hi) = (
-        units::parse(FLAG, a, Kind::Length)?,
-        units::parse(FLAG, b, Kind::Length)?,
+        units::parse(KEY, a, Kind::Length)?,
+        units::parse(KEY, b, Kind::Length)?,
     );
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
         return Err(Error::invalid(
-            FLAG,
+            KEY,
             format!("{lo}:{hi} m: give 0 < MIN < MAX, e.g. 2:30"),
         ));
     }

@@ -58,15 +58,15 @@ pub struct Analyser {
 impl Analyser {
     /// An analyser for records sampled every `dt_s`.
     pub fn new(options: ComfortOptions, dt_s: f64) -> Result<Analyser> {
-        positive("--tau", options.tau_s)?;
-        positive("--dt", dt_s)?;
+        positive("tau", options.tau_s)?;
+        positive("dt", dt_s)?;
         let window = options.tau_s / dt_s;
         if window.is_nan() || window > crate::lti::MAX_SAMPLES as f64 {
             return Err(crate::error::Error::invalid(
-                "--tau",
+                "tau",
                 format!(
                     "a running RMS over τ = {:.3e} s at dt = {dt_s:.3e} s spans {window:.3e} samples, over the limit of {}; \
-                     shorten --tau or sample more coarsely (--dt, or --fs for a record)",
+                     shorten `tau` or sample more coarsely (`dt`, or `fs` for a record)",
                     options.tau_s,
                     crate::lti::MAX_SAMPLES
                 ),

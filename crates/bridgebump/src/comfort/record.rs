@@ -80,7 +80,7 @@ pub fn parse_record(
     let col = match column {
         Some(c) => names.iter().position(|n| n == c).ok_or_else(|| {
             Error::invalid(
-                "--column",
+                "column",
                 format!(
                     "no column '{c}' in {}; columns: {}",
                     path.display(),
@@ -99,7 +99,7 @@ pub fn parse_record(
     };
     let factor = acceleration_factor(&names[col]).map_err(|unit| {
         Error::invalid(
-            "--column",
+            "column",
             format!(
                 "'{}' is in {unit}, not an acceleration; give a column in m/s² (`_m_s2`) or g (`_g`)",
                 names[col]
@@ -108,8 +108,8 @@ pub fn parse_record(
     })?;
     if time_col.is_none() && fs_hz.is_none() {
         return Err(Error::invalid(
-            "--fs",
-            format!("{} has no time_s column: give --fs HZ", path.display()),
+            "fs",
+            format!("{} has no time_s column: give `fs` HZ", path.display()),
         ));
     }
     let mut times = Vec::new();
@@ -173,7 +173,7 @@ pub fn parse_record(
     }
     let dt_s = match (time_col, fs_hz) {
         (Some(_), _) => (times[times.len() - 1] - times[0]) / (times.len() - 1) as f64,
-        (None, Some(fs)) => 1.0 / crate::error::positive("--fs", fs)?,
+        (None, Some(fs)) => 1.0 / crate::error::positive("fs", fs)?,
         (None, None) => unreachable!(),
     };
     Ok(Record {

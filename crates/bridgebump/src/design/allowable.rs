@@ -16,7 +16,7 @@ pub struct LimitCurve {
 }
 
 impl LimitCurve {
-    /// Parses `"f1:a1,f2:a2,…"`; `what` names the flag.
+    /// Parses `"f1:a1,f2:a2,…"`; `what` is the setting's key.
     pub fn parse(what: &str, s: &str) -> Result<LimitCurve> {
         let mut points = Vec::new();
         for item in s.split(',') {
@@ -110,19 +110,19 @@ impl Criteria {
         let mtvv = match (&c.mtvv_limit_m_s2, &c.mtvv_limit_curve) {
             (Some(_), Some(_)) => {
                 return Err(Error::invalid(
-                    "--mtvv-limit-curve",
-                    "give either --mtvv-limit or --mtvv-limit-curve, not both",
+                    "mtvv_limit_curve",
+                    "give either `mtvv_limit_m_s2` or `mtvv_limit_curve`, not both",
                 ));
             }
-            (Some(a), None) => MtvvLimit::Constant(positive("--mtvv-limit", *a)?),
-            (None, Some(s)) => MtvvLimit::Curve(LimitCurve::parse("--mtvv-limit-curve", s)?),
+            (Some(a), None) => MtvvLimit::Constant(positive("mtvv_limit_m_s2", *a)?),
+            (None, Some(s)) => MtvvLimit::Curve(LimitCurve::parse("mtvv_limit_curve", s)?),
             (None, None) => MtvvLimit::Constant(1.0),
         };
         Ok(Criteria {
             mtvv,
             max_tire_force_n: c
                 .max_tire_force_n
-                .map(|v| positive("--max-tire-force-n", v))
+                .map(|v| positive("max_tire_force_n", v))
                 .transpose()?,
             max_dynamic_load_factor: c
                 .max_dynamic_load_factor
@@ -130,11 +130,11 @@ impl Criteria {
                     if v.is_finite() && v <= 1.0 {
                         // At rest F = P: the factor is never below 1.
                         return Err(Error::invalid(
-                            "--max-dynamic-load-factor",
+                            "max_dynamic_load_factor",
                             format!("{v} must be above 1 (F_max/P_static is 1 at rest), e.g. 1.3"),
                         ));
                     }
-                    positive("--max-dynamic-load-factor", v)
+                    positive("max_dynamic_load_factor", v)
                 })
                 .transpose()?,
             no_lift_off: c.no_lift_off.unwrap_or(false),
@@ -332,8 +332,8 @@ pub fn unknown_of(case: &Case) -> Result<Unknown> {
         Approach::Step { .. } => Ok(Unknown::Step),
         Approach::Slab { .. } => Ok(Unknown::SlabSlope),
         Approach::Profile(..) => Err(Error::invalid(
-            "--profile",
-            "an allowable search needs --approach step or slab (a surveyed profile has no single unknown)",
+            "profile",
+            "an allowable search needs `approach` step or slab (a surveyed profile has no single unknown)",
         )),
     }
 }
@@ -828,12 +828,12 @@ pub fn affine_in_amount(case: &Case) -> bool {
 pub fn refuse_given_unknown(case: &Case, step_given: bool, slope_given: bool) -> Result<()> {
     match case.approach {
         Approach::Step { .. } if step_given => Err(Error::invalid(
-            "--step",
-            "allowable solves for the step height; drop --step (or give --approach slab to solve for the slab slope)",
+            "step_m",
+            "allowable solves for the step height; drop `step_m` (or give `approach` slab to solve for the slab slope)",
         )),
         Approach::Slab { .. } if slope_given => Err(Error::invalid(
-            "--slab-slope",
-            "allowable solves for the slab slope; drop --slab-slope",
+            "slab_slope",
+            "allowable solves for the slab slope; drop `slab_slope`",
         )),
         _ => Ok(()),
     }
@@ -1004,7 +1004,7 @@ mod tests {
 
     #[test]
     fn curve_interpolates_log_log_and_holds_flat() {
-        let c = LimitCurve::parse("--mtvv-limit-curve", "1:0.5,4:2").unwrap();
+        let c = LimitCurve::parse("mtvv_limit_curve", "1:0.5,4:2").unwrap();
         assert_eq!(c.limit_at(0.5), 0.5);
         assert_eq!(c.limit_at(10.0), 2.0);
         // Log-log midpoint of (1, 0.5)–(4, 2) is (2, 1).

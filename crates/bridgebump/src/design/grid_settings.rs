@@ -40,40 +40,40 @@ impl GridSettings {
     pub fn grid(&self, allowable: bool) -> Result<Grid> {
         // Values may carry units (`40mph:75mph:8`, `10ft,20ft`); a plain
         // number is in the axis's unit.
-        let axis = |flag: &str, v: &Option<String>, kind: Kind, plain: f64| -> Result<Vec<f64>> {
+        let axis = |key: &str, v: &Option<String>, kind: Kind, plain: f64| -> Result<Vec<f64>> {
             Ok(match v {
-                Some(s) => parse_axis_with_units(flag, s, kind, plain)?,
+                Some(s) => parse_axis_with_units(key, s, kind, plain)?,
                 None => Vec::new(),
             })
         };
-        let mut speeds = axis("--speeds", &self.speeds, Kind::Speed, 1.0)?;
+        let mut speeds = axis("speeds", &self.speeds, Kind::Speed, 1.0)?;
         if self.speeds_kmh.is_some() {
             if !speeds.is_empty() {
                 return Err(Error::invalid(
-                    "--speeds-kmh",
-                    "give either --speeds or --speeds-kmh, not both",
+                    "speeds_kmh",
+                    "give either `speeds` or `speeds_kmh`, not both",
                 ));
             }
-            speeds = axis("--speeds-kmh", &self.speeds_kmh, Kind::Speed, 1.0 / 3.6)?;
+            speeds = axis("speeds_kmh", &self.speeds_kmh, Kind::Speed, 1.0 / 3.6)?;
         }
         let vehicles = match &self.vehicles {
             Some(s) => s
                 .split(',')
-                .map(|v| VehicleKind::parse("--vehicles", v.trim()))
+                .map(|v| VehicleKind::parse("vehicles", v.trim()))
                 .collect::<Result<Vec<_>>>()?,
             None => Vec::new(),
         };
         let grid = Grid {
             vehicles,
-            slab_lengths_m: axis("--slab-lengths", &self.slab_lengths, Kind::Length, 1.0)?,
-            steps_m: axis("--steps", &self.steps, Kind::Length, 1.0)?,
-            slab_slopes: axis("--slab-slopes", &self.slab_slopes, Kind::Slope, 1.0)?,
+            slab_lengths_m: axis("slab_lengths", &self.slab_lengths, Kind::Length, 1.0)?,
+            steps_m: axis("steps", &self.steps, Kind::Length, 1.0)?,
+            slab_slopes: axis("slab_slopes", &self.slab_slopes, Kind::Slope, 1.0)?,
             speeds_m_s: speeds,
         };
         if allowable && (!grid.steps_m.is_empty() || !grid.slab_slopes.is_empty()) {
             return Err(Error::invalid(
-                "--allowable",
-                "the step or slab slope is what --allowable solves for; drop --steps/--slab-slopes",
+                "allowable",
+                "the step or slab slope is what `allowable` solves for; drop `steps`/`slab_slopes`",
             ));
         }
         Ok(grid)

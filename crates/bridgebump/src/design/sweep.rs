@@ -129,9 +129,9 @@ impl Grid {
             vec![base.vehicle]
         } else if base.described.is_some() {
             return Err(Error::invalid(
-                "--vehicles",
+                "vehicles",
                 format!(
-                    "lists the paper truck's models; {} is a described vehicle and is swept alone (drop --vehicles)",
+                    "lists the paper truck's models; {} is a described vehicle and is swept alone (drop `vehicles`)",
                     base.vehicle_name()
                 ),
             ));
@@ -146,41 +146,41 @@ impl Grid {
         };
         if keep_approach {
             // A measured or surveyed road: only vehicles and speeds vary.
-            for (axis, flag) in [
-                (&self.steps_m, "--steps"),
-                (&self.slab_slopes, "--slab-slopes"),
-                (&self.slab_lengths_m, "--slab-lengths"),
+            for (axis, key) in [
+                (&self.steps_m, "steps"),
+                (&self.slab_slopes, "slab_slopes"),
+                (&self.slab_lengths_m, "slab_lengths"),
             ] {
                 if !axis.is_empty() {
                     return Err(Error::invalid(
-                        flag,
-                        "a sweep over a --profile varies only --speeds and --vehicles",
+                        key,
+                        "a sweep over a `profile` varies only `speeds` and `vehicles`",
                     ));
                 }
             }
         }
         if is_slab && !self.steps_m.is_empty() {
             return Err(Error::invalid(
-                "--steps",
-                "a slab sweep varies --slab-slopes, not --steps",
+                "steps",
+                "a slab sweep varies `slab_slopes`, not `steps`",
             ));
         }
         if !is_slab && (!self.slab_slopes.is_empty() || !self.slab_lengths_m.is_empty()) {
-            let flag = if self.slab_slopes.is_empty() {
-                "--slab-lengths"
+            let key = if self.slab_slopes.is_empty() {
+                "slab_lengths"
             } else {
-                "--slab-slopes"
+                "slab_slopes"
             };
             return Err(Error::invalid(
-                flag,
-                "a step sweep has no slab: give --approach slab to vary slab slopes or lengths",
+                key,
+                "a step sweep has no slab: give `approach` slab to vary slab slopes or lengths",
             ));
         }
         for &v in &self.speeds_m_s {
-            crate::error::positive("--speeds", v)?;
+            crate::error::positive("speeds", v)?;
         }
         for &l in &self.slab_lengths_m {
-            crate::error::positive("--slab-lengths", l)?;
+            crate::error::positive("slab_lengths", l)?;
         }
         if base.described.is_none() {
             for &veh in &vehicles {
@@ -198,7 +198,7 @@ impl Grid {
         .filter(|&n| n <= MAX_SWEEP_CASES);
         if n.is_none() {
             return Err(Error::invalid(
-                "--speeds",
+                "speeds",
                 format!(
                     "the grid has more than {MAX_SWEEP_CASES} cases; use fewer points per axis"
                 ),
@@ -457,8 +457,8 @@ impl Task {
     ) -> Result<Task> {
         if allowable && matches!(base.approach, Approach::Profile(..)) {
             return Err(Error::invalid(
-                "--allowable",
-                "an allowable search needs --approach step or slab (a surveyed profile has no single unknown)",
+                "allowable",
+                "an allowable search needs `approach` step or slab (a surveyed profile has no single unknown)",
             ));
         }
         Ok(if allowable {
@@ -670,14 +670,14 @@ mod tests {
     #[test]
     fn axes() {
         assert_eq!(
-            parse_axis("--speeds", "10:30:3").unwrap(),
+            parse_axis("speeds", "10:30:3").unwrap(),
             vec![10.0, 20.0, 30.0]
         );
-        assert_eq!(parse_axis("--speeds", "5,7").unwrap(), vec![5.0, 7.0]);
-        assert_eq!(parse_axis("--speeds", "4:4:1").unwrap(), vec![4.0]);
+        assert_eq!(parse_axis("speeds", "5,7").unwrap(), vec![5.0, 7.0]);
+        assert_eq!(parse_axis("speeds", "4:4:1").unwrap(), vec![4.0]);
         for bad in ["10:30:0", "30:10:3", "nan:3:2", "1:2", "1:2:x", "1:2:-1"] {
-            let e = parse_axis("--speeds", bad).unwrap_err().to_string();
-            assert!(e.contains("--speeds"), "{bad}: {e}");
+            let e = parse_axis("speeds", bad).unwrap_err().to_string();
+            assert!(e.contains("speeds"), "{bad}: {e}");
         }
     }
 }

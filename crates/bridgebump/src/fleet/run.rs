@@ -139,15 +139,15 @@ pub fn fleet_allowable(
     use rayon::prelude::*;
     if !(percentile > 0.0 && percentile < 100.0) {
         return Err(Error::invalid(
-            "--percentile",
+            "percentile",
             format!("give a percentile above 0 and below 100, got {percentile}"),
         ));
     }
     let unknown = unknown_of(template)?;
     if matches!(template.approach, Approach::Profile(..)) {
         return Err(Error::invalid(
-            "--fleet",
-            "a fleet's allowable needs --approach step or slab (a surveyed profile has no single unknown)",
+            "fleet",
+            "a fleet's allowable needs `approach` step or slab (a surveyed profile has no single unknown)",
         ));
     }
     let work = || -> Result<Vec<CrossingAllowable>> {

@@ -156,7 +156,7 @@ impl StateSpace {
         if !a.iter().chain(b.iter()).all(|v| v.is_finite()) {
             return Err(Error::Model(
                 "the equations of motion overflow (a mass, stiffness, damping or lever arm is far \
-                 out of range); check the --set values"
+                 out of range); check the `set` values"
                     .into(),
             ));
         }

@@ -144,7 +144,7 @@ fn header_columns(
                 path,
                 format!(
                     "line {ln}: no header (the line holds numbers); name the columns with \
-                     --columns station_m,left_mm[,right_mm…] or add a header line such as \
+                     `columns` station_m,left_mm[,right_mm…] or add a header line such as \
                      station_m,left_mm"
                 ),
             ));
@@ -153,7 +153,7 @@ fn header_columns(
         None => (cells.iter().map(|c| c.to_string()).collect(), true),
     };
     let what = if opts.columns.is_some() {
-        "--columns".to_string()
+        "`columns`".to_string()
     } else {
         format!("line {ln}")
     };
@@ -224,7 +224,7 @@ pub fn parse_with(
                 path,
                 if opts.columns.is_some() {
                     format!(
-                        "line {ln}: {} cells, but --columns names {} ({names})",
+                        "line {ln}: {} cells, but `columns` names {} ({names})",
                         cells.len(),
                         h.len()
                     )

@@ -23,14 +23,14 @@ pub fn drive_profile(
     from_m: Option<f64>,
     to_m: Option<f64>,
 ) -> Result<(String, crate::profile::Profile)> {
-    m.validate("--profile")?;
+    m.validate("profile")?;
     let (name, z) = track_heights(m, track)?;
     let last = m.start_m + m.length_m();
     let from = from_m.unwrap_or(m.start_m);
     let to = to_m.unwrap_or(last);
     if from < m.start_m - 1e-9 || to > last + 1e-9 || to <= from {
         return Err(Error::invalid(
-            if to <= from { "--to" } else { "--from" },
+            if to <= from { "to_m" } else { "from_m" },
             format!(
                 "the stretch {from} m to {to} m is not inside the profile's {} m to {last} m",
                 m.start_m
@@ -44,15 +44,15 @@ pub fn drive_profile(
         let station = m.start_m + k as f64 * m.dx_m;
         if !zk.is_finite() {
             return Err(Error::invalid(
-                "--profile",
+                "profile",
                 format!(
-                    "track {name} has a missing sample at station {station} m; drive a stretch without gaps (--from, --to)"
+                    "track {name} has a missing sample at station {station} m; drive a stretch without gaps (`from_m`, `to_m`)"
                 ),
             ));
         }
         pts.push((station - joint_m, zk));
     }
-    let p = crate::profile::Profile::from_points(&pts, "--profile")?;
+    let p = crate::profile::Profile::from_points(&pts, "profile")?;
     Ok((name, p))
 }
 
@@ -100,7 +100,7 @@ pub fn track_heights(m: &MeasuredProfile, track: Option<&str>) -> Result<(String
         ),
         (Some("mean"), None) => {
             return Err(Error::invalid(
-                "--track",
+                "track",
                 "'mean' needs a left and a right track; name one of the tracks",
             ));
         }
@@ -284,7 +284,7 @@ impl MeasuredProfile {
             .ok_or_else(|| {
                 let names: Vec<&str> = self.tracks.iter().map(|t| t.name.as_str()).collect();
                 Error::invalid(
-                    "--track",
+                    "track",
                     format!("no track '{name}'; the profile has {}", names.join(", ")),
                 )
             })
@@ -294,7 +294,10 @@ impl MeasuredProfile {
     /// NAME`): those tracks are renamed `left` and `right` (so MRI, HRI and
     /// the mean track use them).
     pub fn name_wheel_paths(&mut self, left: Option<&str>, right: Option<&str>) -> Result<()> {
-        for (flag, want, name) in [("--left", left, "left"), ("--right", right, "right")] {
+        for (key, want, name) in [
+            ("left_track", left, "left"),
+            ("right_track", right, "right"),
+        ] {
             let Some(want) = want else { continue };
             let i = self
                 .tracks
@@ -303,7 +306,7 @@ impl MeasuredProfile {
                 .ok_or_else(|| {
                     let names: Vec<&str> = self.tracks.iter().map(|t| t.name.as_str()).collect();
                     Error::invalid(
-                        flag,
+                        key,
                         format!("no track '{want}'; the profile has {}", names.join(", ")),
                     )
                 })?;
@@ -362,7 +365,7 @@ impl MeasuredProfile {
             && !(dx.is_finite() && dx >= spacing::MIN_DX_M)
         {
             return Err(Error::invalid(
-                "--resample",
+                "resample_m",
                 format!("{dx} m: give a positive interval of at least 1 µm, e.g. 25mm"),
             ));
         }
@@ -370,7 +373,7 @@ impl MeasuredProfile {
             "erd" => {
                 if opts.columns.is_some() {
                     return Err(Error::invalid(
-                        "--columns",
+                        "columns",
                         "is for CSV and text files without a header; an ERD file names its channels",
                     ));
                 }

@@ -112,7 +112,7 @@ pub fn even_grid(
                 path,
                 format!(
                     "line {}: station {} {u} breaks the even spacing (expected {} {u} ± {} {u} for an interval of {} {u}); \
-                     resample an unevenly spaced profile with --resample DX (e.g. --resample 25mm)",
+                     resample an unevenly spaced profile with `resample_m` DX (e.g. `resample_m` 25mm)",
                     st.lines[k],
                     st.values[k],
                     trimmed(expected, 6),
@@ -159,7 +159,7 @@ pub fn resample(
     let count = ((last - first) / dx_m * (1.0 + 1e-12)).floor();
     if count.is_nan() || count < 1.0 {
         return Err(Error::invalid(
-            "--resample",
+            "resample_m",
             format!(
                 "{dx_m} m is longer than the profile ({} m); give a shorter interval",
                 last - first
@@ -168,7 +168,7 @@ pub fn resample(
     }
     if count >= MAX_SAMPLES as f64 {
         return Err(Error::invalid(
-            "--resample",
+            "resample_m",
             format!(
                 "{dx_m} m over {} m makes more than {MAX_SAMPLES} samples; give a longer interval",
                 last - first

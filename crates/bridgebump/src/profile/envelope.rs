@@ -55,10 +55,10 @@ impl Envelope {
         match s {
             "point" => Ok(Envelope::Point),
             "footprint" => Ok(Envelope::Footprint {
-                length_m: crate::error::positive("--footprint-length", footprint_length_m)?,
+                length_m: crate::error::positive("footprint_length_m", footprint_length_m)?,
             }),
             "rolling-circle" => Ok(Envelope::RollingCircle {
-                radius_m: crate::error::positive("--tire-radius", tire_radius_m)?,
+                radius_m: crate::error::positive("tire_radius_m", tire_radius_m)?,
             }),
             _ => Err(Error::invalid(
                 what,

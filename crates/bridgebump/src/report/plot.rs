@@ -331,15 +331,15 @@ pub fn write_chart_log(path: &Path, c: &Chart) -> Result<()> {
 }
 
 /// Checks, before any work, that `path` names a chart file (.svg or .png)
-/// that can be written; `flag` names the option.
-pub fn check_chart_path(flag: &str, path: &Path) -> Result<()> {
+/// that can be written; `key` names the option.
+pub fn check_chart_path(key: &str, path: &Path) -> Result<()> {
     if !matches!(crate::io::extension(path).as_str(), "svg" | "png") {
         return Err(Error::invalid(
-            flag,
+            key,
             format!("{} must end in .svg or .png", path.display()),
         ));
     }
-    crate::io::check_output_path(flag, path)
+    crate::io::check_output_path(key, path)
 }
 
 fn write_svg_or_png(path: &Path, svg: String) -> Result<()> {

@@ -203,7 +203,7 @@ impl Evaluator {
         .all(|v| v.is_finite());
         if !finite {
             let culprit = if self.suspects.is_empty() {
-                "an input is far out of range — check the step, slopes, profile heights, speed and every --set value".to_string()
+                "an input is far out of range — check the step, slopes, profile heights, speed and every `set` value".to_string()
             } else {
                 format!("caused by {}", self.suspects.join(", "))
             };

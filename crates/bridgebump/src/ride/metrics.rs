@@ -102,7 +102,7 @@ impl RunMetrics {
                 .unwrap_or((0, f64::NAN));
             format!(
                 "Warning: with the linear tire the {} tire force goes to {:.1} kN — the road pulls the wheel down, \
-                 which no tire does; the result is outside the model (use --tire-contact unilateral, or --no-lift-off).",
+                 which no tire does; the result is outside the model (use unilateral tire contact, or the no-lift-off criterion).",
                 name(i),
                 f / 1e3
             )

@@ -130,12 +130,12 @@ fn check_lengths(
     base_m: Option<f64>,
     threshold_m_km: Option<f64>,
 ) -> Result<()> {
-    for (flag, v) in [("--segment", segment_m), ("--continuous", base_m)] {
+    for (key, v) in [("segment", segment_m), ("continuous", base_m)] {
         if let Some(l) = v {
-            crate::error::positive(flag, l)?;
+            crate::error::positive(key, l)?;
             if l < MIN_SAMPLES_PER_LENGTH * dx * (1.0 - 1e-9) {
                 return Err(Error::invalid(
-                    flag,
+                    key,
                     format!(
                         "{l} m is fewer than {MIN_SAMPLES_PER_LENGTH} samples of {dx} m; give at least {} m",
                         MIN_SAMPLES_PER_LENGTH * dx
@@ -145,7 +145,7 @@ fn check_lengths(
         }
     }
     if let Some(t) = threshold_m_km {
-        crate::error::positive("--alr", t)?;
+        crate::error::positive("alr", t)?;
     }
     Ok(())
 }
@@ -158,11 +158,11 @@ pub fn indices(
     base_m: Option<f64>,
     threshold_m_km: Option<f64>,
 ) -> Result<Indices> {
-    p.validate("--input")?;
+    p.validate("input")?;
     let dx = p.dx_m;
     check_lengths(dx, segment_m, base_m, threshold_m_km)?;
     // The sample interval the Golden Car needs (ASTM E1926).
-    super::iri::GoldenCar::new(dx).map_err(|e| Error::invalid("--input", e.to_string()))?;
+    super::iri::GoldenCar::new(dx).map_err(|e| Error::invalid("input", e.to_string()))?;
     let mut series: Vec<(String, Vec<f64>)> = Vec::new();
     for t in &p.tracks {
         series.push((t.name.clone(), rectified_slope_with_gaps(&t.z_m, dx)?));
@@ -207,7 +207,7 @@ pub fn indices(
     let overall = stretch(0, n, false);
     let mut segments = Vec::new();
     if let Some(l) = segment_m {
-        crate::error::positive("--segment", l)?;
+        crate::error::positive("segment", l)?;
         let per = ((l / dx).round() as usize).max(1);
         let mut a = 0;
         while a < n.saturating_sub(1) {
@@ -220,11 +220,11 @@ pub fn indices(
     let mut continuous_series = None;
     let mut localized = Vec::new();
     if let Some(base) = base_m {
-        crate::error::positive("--continuous", base)?;
+        crate::error::positive("continuous", base)?;
         let w = ((base / dx).round() as usize).max(1);
         if w >= n {
             return Err(Error::invalid(
-                "--continuous",
+                "continuous",
                 format!("a base length of {base} m is longer than the profile"),
             ));
         }
@@ -297,10 +297,7 @@ pub fn indices(
             peak_at_m: peak_at,
         });
     } else if threshold_m_km.is_some() {
-        return Err(Error::invalid(
-            "--alr",
-            "needs --continuous BASE (e.g. 25ft)",
-        ));
+        return Err(Error::invalid("alr", "needs `continuous` BASE (e.g. 25ft)"));
     }
     Ok(Indices {
         tracks: p.tracks.iter().map(|t| t.name.clone()).collect(),
@@ -318,7 +315,7 @@ pub fn indices(
 /// |deviation| (m) and the midpoint station (m) for each track; gaps skip
 /// the positions they touch.
 pub fn straightedge(p: &MeasuredProfile, length_m: f64) -> Result<Vec<(String, f64, f64)>> {
-    chord_deviation(p, length_m, "--straightedge", f64::abs)
+    chord_deviation(p, length_m, "straightedge", f64::abs)
 }
 
 /// The largest rise of the profile above a chord of `length_m` at the
@@ -449,9 +446,9 @@ pub fn moving_average_defects(
     base_m: f64,
     limit_m: f64,
 ) -> Result<(Vec<Defect>, f64, f64)> {
-    p.validate("--input")?;
-    crate::error::positive("--txdot-base", base_m)?;
-    crate::error::positive("--txdot-limit", limit_m)?;
+    p.validate("input")?;
+    crate::error::positive("txdot_base", base_m)?;
+    crate::error::positive("txdot_limit", limit_m)?;
     let z: Vec<f64> = match (p.track("left"), p.track("right")) {
         (Ok(l), Ok(r)) => l
             .z_m
@@ -465,7 +462,7 @@ pub fn moving_average_defects(
     let h = ((base_m / p.dx_m / 2.0).round() as usize).max(1);
     if 2 * h + 1 > n {
         return Err(Error::invalid(
-            "--txdot-base",
+            "txdot_base",
             format!("{base_m} m is longer than the profile"),
         ));
     }

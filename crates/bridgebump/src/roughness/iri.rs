@@ -46,12 +46,13 @@ pub fn spacing_warning(dx_m: f64) -> Option<String> {
 
 /// A warning for a base length that reads as metres but is a common
 /// length in feet (10 or 25: the 10 ft straightedge, the 25 ft base), as
-/// `--speed 120` warns of km/h; `flag` names the input. `None` otherwise.
-pub fn feet_warning(flag: &str, length_m: Option<f64>) -> Option<String> {
+/// a speed of 120 m/s warns of km/h; `key` is the setting's key (named
+/// in backticks, `bridgebump::error`). `None` otherwise.
+pub fn feet_warning(key: &str, length_m: Option<f64>) -> Option<String> {
     let l = length_m?;
     [10.0, 25.0].contains(&l).then(|| {
         format!(
-            "{flag} {l} reads as {l} m; lengths are in m, and the usual base is {l} ft ({:.3} m): write {flag} {l}ft if you meant feet",
+            "`{key}` {l} reads as {l} m; lengths are in m, and the usual base is {l} ft ({:.3} m): write `{key}` {l}ft if you meant feet",
             l * 0.3048
         )
     })

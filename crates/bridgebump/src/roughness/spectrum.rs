@@ -26,7 +26,7 @@ pub const CLASSES: [(&str, f64); 8] = [
 ];
 
 /// The class centre Gd(n0), m³, of a class letter (case-insensitive); `what`
-/// names the flag.
+/// names the setting's key.
 pub fn class_centre_m3(what: &str, class: &str) -> Result<f64> {
     CLASSES
         .iter()
@@ -69,14 +69,14 @@ pub fn welch(z_m: &[f64], dx_m: f64, segment_samples: usize) -> Result<Spectrum>
     let n = z_m.len();
     if z_m.iter().any(|v| !v.is_finite()) {
         return Err(Error::invalid(
-            "--input",
+            "input",
             "the profile has missing samples (gaps); a spectrum needs a continuous record",
         ));
     }
     let m = (segment_samples.min(n) / 2) * 2;
     if m < 16 {
         return Err(Error::invalid(
-            "--input",
+            "input",
             "a spectrum needs at least 16 samples",
         ));
     }
@@ -169,7 +169,7 @@ pub fn fit(s: &Spectrum, band: (f64, f64), waviness: Option<f64>) -> Result<Fit>
         .min(*s.n_cycles_m.last().expect("a spectrum has bins"));
     if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return Err(Error::invalid(
-            "--band",
+            "band",
             format!(
                 "the band {}–{} cycles/m lies outside the spectrum's {:.4}–{:.4} cycles/m",
                 band.0,
@@ -201,7 +201,7 @@ pub fn fit(s: &Spectrum, band: (f64, f64), waviness: Option<f64>) -> Result<Fit>
     }
     if pts.len() < 2 {
         return Err(Error::invalid(
-            "--band",
+            "band",
             "fewer than two bands with spectrum in them",
         ));
     }
@@ -259,7 +259,7 @@ mod tests {
         assert_eq!(class_of(256e-6), "C");
         assert_eq!(class_of(1e-9), "A");
         assert_eq!(class_of(1.0), "H");
-        assert_eq!(class_centre_m3("--roughness", "c").unwrap(), 256e-6);
-        assert!(class_centre_m3("--roughness", "Z").is_err());
+        assert_eq!(class_centre_m3("roughness", "c").unwrap(), 256e-6);
+        assert!(class_centre_m3("roughness", "Z").is_err());
     }
 }

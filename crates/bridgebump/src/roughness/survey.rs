@@ -109,12 +109,9 @@ impl IriSettings {
         let ix = indices(&p, self.segment, self.continuous, self.alr)?;
         let warnings = super::iri::spacing_warning(p.dx_m)
             .into_iter()
-            .chain(super::iri::feet_warning("--continuous", self.continuous))
-            .chain(super::iri::feet_warning(
-                "--straightedge",
-                self.straightedge,
-            ))
-            .chain(super::iri::feet_warning("--txdot-base", self.txdot_base))
+            .chain(super::iri::feet_warning("continuous", self.continuous))
+            .chain(super::iri::feet_warning("straightedge", self.straightedge))
+            .chain(super::iri::feet_warning("txdot_base", self.txdot_base))
             .collect();
         let straightedge = match self.straightedge {
             Some(l) => Some((l, straightedge(&p, l)?)),

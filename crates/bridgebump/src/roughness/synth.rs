@@ -81,7 +81,7 @@ impl Roughness {
         }
         if !(0.0..=MAX_WAVINESS).contains(&self.waviness) {
             return Err(Error::invalid(
-                "--waviness",
+                "waviness",
                 format!(
                     "w = {} must be between 0 and {MAX_WAVINESS} (ISO 8608: 2)",
                     self.waviness
@@ -95,18 +95,18 @@ impl Roughness {
 /// `n` samples at `dx_m` of a random profile of `r`, from `seed` (mean zero;
 /// periodic over n·dx).
 pub fn synthesize(r: &Roughness, n: usize, dx_m: f64, seed: u64) -> Result<Vec<f64>> {
-    crate::error::positive("--dx", dx_m)?;
-    r.validate("--roughness-gd")?;
+    crate::error::positive("dx", dx_m)?;
+    r.validate("roughness_gd")?;
     if n < 2 {
         return Err(Error::invalid(
-            "--length",
+            "length",
             "a profile needs at least two samples",
         ));
     }
     if n > MAX_SAMPLES {
         return Err(Error::invalid(
-            "--length",
-            format!("{n} samples is over the limit of 1e8; lengthen --dx or shorten --length"),
+            "length",
+            format!("{n} samples is over the limit of 1e8; lengthen `dx` or shorten `length`"),
         ));
     }
     // An even FFT length covering the record.
@@ -152,7 +152,7 @@ mod tests {
     /// The variance is Σ Gd·Δn over the band (the cosines' A²/2).
     #[test]
     fn variance_is_the_integral_of_the_spectrum() {
-        let r = Roughness::class("--roughness", "C").unwrap();
+        let r = Roughness::class("roughness", "C").unwrap();
         let (n, dx) = (40_000, 0.05);
         let z = synthesize(&r, n, dx, 7).unwrap();
         let dn = 1.0 / (n as f64 * dx);

@@ -108,7 +108,7 @@ impl Case {
             w.push(Warning {
                 code: "speed_high",
                 message: format!(
-                    "the speed {} m/s is {:.0} km/h ({:.0} mph), above any road vehicle's: a plain --speed is m/s (write e.g. --speed 120km/h or --speed-kmh 120)",
+                    "the speed {} m/s is {:.0} km/h ({:.0} mph), above any road vehicle's: a plain `speed_m_s` is m/s (write e.g. `speed_m_s` 120km/h or `speed_kmh` 120)",
                     self.speed_m_s,
                     self.speed_m_s * 3.6,
                     self.speed_m_s / 0.44704
@@ -121,7 +121,7 @@ impl Case {
             w.push(Warning {
                 code: "step_high",
                 message: format!(
-                    "--step {step_m} m is {:.0} mm; steps are in m (write e.g. --step 10mm)",
+                    "`step_m` {step_m} m is {:.0} mm; steps are in m (write e.g. `step_m` 10mm)",
                     step_m * 1e3
                 ),
             });
@@ -130,12 +130,12 @@ impl Case {
             Approach::Slab { slope, .. } => slope,
             _ => 0.0,
         };
-        for (flag, v) in [("--slab-slope", slab), ("--deck-slope", self.deck_slope)] {
+        for (key, v) in [("slab_slope", slab), ("deck_slope", self.deck_slope)] {
             if v.abs() > PLAUSIBLE_SLOPE {
                 w.push(Warning {
                     code: "slope_high",
                     message: format!(
-                        "{flag} {v} is steeper than 1 in 10; slopes are ratios (write e.g. 1/200 or 0.5%)"
+                        "`{key}` {v} is steeper than 1 in 10; slopes are ratios (write e.g. 1/200 or 0.5%)"
                     ),
                 });
             }
@@ -146,8 +146,8 @@ impl Case {
                 w.push(Warning {
                     code: "dt_coarse_weighting",
                     message: format!(
-                        "--dt {} s is coarser than a tenth of the period of {}'s upper band limit ({f2} Hz): \
-                         the running RMS is summed from samples; use --dt {} or finer",
+                        "`dt_s` {} s is coarser than a tenth of the period of {}'s upper band limit ({f2} Hz): \
+                         the running RMS is summed from samples; use `dt_s` {} or finer",
                         self.dt_s,
                         wt.name(),
                         0.1 / f2
@@ -165,8 +165,8 @@ impl Case {
                 w.push(Warning {
                     code: "dt_coarse_mode",
                     message: format!(
-                        "--dt {} s samples the vehicle's fastest mode ({fastest:.1} Hz) fewer than 10 times a period: \
-                         peaks between samples may be missed; use --dt {:.1e} or finer",
+                        "`dt_s` {} s samples the vehicle's fastest mode ({fastest:.1} Hz) fewer than 10 times a period: \
+                         peaks between samples may be missed; use `dt_s` {:.1e} or finer",
                         self.dt_s,
                         0.1 / fastest
                     ),
@@ -177,28 +177,28 @@ impl Case {
     }
 
     /// The inputs whose magnitude is extreme (above 1e100, or a positive
-    /// quantity below 1e-100), by flag: named when a result overflows.
+    /// quantity below 1e-100), by setting key: named when a result overflows.
     pub fn extreme_inputs(&self) -> Vec<String> {
         let big = |v: f64| v.abs() > 1e100;
         let tiny = |v: f64| v != 0.0 && v.abs() < 1e-100;
         let mut out = Vec::new();
         for (name, v, _) in self.vehicle_params() {
             if big(v) || tiny(v) {
-                out.push(format!("--set {name}={v:e}"));
+                out.push(format!("`set.{name}`={v:e}"));
             }
         }
         let mut profile_note = None;
-        let mut flags: Vec<String> = Vec::new();
-        let mut flag = |name: &str, v: f64| {
+        let mut settings: Vec<String> = Vec::new();
+        let mut note = |key: &str, v: f64| {
             if big(v) || tiny(v) {
-                flags.push(format!("{name} {v:e}"));
+                settings.push(format!("`{key}` {v:e}"));
             }
         };
         match &self.approach {
-            Approach::Step { step_m } => flag("--step", *step_m),
+            Approach::Step { step_m } => note("step_m", *step_m),
             Approach::Slab { slope, length_m } => {
-                flag("--slab-slope", *slope);
-                flag("--slab-length", *length_m);
+                note("slab_slope", *slope);
+                note("slab_length_m", *length_m);
             }
             Approach::Profile(path, p) => {
                 if p.breaks
@@ -206,22 +206,22 @@ impl Case {
                     .any(|b| big(b.z_before_m) || big(b.z_after_m) || big(b.x_m))
                 {
                     profile_note = Some(format!(
-                        "--profile {} (a height or station above 1e100)",
+                        "`profile` {} (a height or station above 1e100)",
                         path.display()
                     ));
                 }
             }
         }
-        flag("--deck-slope", self.deck_slope);
-        flag("--speed", self.speed_m_s);
-        flag("--dt", self.dt_s);
+        note("deck_slope", self.deck_slope);
+        note("speed_m_s", self.speed_m_s);
+        note("dt_s", self.dt_s);
         if let Some(k) = self.roadway.stiffness_n_m {
-            flag("--roadway-stiffness", k);
+            note("roadway_stiffness_n_m", k);
         }
         if let Some(c) = self.roadway.damping_n_s_m {
-            flag("--roadway-damping", c);
+            note("roadway_damping_n_s_m", c);
         }
-        out.extend(flags);
+        out.extend(settings);
         out.extend(profile_note);
         out
     }
@@ -272,9 +272,9 @@ impl Case {
             let (_, n) = self.background_stretch(&self.idealised_profile());
             if n > crate::roughness::synth::MAX_SAMPLES {
                 return Err(Error::invalid(
-                    "--roughness",
+                    "roughness",
                     format!(
-                        "the wheels travel {:.0} km: too long for background roughness (at most {} km); shorten --duration",
+                        "the wheels travel {:.0} km: too long for background roughness (at most {} km); shorten `duration_s`",
                         n as f64 * Case::BACKGROUND_DX_M / 1e3,
                         crate::roughness::synth::MAX_SAMPLES as f64 * Case::BACKGROUND_DX_M / 1e3
                     ),

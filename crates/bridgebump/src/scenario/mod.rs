@@ -359,28 +359,28 @@ mod tests {
                 speed_m_s: Some(-1.0),
                 ..Default::default()
             },
-            "--speed",
+            "speed_m_s",
         );
         bad(
             Scenario {
                 dt_s: Some(0.0),
                 ..Default::default()
             },
-            "--dt",
+            "dt_s",
         );
         bad(
             Scenario {
                 duration_s: Some(f64::NAN),
                 ..Default::default()
             },
-            "--duration",
+            "duration_s",
         );
         bad(
             Scenario {
                 step_m: Some(f64::INFINITY),
                 ..Default::default()
             },
-            "--step",
+            "step_m",
         );
         bad(
             Scenario {
@@ -388,7 +388,7 @@ mod tests {
                 roadway_stiffness_n_m: Some(1e6),
                 ..Default::default()
             },
-            "--roadway-damping",
+            "roadway_damping_n_s_m",
         );
         let mut set = BTreeMap::new();
         set.insert("k3".to_string(), 0.0);

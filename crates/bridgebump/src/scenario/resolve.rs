@@ -35,8 +35,8 @@ impl Scenario {
         let mut d = match (&self.vehicle_file, &self.vehicle) {
             (Some(_), Some(_)) => {
                 return Err(Error::invalid(
-                    "--vehicle-file",
-                    "give either a preset (--vehicle) or a description file (--vehicle-file), not both",
+                    "vehicle_file",
+                    "give either a preset (`vehicle`) or a description file (`vehicle_file`), not both",
                 ));
             }
             (Some(f), None) => Description::from_file(f)?,
@@ -47,7 +47,7 @@ impl Scenario {
             (None, None) => return Ok(None),
         };
         for (k, v) in &self.set {
-            d.set(&format!("--set {k}"), k, *v)?;
+            d.set(&format!("set.{k}"), k, *v)?;
         }
         Ok(Some(std::sync::Arc::new(d)))
     }
@@ -76,7 +76,7 @@ impl Scenario {
             joint_m: self.joint_m,
             background,
             tire_contact: match &self.tire_contact {
-                Some(s) => TireContact::parse("--tire-contact", s)?,
+                Some(s) => TireContact::parse("tire_contact", s)?,
                 None => TireContact::Unilateral,
             },
             tire_envelope,
@@ -85,20 +85,20 @@ impl Scenario {
             deck_slope,
             roadway,
             step_impulse: match &self.step_impulse {
-                Some(s) => StepImpulse::parse("--step-impulse", s)?,
+                Some(s) => StepImpulse::parse("step_impulse", s)?,
                 None => StepImpulse::Include,
             },
             speed_m_s,
             direction: match &self.direction {
-                Some(d) => Direction::parse("--direction", d)?,
+                Some(d) => Direction::parse("direction", d)?,
                 None => Direction::Down,
             },
-            lead_in_m: non_negative("--lead-in", self.lead_in_m.unwrap_or(0.0))?,
+            lead_in_m: non_negative("lead_in_m", self.lead_in_m.unwrap_or(0.0))?,
             duration_s: self
                 .duration_s
-                .map(|d| positive("--duration", d))
+                .map(|d| positive("duration_s", d))
                 .transpose()?,
-            dt_s: positive("--dt", self.dt_s.unwrap_or(0.001))?,
+            dt_s: positive("dt_s", self.dt_s.unwrap_or(0.001))?,
             comfort,
         };
         case.check_background()?;
@@ -117,18 +117,18 @@ impl Scenario {
     )> {
         let described = self.described()?;
         let vehicle = match (&self.vehicle, &described) {
-            (Some(v), None) => VehicleKind::parse("--vehicle", v)?,
+            (Some(v), None) => VehicleKind::parse("vehicle", v)?,
             _ => VehicleKind::FiveDof,
         };
         let mut params = VehicleParams::paper_truck();
         if described.is_none() {
             for (k, v) in &self.set {
-                params.set(&format!("--set {k}"), k, *v)?;
+                params.set(&format!("set.{k}"), k, *v)?;
             }
             params.validate(vehicle).map_err(|e| match e {
                 // A value the user set is named as they set it.
                 Error::Invalid { name, message } if self.set.contains_key(&name) => {
-                    Error::invalid(format!("--set {name}"), message)
+                    Error::invalid(format!("set.{name}"), message)
                 }
                 other => other,
             })?;
@@ -149,28 +149,28 @@ impl Scenario {
     )> {
         // Values given for the approach are checked even where the approach
         // does not use them (a NaN slope beside a step is still a mistake).
-        for (flag, v) in [("--step", self.step_m), ("--slab-slope", self.slab_slope)] {
+        for (key, v) in [("step_m", self.step_m), ("slab_slope", self.slab_slope)] {
             if let Some(v) = v {
-                crate::error::finite(flag, v)?;
+                crate::error::finite(key, v)?;
             }
         }
         if let Some(l) = self.slab_length_m {
-            positive("--slab-length", l)?;
+            positive("slab_length_m", l)?;
         }
-        let deck_slope = crate::error::finite("--deck-slope", self.deck_slope.unwrap_or(0.0))?;
+        let deck_slope = crate::error::finite("deck_slope", self.deck_slope.unwrap_or(0.0))?;
         let mut measured_track = None;
         let mut profile_reading = None;
         if self.profile.is_some() {
-            for (flag, set) in [
-                ("--approach", self.approach.is_some()),
-                ("--step", self.step_m.is_some()),
-                ("--slab-slope", self.slab_slope.is_some()),
-                ("--slab-length", self.slab_length_m.is_some()),
+            for (key, set) in [
+                ("approach", self.approach.is_some()),
+                ("step_m", self.step_m.is_some()),
+                ("slab_slope", self.slab_slope.is_some()),
+                ("slab_length_m", self.slab_length_m.is_some()),
             ] {
                 if set {
                     return Err(Error::invalid(
-                        flag,
-                        "is for the idealised approach; with --profile the profile is the road (drop one of them)",
+                        key,
+                        "is for the idealised approach; with `profile` the profile is the road (drop one of them)",
                     ));
                 }
             }
@@ -179,7 +179,7 @@ impl Scenario {
             if is_breakpoint_csv(p) {
                 let mut prof = Profile::read_csv(p)?;
                 if let Some(j) = self.joint_m {
-                    prof = prof.shifted(-crate::error::finite("--joint", j)?);
+                    prof = prof.shifted(-crate::error::finite("joint_m", j)?);
                 }
                 Approach::Profile(p.clone(), prof)
             } else {
@@ -193,7 +193,7 @@ impl Scenario {
                     let (first, last) = (m.start_m, m.start_m + m.length_m());
                     if !(j >= first - 1e-9 && j <= last + 1e-9) {
                         return Err(Error::invalid(
-                            "--joint",
+                            "joint_m",
                             format!(
                                 "station {j} m is outside the profile ({first:.3} m to {last:.3} m); give the joint's station on the profile"
                             ),
@@ -224,15 +224,15 @@ impl Scenario {
         } else {
             match self.approach.as_deref().unwrap_or("step") {
                 "step" => Approach::Step {
-                    step_m: crate::error::finite("--step", self.step_m.unwrap_or(0.01))?,
+                    step_m: crate::error::finite("step_m", self.step_m.unwrap_or(0.01))?,
                 },
                 "slab" => Approach::Slab {
-                    slope: crate::error::finite("--slab-slope", self.slab_slope.unwrap_or(0.005))?,
-                    length_m: positive("--slab-length", self.slab_length_m.unwrap_or(10.0))?,
+                    slope: crate::error::finite("slab_slope", self.slab_slope.unwrap_or(0.005))?,
+                    length_m: positive("slab_length_m", self.slab_length_m.unwrap_or(10.0))?,
                 },
                 other => {
                     return Err(Error::invalid(
-                        "--approach",
+                        "approach",
                         format!("expected 'step' or 'slab', got '{other}'"),
                     ));
                 }
@@ -245,23 +245,23 @@ impl Scenario {
     fn resolved_roadway(&self) -> Result<Roadway> {
         let stiffness = self
             .roadway_stiffness_n_m
-            .map(|k| positive("--roadway-stiffness", k))
+            .map(|k| positive("roadway_stiffness_n_m", k))
             .transpose()?;
         let damping = self
             .roadway_damping_n_s_m
-            .map(|c| non_negative("--roadway-damping", c))
+            .map(|c| non_negative("roadway_damping_n_s_m", c))
             .transpose()?;
         if damping.is_some() && stiffness.is_none() {
             return Err(Error::invalid(
-                "--roadway-damping",
-                "needs --roadway-stiffness (a roadway damper alone has no static support)",
+                "roadway_damping_n_s_m",
+                "needs `roadway_stiffness_n_m` (a roadway damper alone has no static support)",
             ));
         }
         Ok(Roadway {
             stiffness_n_m: stiffness,
             damping_n_s_m: damping,
             compliance: match &self.compliance {
-                Some(c) => Compliance::parse("--compliance", c)?,
+                Some(c) => Compliance::parse("compliance", c)?,
                 None => Compliance::Switched,
             },
         })
@@ -272,12 +272,12 @@ impl Scenario {
         Ok(match (self.speed_m_s, self.speed_kmh) {
             (Some(_), Some(_)) => {
                 return Err(Error::invalid(
-                    "--speed-kmh",
-                    "give either --speed or --speed-kmh, not both",
+                    "speed_kmh",
+                    "give either `speed_m_s` or `speed_kmh`, not both",
                 ));
             }
-            (Some(v), None) => positive("--speed", v)?,
-            (None, Some(v)) => positive("--speed-kmh", v)? / 3.6,
+            (Some(v), None) => positive("speed_m_s", v)?,
+            (None, Some(v)) => positive("speed_kmh", v)? / 3.6,
             (None, None) => 33.33,
         })
     }
@@ -286,14 +286,14 @@ impl Scenario {
     fn resolved_comfort(&self) -> Result<ComfortOptions> {
         Ok(ComfortOptions {
             weighting: match &self.weighting {
-                Some(w) => Weighting::parse("--weighting", w)?,
+                Some(w) => Weighting::parse("weighting", w)?,
                 None => Some(Weighting::Wk),
             },
             averaging: match &self.averaging {
-                Some(a) => Averaging::parse("--averaging", a)?,
+                Some(a) => Averaging::parse("averaging", a)?,
                 None => Averaging::Linear,
             },
-            tau_s: positive("--tau", self.tau_s.unwrap_or(1.0))?,
+            tau_s: positive("tau_s", self.tau_s.unwrap_or(1.0))?,
             msdv: true,
         })
     }
@@ -306,15 +306,15 @@ impl Scenario {
         measured: bool,
     ) -> Result<(f64, f64, Envelope)> {
         let footprint_length_m = positive(
-            "--footprint-length",
+            "footprint_length_m",
             self.footprint_length_m.unwrap_or(tire.footprint_length_m),
         )?;
-        let tire_radius_m = positive("--tire-radius", self.tire_radius_m.unwrap_or(tire.radius_m))?;
+        let tire_radius_m = positive("tire_radius_m", self.tire_radius_m.unwrap_or(tire.radius_m))?;
         // On a measured profile a point contact would feel the texture and the
         // sensor noise, which no tire does: the footprint is the default there.
         let default_envelope = if measured { "footprint" } else { "point" };
         let tire_envelope = Envelope::parse(
-            "--tire-envelope",
+            "tire_envelope",
             self.tire_envelope.as_deref().unwrap_or(default_envelope),
             footprint_length_m,
             tire_radius_m,
@@ -330,32 +330,32 @@ impl Scenario {
         let roughness = match (&self.roughness, self.roughness_gd_m3) {
             (Some(_), Some(_)) => {
                 return Err(Error::invalid(
-                    "--roughness-gd",
-                    "give either --roughness CLASS or --roughness-gd, not both",
+                    "roughness_gd_m3",
+                    "give either `roughness` CLASS or `roughness_gd_m3`, not both",
                 ));
             }
-            (Some(c), None) => Some(crate::roughness::synth::Roughness::class("--roughness", c)?),
+            (Some(c), None) => Some(crate::roughness::synth::Roughness::class("roughness", c)?),
             (None, Some(g)) => {
                 let r = crate::roughness::synth::Roughness {
-                    gd_n0_m3: positive("--roughness-gd", g)?,
+                    gd_n0_m3: positive("roughness_gd_m3", g)?,
                     waviness: 2.0,
                     band_cycles_m: crate::roughness::spectrum::BAND_CYCLES_M,
                 };
-                r.validate("--roughness-gd")?;
+                r.validate("roughness_gd_m3")?;
                 Some(r)
             }
             (None, None) => None,
         };
         if roughness.is_some() && matches!(approach, Approach::Profile(..)) {
             return Err(Error::invalid(
-                "--roughness",
+                "roughness",
                 "background roughness is for the idealised step or slab; a measured profile has its own",
             ));
         }
         if self.seed.is_some() && roughness.is_none() {
             return Err(Error::invalid(
-                "--seed",
-                "needs --roughness or --roughness-gd",
+                "seed",
+                "needs `roughness` or `roughness_gd_m3`",
             ));
         }
         Ok(roughness.map(|r| (r, self.seed.unwrap_or(1))))

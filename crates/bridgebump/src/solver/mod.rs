@@ -247,7 +247,7 @@ impl Model {
         dt_s: f64,
         filters: Vec<RiderFilter>,
     ) -> Result<Model> {
-        crate::error::positive("--dt", dt_s)?;
+        crate::error::positive("dt_s", dt_s)?;
         let nt = multibody.tires.len();
         if nt > 4 {
             return Err(Error::Model(format!(
@@ -531,10 +531,10 @@ impl Drive {
 
     /// Builds the time-line for wheels at `behind_m` behind the front wheel.
     pub fn timeline(&self, behind_m: &[f64]) -> Result<Timeline> {
-        crate::error::positive("--speed", self.speed_m_s)?;
-        crate::error::non_negative("--lead-in", self.lead_in_m)?;
+        crate::error::positive("speed_m_s", self.speed_m_s)?;
+        crate::error::non_negative("lead_in_m", self.lead_in_m)?;
         let duration = match self.duration_s {
-            Some(d) => crate::error::positive("--duration", d)?,
+            Some(d) => crate::error::positive("duration_s", d)?,
             None => self.default_duration_s(behind_m),
         };
         let v = self.speed_m_s;

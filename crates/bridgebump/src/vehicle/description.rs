@@ -440,7 +440,7 @@ impl Description {
         }
     }
 
-    /// Sets a parameter by its symbol; `what` names the flag or key.
+    /// Sets a parameter by its symbol; `what` is the setting's key.
     /// The vehicle is checked again (a tire must still press on the road).
     pub fn set(&mut self, what: &str, symbol: &str, value: f64) -> Result<()> {
         let symbols = self.symbols();

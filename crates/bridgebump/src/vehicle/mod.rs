@@ -49,7 +49,7 @@ impl VehicleKind {
         }
     }
 
-    /// Parses a name; `what` is the flag or key reported on error.
+    /// Parses a name; `what` is the setting's key reported on error.
     pub fn parse(what: &str, s: &str) -> Result<Self> {
         let names: Vec<&str> = Self::ALL.iter().map(|k| k.name()).collect();
         Self::ALL
@@ -215,7 +215,7 @@ impl VehicleParams {
     }
 
     /// Sets a parameter by its paper symbol (`J`, `k3`, …); `what` names the
-    /// flag or key for errors. Unknown names get a suggestion.
+    /// setting's key for errors. Unknown names get a suggestion.
     pub fn set(&mut self, what: &str, name: &str, value: f64) -> Result<()> {
         let names: Vec<&str> = PARAM_NAMES.iter().map(|(n, _)| *n).collect();
         let Some(slot) = self.slot(name) else {
@@ -773,11 +773,11 @@ mod tests {
     #[test]
     fn set_and_validate() {
         let mut p = VehicleParams::paper_truck();
-        p.set("--set", "J", 1000.0).unwrap();
+        p.set("set", "J", 1000.0).unwrap();
         assert_eq!(p.j, 1000.0);
-        let e = p.set("--set", "k9", 1.0).unwrap_err().to_string();
+        let e = p.set("set", "k9", 1.0).unwrap_err().to_string();
         assert!(e.contains("k9") && e.contains("did you mean"), "{e}");
-        let e = p.set("--set", "m4", 1.0).unwrap_err().to_string();
+        let e = p.set("set", "m4", 1.0).unwrap_err().to_string();
         assert!(e.contains("derived"), "{e}");
         p.m2 = -1.0;
         assert!(p.validate(VehicleKind::FiveDof).is_err());

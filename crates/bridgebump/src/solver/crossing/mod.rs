@@ -303,9 +303,9 @@ impl<'m> Crossing<'m> {
 fn sample_count(tl: &Timeline, dt: f64) -> Result<usize> {
     if dt > tl.duration_s {
         return Err(Error::invalid(
-            "--dt",
+            "dt_s",
             format!(
-                "{dt} s is longer than the record ({:.6} s); give a --dt below the --duration",
+                "{dt} s is longer than the record ({:.6} s); give a `dt_s` below the `duration_s`",
                 tl.duration_s
             ),
         ));
@@ -313,10 +313,10 @@ fn sample_count(tl: &Timeline, dt: f64) -> Result<usize> {
     let n_samples = (tl.duration_s / dt * (1.0 + 1e-12)).floor() + 1.0;
     if n_samples.is_nan() || n_samples > MAX_SAMPLES as f64 {
         return Err(Error::invalid(
-            "--duration",
+            "duration_s",
             format!(
                 "a record of {:.3e} s at dt = {dt} s is {n_samples:.3e} samples, over the limit of {MAX_SAMPLES}; \
-                 shorten --duration, raise --dt, or raise --speed (the default duration is the rear axle's crossing + 5 s)",
+                 shorten `duration_s`, raise `dt_s`, or raise `speed_m_s` (the default duration is the rear axle's crossing + 5 s)",
                 tl.duration_s
             ),
         ));
