@@ -29,7 +29,7 @@ fn crossings_10000_five_dof_slab(bencher: divan::Bencher, vary: &str) {
         "speed" => FLEET.to_string(),
         _ => format!("{FLEET}[vehicles.vary]\nm = {{ distribution = \"normal\", cov = 0.1 }}\n"),
     };
-    let fleet = Fleet::from_toml_str(&text, &case.params).unwrap();
+    let fleet = Fleet::from_toml_str(&text, &case.preset_params()).unwrap();
     let cr = Criteria::default();
     bencher.bench_local(|| {
         fleet_allowable(&fleet, &case, &cr, 95.0, None)

@@ -354,7 +354,7 @@ fn a_fleet_on_a_measured_end_agrees_with_assess() {
     let cr = Criteria::default();
     let fixed = Fleet::from_toml_str(
         "samples = 8\n[speed]\nvalue = \"100km/h\"\n[[vehicles]]\npreset = \"five-dof\"\n",
-        &case.params,
+        &case.preset_params(),
     )
     .unwrap();
     let o = one_speed(100.0, Direction::Down);
@@ -371,7 +371,7 @@ fn a_fleet_on_a_measured_end_agrees_with_assess() {
     // Speeds uniform on 80–120 km/h: 95 % of crossings go at most 118 km/h.
     let spread = Fleet::from_toml_str(
         "samples = 400\n[speed]\ndistribution = \"uniform\"\nmin = \"80km/h\"\nmax = \"120km/h\"\n[[vehicles]]\npreset = \"five-dof\"\n",
-        &case.params,
+        &case.preset_params(),
     )
     .unwrap();
     let at = |kmh: f64| {

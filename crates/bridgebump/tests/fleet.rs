@@ -32,7 +32,7 @@ fn deterministic(case: &Case, speed_m_s: f64, m: Option<f64>) -> f64 {
         ..case.clone()
     };
     if let Some(m) = m {
-        c.params.set("m", "m", m).unwrap();
+        c.vehicle.set("m", "m", m).unwrap();
     }
     let mut ev = c.evaluator(true).unwrap();
     allowable(&c, &criteria(), &mut ev, SearchOptions::default())

@@ -353,7 +353,7 @@ fn a_degenerate_fleet_of_a_described_vehicle_is_its_deterministic_answer() {
     let d = Description::from_toml_str(QUARTER, "q").unwrap();
     let c = bridgebump::scenario::Case {
         speed_m_s: 25.0,
-        described: Some(std::sync::Arc::new(d)),
+        vehicle: bridgebump::vehicle::Vehicle::Described(std::sync::Arc::new(d)),
         ..case.clone()
     };
     let mut ev = c.evaluator(true).unwrap();

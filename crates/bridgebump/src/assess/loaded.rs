@@ -82,7 +82,8 @@ impl Loaded {
         percentile: f64,
         threads: Option<usize>,
     ) -> Result<Vec<JointFleet>> {
-        let fleet = crate::fleet::Fleet::from_toml_file(fleet_file, &plan.template.params)?;
+        let fleet =
+            crate::fleet::Fleet::from_toml_file(fleet_file, &plan.template.preset_params())?;
         let pool = crate::parallel::pool(threads)?;
         assess_fleet(
             &self.profile,

@@ -191,11 +191,11 @@ pub fn assess(
     }
     let mut evaluators = Vec::new();
     let mut tires = Vec::new();
-    for &v in &o.vehicles {
-        let c = Case {
-            vehicle: v,
-            ..case.clone()
-        };
+    for &kind in &o.vehicles {
+        let c = case.with_vehicle(&crate::vehicle::Vehicle::Preset {
+            kind,
+            params: case.preset_params(),
+        });
         evaluators.push(c.evaluator(false)?);
         tires.push(c.tire_names());
     }

@@ -168,7 +168,7 @@ impl Settings {
             sc.tire_envelope = Some("footprint".into());
         }
         let template = sc.resolve()?;
-        if template.described.is_some() {
+        if template.preset().is_none() {
             return Err(Error::invalid(
                 "vehicle_file",
                 "assess drives the presets of `vehicles`; a described vehicle is assessed through a fleet (`fleet` with [[vehicles]] vehicle_file)",

@@ -7,7 +7,7 @@ use super::superposed::{Basis, MAX_BASIS_BYTES};
 use crate::error::{Error, Result};
 use crate::ride::{Evaluator, RunMetrics};
 use crate::scenario::{Approach, Case};
-use crate::vehicle::VehicleKind;
+use crate::vehicle::{Vehicle, VehicleKind};
 use rayon::prelude::*;
 
 /// The most points one sweep axis may have.
@@ -126,8 +126,8 @@ impl Grid {
     pub fn plan(&self, base: &Case) -> Result<GridPlan> {
         let or = |v: &Vec<f64>, d: f64| if v.is_empty() { vec![d] } else { v.clone() };
         let vehicles = if self.vehicles.is_empty() {
-            vec![base.vehicle]
-        } else if base.described.is_some() {
+            vec![base.vehicle.clone()]
+        } else if base.preset().is_none() {
             return Err(Error::invalid(
                 "vehicles",
                 format!(
@@ -136,7 +136,14 @@ impl Grid {
                 ),
             ));
         } else {
-            self.vehicles.clone()
+            let params = base.preset_params();
+            self.vehicles
+                .iter()
+                .map(|&kind| {
+                    params.validate(kind)?;
+                    Ok(Vehicle::Preset { kind, params })
+                })
+                .collect::<Result<Vec<_>>>()?
         };
         let keep_approach = matches!(base.approach, Approach::Profile(..));
         let (is_slab, slope0, len0, step0) = match base.approach {
@@ -182,11 +189,6 @@ impl Grid {
         for &l in &self.slab_lengths_m {
             crate::error::positive("slab_lengths", l)?;
         }
-        if base.described.is_none() {
-            for &veh in &vehicles {
-                base.params.validate(veh)?;
-            }
-        }
         let n = [
             vehicles.len(),
             self.slab_lengths_m.len().max(1),
@@ -231,7 +233,7 @@ impl Grid {
 #[derive(Debug, Clone, PartialEq)]
 pub struct GridPlan {
     base: Case,
-    vehicles: Vec<VehicleKind>,
+    vehicles: Vec<Vehicle>,
     lengths_m: Vec<f64>,
     amounts: Vec<f64>,
     speeds_m_s: Vec<f64>,
@@ -286,9 +288,8 @@ impl GridPlan {
         i /= self.amounts.len();
         let length_m = self.lengths_m[i % self.lengths_m.len()];
         i /= self.lengths_m.len();
-        let vehicle = self.vehicles[i % self.vehicles.len()];
         let mut case = self.base.clone();
-        case.vehicle = vehicle;
+        case.vehicle = self.vehicles[i % self.vehicles.len()].clone();
         case.speed_m_s = speed;
         case.approach = if self.keep_approach {
             self.base.approach.clone()
@@ -473,7 +474,10 @@ impl Task {
 
 /// Evaluators of a sweep: one slot per worker thread (and one for a caller
 /// outside the pool), each with an evaluator per vehicle.
-type Slots = [std::sync::Mutex<Vec<(VehicleKind, Evaluator)>>];
+/// Per worker, an evaluator for each of the sweep's vehicles (a preset's
+/// model, or `None` for the one described vehicle a sweep may drive).
+type Slot = std::sync::Mutex<Vec<(Option<VehicleKind>, Evaluator)>>;
+type Slots = [Slot];
 
 /// Runs `f` on the calling worker's evaluator of `case`'s vehicle (built on
 /// first use; a rayon split is not a thread, so evaluators are kept per
@@ -487,10 +491,10 @@ fn on_evaluator<T>(
     let slot = rayon::current_thread_index().map_or(threads, |i| i.min(threads));
     let mut evs = slots[slot].lock().unwrap_or_else(|e| e.into_inner());
     // Only the vehicle differs between grid points' models.
-    let i = match evs.iter().position(|(k, _)| *k == case.vehicle) {
+    let i = match evs.iter().position(|(k, _)| *k == case.preset()) {
         Some(i) => i,
         None => {
-            evs.push((case.vehicle, case.evaluator(false)?));
+            evs.push((case.preset(), case.evaluator(false)?));
             evs.len() - 1
         }
     };
@@ -513,7 +517,7 @@ pub fn run_sweep(
     let simulations = AtomicUsize::new(0);
     // Evaluator slots (see `on_evaluator`).
     let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
-    let slots: Vec<std::sync::Mutex<Vec<(VehicleKind, Evaluator)>>> = (0..=threads)
+    let slots: Vec<Slot> = (0..=threads)
         .map(|_| std::sync::Mutex::new(Vec::new()))
         .collect();
     // Superposed rows: the two kept runs of each (vehicle, length, speed),
@@ -652,7 +656,7 @@ mod tests {
         let plan = grid.plan(&base).unwrap();
         assert_eq!(plan.len(), 10_000_000);
         let p = plan.point(plan.len() - 1);
-        assert_eq!(p.case.vehicle, VehicleKind::ThreeDof);
+        assert_eq!(p.case.preset(), Some(VehicleKind::ThreeDof));
         assert_eq!(p.case.speed_m_s, 1000.0);
         assert_eq!(
             p.case.approach,

@@ -194,7 +194,7 @@ pub fn from_file(
     percentile: f64,
     threads: Option<usize>,
 ) -> Result<(Fleet, FleetAllowable)> {
-    let fleet = Fleet::from_toml_file(file, &case.params)?;
+    let fleet = Fleet::from_toml_file(file, &case.preset_params())?;
     let pool = crate::parallel::pool(threads)?;
     let a = fleet_allowable(&fleet, case, criteria, percentile, Some(&pool))?;
     Ok((fleet, a))

@@ -455,11 +455,17 @@ pub fn page(
                 .or(a.response.first())
                 .map(|r| r.vehicle.clone())
                 .unwrap_or_default();
-            let kind =
-                crate::vehicle::VehicleKind::parse("vehicle", &vehicle).unwrap_or(case.vehicle);
+            // The preset of that name (assess drives presets only).
+            let driven = match crate::vehicle::VehicleKind::parse("vehicle", &vehicle) {
+                Ok(kind) => crate::vehicle::Vehicle::Preset {
+                    kind,
+                    params: case.preset_params(),
+                },
+                Err(_) => case.vehicle.clone(),
+            };
             let dir = a.direction;
             let c = Case {
-                vehicle: kind,
+                vehicle: driven,
                 speed_m_s: speed,
                 direction: dir,
                 ..case.clone()

@@ -6,8 +6,7 @@ use crate::error::{Error, Result};
 use crate::profile::{Direction, Envelope, Profile};
 use crate::ride::ComfortOptions;
 use crate::solver::{Drive, Model, Roadway, StepImpulse, TireContact};
-use crate::vehicle::description::Description;
-use crate::vehicle::{Multibody, VehicleKind, VehicleParams};
+use crate::vehicle::{Multibody, Vehicle, VehicleKind, VehicleParams};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -33,13 +32,9 @@ pub enum Approach {
 /// A fully resolved run: every input with its value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
-    /// Vehicle model.
-    pub vehicle: VehicleKind,
-    /// Vehicle parameters.
-    pub params: VehicleParams,
-    /// A described vehicle (docs/model.md §1.2): when given, it is the
-    /// vehicle, and `vehicle`/`params` are not used.
-    pub described: Option<std::sync::Arc<Description>>,
+    /// The vehicle: one of the paper truck's models with its parameters,
+    /// or a description (docs/model.md §1).
+    pub vehicle: Vehicle,
     /// Approach road.
     pub approach: Approach,
     /// The track driven, for a measured profile.
@@ -340,19 +335,31 @@ impl Case {
     /// The vehicle's multibody model (docs/model.md §1): the description,
     /// or the preset built from its parameters.
     pub fn multibody(&self) -> Multibody {
-        match &self.described {
-            Some(d) => d.multibody(),
-            None => Multibody::preset(self.vehicle, &self.params),
+        self.vehicle.multibody()
+    }
+
+    /// The paper truck's model driven, `None` for a described vehicle.
+    pub fn preset(&self) -> Option<VehicleKind> {
+        match &self.vehicle {
+            Vehicle::Preset { kind, .. } => Some(*kind),
+            Vehicle::Described(_) => None,
+        }
+    }
+
+    /// The paper truck's parameters of the case: the preset's, or the
+    /// paper's own (Table 1) beside a described vehicle. A fleet's preset
+    /// classes start from them.
+    pub fn preset_params(&self) -> VehicleParams {
+        match &self.vehicle {
+            Vehicle::Preset { params, .. } => *params,
+            Vehicle::Described(_) => VehicleParams::paper_truck(),
         }
     }
 
     /// The vehicle's name as reports print it (`five-dof`, `golden-car`, a
     /// description's `name`).
     pub fn vehicle_name(&self) -> &str {
-        match &self.described {
-            Some(d) => &d.name,
-            None => self.vehicle.name(),
-        }
+        self.vehicle.name()
     }
 
     /// The tires' names, front to rear (`front`, `rear` for the presets), as
@@ -364,8 +371,8 @@ impl Case {
     /// The vehicle's parameters by symbol, with value (SI) and unit: the
     /// paper's 18, or a description's (`sprung.mass_kg`, …).
     pub fn vehicle_params(&self) -> Vec<(String, f64, &'static str)> {
-        match &self.described {
-            Some(d) => d
+        match &self.vehicle {
+            Vehicle::Described(d) => d
                 .symbols()
                 .into_iter()
                 .map(|(s, u)| {
@@ -373,9 +380,9 @@ impl Case {
                     (s, v, u)
                 })
                 .collect(),
-            None => crate::vehicle::PARAM_NAMES
+            Vehicle::Preset { params, .. } => crate::vehicle::PARAM_NAMES
                 .iter()
-                .map(|(n, u)| (n.to_string(), self.params.get(n).unwrap_or(f64::NAN), *u))
+                .map(|(n, u)| (n.to_string(), params.get(n).unwrap_or(f64::NAN), *u))
                 .collect(),
         }
     }
@@ -385,9 +392,9 @@ impl Case {
     /// the paper's L = b + d for the presets (the reduced ones too, so that
     /// their roughness is the five-dof truck's).
     pub fn wheelbase_m(&self) -> f64 {
-        match &self.described {
-            Some(d) => d.wheelbase_m(),
-            None => self.params.wheelbase_m(),
+        match &self.vehicle {
+            Vehicle::Described(d) => d.wheelbase_m(),
+            Vehicle::Preset { params, .. } => params.wheelbase_m(),
         }
     }
 
@@ -461,7 +468,10 @@ impl Case {
         };
         let mut v = serde_json::json!({
             "vehicle": self.vehicle_name(),
-            "vehicle_source": self.described.as_ref().and_then(|d| d.source.clone()),
+            "vehicle_source": match &self.vehicle {
+                Vehicle::Described(d) => d.source.clone(),
+                Vehicle::Preset { .. } => None,
+            },
             "params": params,
             "approach": approach,
             "deck_slope": self.deck_slope,
@@ -505,15 +515,9 @@ impl Case {
 impl Case {
     /// The case with `v` as its vehicle.
     pub fn with_vehicle(&self, v: &crate::vehicle::Vehicle) -> Case {
-        let mut c = self.clone();
-        match v {
-            crate::vehicle::Vehicle::Preset { kind, params } => {
-                c.vehicle = *kind;
-                c.params = *params;
-                c.described = None;
-            }
-            crate::vehicle::Vehicle::Described(d) => c.described = Some(d.clone()),
+        Case {
+            vehicle: v.clone(),
+            ..self.clone()
         }
-        c
     }
 }

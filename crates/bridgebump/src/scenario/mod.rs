@@ -339,8 +339,8 @@ mod tests {
         };
         let c = file.merged(&flags).resolve().unwrap();
         assert_eq!(c.speed_m_s, 15.0);
-        assert_eq!(c.vehicle, VehicleKind::ThreeDof);
-        assert_eq!(c.params.j, 10.0);
+        assert_eq!(c.preset(), Some(VehicleKind::ThreeDof));
+        assert_eq!(c.preset_params().j, 10.0);
         let c = Scenario::from_toml_str("speed_kmh = 72\n")
             .unwrap()
             .resolve()

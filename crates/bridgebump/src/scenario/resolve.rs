@@ -9,7 +9,7 @@ use crate::profile::{Direction, Envelope, Profile};
 use crate::ride::ComfortOptions;
 use crate::solver::{Compliance, Roadway, StepImpulse, TireContact};
 use crate::vehicle::description::Description;
-use crate::vehicle::{Multibody, VehicleKind, VehicleParams};
+use crate::vehicle::{Vehicle, VehicleKind, VehicleParams};
 use std::path::Path;
 
 impl Scenario {
@@ -54,22 +54,17 @@ impl Scenario {
 
     /// Resolves defaults and checks every value.
     pub fn resolve(&self) -> Result<Case> {
-        let (vehicle, params, described) = self.resolved_vehicle()?;
+        let vehicle = self.resolved_vehicle()?;
         let (approach, deck_slope, measured_track, profile_reading) = self.resolved_approach()?;
         let roadway = self.resolved_roadway()?;
         let speed_m_s = self.resolved_speed()?;
         let comfort = self.resolved_comfort()?;
-        let tire = match &described {
-            Some(d) => d.multibody().tires[0].clone(),
-            None => Multibody::preset(vehicle, &params).tires[0].clone(),
-        };
+        let tire = vehicle.multibody().tires[0].clone();
         let (footprint_length_m, tire_radius_m, tire_envelope) =
             self.resolved_envelope(&tire, measured_track.is_some())?;
         let background = self.resolved_background(&approach)?;
         let case = Case {
             vehicle,
-            params,
-            described,
             approach,
             measured_track,
             profile_reading,
@@ -106,34 +101,27 @@ impl Scenario {
     }
 
     /// The vehicle: a preset's model and parameters with `[set]` applied and
-    /// checked, or a description (`described`).
-    #[allow(clippy::type_complexity)]
-    fn resolved_vehicle(
-        &self,
-    ) -> Result<(
-        VehicleKind,
-        VehicleParams,
-        Option<std::sync::Arc<Description>>,
-    )> {
-        let described = self.described()?;
-        let vehicle = match (&self.vehicle, &described) {
-            (Some(v), None) => VehicleKind::parse("vehicle", v)?,
-            _ => VehicleKind::FiveDof,
+    /// checked, or a description.
+    fn resolved_vehicle(&self) -> Result<Vehicle> {
+        if let Some(d) = self.described()? {
+            return Ok(Vehicle::Described(d));
+        }
+        let kind = match &self.vehicle {
+            Some(v) => VehicleKind::parse("vehicle", v)?,
+            None => VehicleKind::FiveDof,
         };
         let mut params = VehicleParams::paper_truck();
-        if described.is_none() {
-            for (k, v) in &self.set {
-                params.set(&format!("set.{k}"), k, *v)?;
-            }
-            params.validate(vehicle).map_err(|e| match e {
-                // A value the user set is named as they set it.
-                Error::Invalid { name, message } if self.set.contains_key(&name) => {
-                    Error::invalid(format!("set.{name}"), message)
-                }
-                other => other,
-            })?;
+        for (k, v) in &self.set {
+            params.set(&format!("set.{k}"), k, *v)?;
         }
-        Ok((vehicle, params, described))
+        params.validate(kind).map_err(|e| match e {
+            // A value the user set is named as they set it.
+            Error::Invalid { name, message } if self.set.contains_key(&name) => {
+                Error::invalid(format!("set.{name}"), message)
+            }
+            other => other,
+        })?;
+        Ok(Vehicle::Preset { kind, params })
     }
 
     /// The approach road, the deck slope, and for a measured profile the
