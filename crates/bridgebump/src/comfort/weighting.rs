@@ -15,16 +15,7 @@
 use crate::error::{Error, Result};
 use crate::lti::discrete::{Rows, Step};
 use crate::lti::modal::{Modal, ModalStep};
-use crate::lti::modal_run::{filter_run, filter_step};
-
-/// A weighting's exact step in real modal coordinates.
-#[derive(Debug, Clone)]
-struct ModalFilter {
-    step: ModalStep,
-    g0: Vec<f64>,
-    g1: Vec<f64>,
-    c: Vec<f64>,
-}
+use crate::lti::modal_run::{ModalFilter, filter_run, filter_step};
 use nalgebra::{Complex, DMatrix};
 use std::f64::consts::{PI, SQRT_2};
 
@@ -267,6 +258,7 @@ impl DiscreteWeighting {
                 g0: st.g0.column(0).iter().copied().collect(),
                 g1: st.g1.column(0).iter().copied().collect(),
                 c: (&c * &m.v).iter().copied().collect(),
+                d,
                 step: st,
             }
         });
@@ -363,16 +355,7 @@ impl DiscreteWeighting {
         if n >= 2 {
             vs.push(v(n - 1));
         }
-        filter_run(
-            &m.step,
-            &m.g0,
-            &m.g1,
-            &m.c,
-            self.d,
-            &vs,
-            1.0 / self.dt_s,
-            out,
-        );
+        filter_run(m, &vs, 1.0 / self.dt_s, out);
     }
 }
 
@@ -402,7 +385,7 @@ impl WeightingFilter<'_> {
             Some(vp) if self.w.modal.is_some() => {
                 let m = self.w.modal.as_ref().expect("checked");
                 let dv = (v - vp) / self.w.dt_s;
-                filter_step(&m.step, &m.g0, &m.g1, &m.c, &mut self.zeta, vp, dv) + self.w.d * v
+                filter_step(m, &mut self.zeta, vp, dv) + self.w.d * v
             }
             Some(vp) => {
                 self.cur[n + 1] = (v - vp) / self.w.dt_s;

@@ -66,54 +66,48 @@ fn run_portable(r: &mut ModalRun<'_>) {
     }
 }
 
-/// A whole record through a modal filter: `y_k = c·ζ_k + d·v_k` with
-/// `ζ_k = α⊙ζ_{k−1} + β⊙swap(ζ_{k−1}) + g0·v_{k−1} + g1·(v_k − v_{k−1})/dt`,
-/// ζ_0 = 0. The state stays in registers for up to 16 states.
-#[allow(clippy::too_many_arguments)]
-pub fn filter_run(
-    st: &ModalStep,
-    g0: &[f64],
-    g1: &[f64],
-    c: &[f64],
-    d: f64,
-    v: &[f64],
-    inv_dt: f64,
-    out: &mut Vec<f64>,
-) {
+/// A single-input, single-output filter in real modal coordinates (a
+/// comfort weighting, docs/model.md §4): its exact step with the input
+/// ramped over each interval, `ζ_k = α⊙ζ_{k−1} + β⊙swap(ζ_{k−1}) +
+/// g0·v_{k−1} + g1·(v_k − v_{k−1})/dt`, and its output `y_k = c·ζ_k + d·v_k`.
+#[derive(Debug, Clone)]
+pub struct ModalFilter {
+    /// The modal step (α, β of each 2×2 block).
+    pub step: ModalStep,
+    /// The input's weight at the interval's start.
+    pub g0: Vec<f64>,
+    /// The weight of the input's slope over the interval.
+    pub g1: Vec<f64>,
+    /// The output row in modal coordinates.
+    pub c: Vec<f64>,
+    /// The direct feedthrough.
+    pub d: f64,
+}
+
+/// A whole record `v` (sampled every `1/inv_dt` s) through the filter `f`
+/// from rest (ζ_0 = 0) into `out`. The state stays in registers for up to
+/// 16 states.
+pub fn filter_run(f: &ModalFilter, v: &[f64], inv_dt: f64, out: &mut Vec<f64>) {
     out.clear();
     if v.is_empty() {
         return;
     }
-    if simd::modal_filter_run(st, g0, g1, c, d, v, inv_dt, out) {
+    if simd::modal_filter_run(f, v, inv_dt, out) {
         return;
     }
-    let mut zeta = vec![0.0; c.len()];
-    out.push(d * v[0]);
+    let mut zeta = vec![0.0; f.c.len()];
+    out.push(f.d * v[0]);
     for k in 1..v.len() {
-        let y = filter_step(
-            st,
-            g0,
-            g1,
-            c,
-            &mut zeta,
-            v[k - 1],
-            (v[k] - v[k - 1]) * inv_dt,
-        );
-        out.push(y + d * v[k]);
+        let y = filter_step(f, &mut zeta, v[k - 1], (v[k] - v[k - 1]) * inv_dt);
+        out.push(y + f.d * v[k]);
     }
 }
 
-/// One filter step fused: `ζ ← α⊙ζ + β⊙swap(ζ) + g0·u0 + g1·u1`, returns `c·ζ`.
+/// One step of `f` fused: `ζ ← α⊙ζ + β⊙swap(ζ) + g0·u0 + g1·u1`, returns
+/// `c·ζ` (without the feedthrough).
 #[inline]
-pub fn filter_step(
-    st: &ModalStep,
-    g0: &[f64],
-    g1: &[f64],
-    c: &[f64],
-    zeta: &mut [f64],
-    u0: f64,
-    u1: f64,
-) -> f64 {
+pub fn filter_step(f: &ModalFilter, zeta: &mut [f64], u0: f64, u1: f64) -> f64 {
+    let (st, g0, g1, c) = (&f.step, &f.g0, &f.g1, &f.c);
     let n = zeta.len();
     let mut y = 0.0;
     for p in (0..n).step_by(2) {

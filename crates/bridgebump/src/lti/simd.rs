@@ -14,7 +14,8 @@
 
 #[cfg(target_arch = "x86_64")]
 use super::modal::ModalOutputs;
-use super::modal::{ModalRun, ModalStep};
+use super::modal::ModalRun;
+use super::modal_run::ModalFilter;
 
 /// The most outputs the vectorised kernel computes per step (rider
 /// acceleration, two tire forces, up to three filtered accelerations).
@@ -650,49 +651,40 @@ unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, con
 
 /// [`super::modal_run::filter_run`]'s AVX2/FMA form (up to 16 states in
 /// registers); whether it ran (`out` then holds the record).
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn modal_filter_run(
-    st: &ModalStep,
-    g0: &[f64],
-    g1: &[f64],
-    c: &[f64],
-    d: f64,
+    f: &ModalFilter,
     v: &[f64],
     inv_dt: f64,
     out: &mut Vec<f64>,
 ) -> bool {
     #[cfg(target_arch = "x86_64")]
-    if has_avx2_fma() && c.len().is_multiple_of(4) && c.len() <= 16 {
+    if has_avx2_fma() && f.c.len().is_multiple_of(4) && f.c.len() <= 16 {
         out.resize(v.len(), 0.0);
-        by_groups!(c.len() / 4, [1, 2, 3], 4, |G| {
+        by_groups!(f.c.len() / 4, [1, 2, 3], 4, |G| {
             // SAFETY: AVX2 and FMA were detected; lengths are asserted inside.
-            unsafe { modal_filter_run_avx::<G>(st, g0, g1, c, d, v, inv_dt, out) }
+            unsafe { modal_filter_run_avx::<G>(f, v, inv_dt, out) }
         });
         return true;
     }
-    let _ = (st, g0, g1, c, d, v, inv_dt, out);
+    let _ = (f, v, inv_dt, out);
     false
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-#[allow(clippy::too_many_arguments)]
 /// [`modal_filter_run`]'s kernel, `G` groups of 4 states in registers.
 ///
 /// # Safety
 ///
 /// The processor must have AVX2 and FMA; lengths are asserted.
 unsafe fn modal_filter_run_avx<const G: usize>(
-    st: &ModalStep,
-    g0: &[f64],
-    g1: &[f64],
-    c: &[f64],
-    d: f64,
+    f: &ModalFilter,
     v: &[f64],
     inv_dt: f64,
     out: &mut [f64],
 ) {
     use std::arch::x86_64::*;
+    let (st, g0, g1, c, d) = (&f.step, &f.g0[..], &f.g1[..], &f.c[..], f.d);
     let n = 4 * G;
     assert!(
         [st.alpha.len(), st.beta.len(), g0.len(), g1.len(), c.len()]
