@@ -289,7 +289,7 @@ fn verdict(
         None => {
             s += &format!(
                 "<p class=\"answer\">MTVV <b>{:.3} m/s²</b> ({}) at {:.2} Hz; F_max <b>{}</b>. \
-                 No criteria were given: add them for an allowable value.</p>\n",
+                 No criteria were given, so no allowable value was solved for.</p>\n",
                 m.mtvv_m_s2,
                 escape(&m.comfort),
                 m.frequency_hz,
