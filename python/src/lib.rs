@@ -61,9 +61,10 @@ fn text(e: bridgebump::Error) -> String {
 
 /// The plausibility warnings of `case`, their settings named by keywords.
 fn warnings_of(case: &bridgebump::scenario::Case) -> Vec<bridgebump::scenario::Warning> {
+    let keys = scenario::keys();
     let mut ws = case.warnings();
     for w in &mut ws {
-        w.message = in_keywords(&w.message, Vocabulary::Scenario, &scenario::keys());
+        w.message = in_keywords(&w.message, Vocabulary::Scenario, &keys);
     }
     ws
 }
@@ -71,8 +72,9 @@ fn warnings_of(case: &bridgebump::scenario::Case) -> Vec<bridgebump::scenario::W
 /// `texts` (warnings of `iri` and `assess`) with their settings named by
 /// keywords.
 fn flag_words(texts: &mut [String]) {
+    let keys = scenario::keys();
     for t in texts {
-        *t = in_keywords(t, Vocabulary::Flags, &scenario::keys());
+        *t = in_keywords(t, Vocabulary::Flags, &keys);
     }
 }
 
@@ -329,6 +331,7 @@ fn assess_rows(
         let criteria = p.criteria_file.clone().merged(&p.criteria_given);
         let directions = p.options.directions.len();
         let mut out = Vec::new();
+        let keys = scenario::keys();
         let threads =
             threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
         manifest::run(
@@ -340,8 +343,7 @@ fn assess_rows(
             &p.options,
             threads,
             |row, outcome| {
-                let outcome =
-                    outcome.map_err(|e| in_keywords(&e, Vocabulary::Flags, &scenario::keys()));
+                let outcome = outcome.map_err(|e| in_keywords(&e, Vocabulary::Flags, &keys));
                 out.extend(man.result_rows(row, &outcome, directions));
                 Ok(())
             },

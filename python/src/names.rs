@@ -8,7 +8,7 @@
 //! by its key in backticks (`` `speed_kmh`: … ``); [`in_keywords`] names
 //! each by the keyword that sets it.
 
-use bridgebump::error::nearest;
+use bridgebump::error::{UNIT_SUFFIXES, nearest, without_unit};
 use serde::de::DeserializeOwned;
 use serde_json::{Map, Value};
 
@@ -20,9 +20,6 @@ pub enum Vocabulary {
     /// Flag names with underscores (`iri`, `assess`, `assess_many`).
     Flags,
 }
-
-/// Unit suffixes of settings keys, longest first.
-const SUFFIXES: [&str; 7] = ["_n_s_m", "_m_s2", "_n_m", "_m3", "_m_s", "_m", "_s"];
 
 /// The keyword that sets the setting `key` (`bridgebump::error`'s module
 /// docs): the scenario key itself for `run`, `allowable` and `sweep`
@@ -43,15 +40,12 @@ pub fn keyword(key: &str, vocabulary: Vocabulary, scenario_keys: &[&str]) -> Str
     let plain = match key {
         "left_track" => "left",
         "right_track" => "right",
-        _ => SUFFIXES
-            .iter()
-            .find_map(|s| key.strip_suffix(s))
-            .unwrap_or(key),
+        _ => without_unit(key),
     };
     if vocabulary == Vocabulary::Flags || scenario_keys.contains(&plain) {
         return plain.to_string();
     }
-    SUFFIXES
+    UNIT_SUFFIXES
         .iter()
         .map(|s| format!("{plain}{s}"))
         .find(|k| scenario_keys.contains(&k.as_str()))

@@ -2,24 +2,7 @@
 
 mod common;
 
-use common::bin;
-
-/// A temporary folder removed when the test ends.
-struct Tmp(tempfile::TempDir);
-
-impl std::ops::Deref for Tmp {
-    type Target = std::path::Path;
-    fn deref(&self) -> &std::path::Path {
-        self.0.path()
-    }
-}
-
-fn tmpdir(name: &str) -> Tmp {
-    Tmp(tempfile::Builder::new()
-        .prefix(&format!("bridgebump-cli-{name}-"))
-        .tempdir()
-        .unwrap())
-}
+use common::{bin, tmpdir};
 
 fn run_ok(args: &[&str]) -> String {
     let out = bin().args(args).output().unwrap();
@@ -1135,4 +1118,59 @@ fn a_base_of_25_without_a_unit_warns_of_feet() {
         warned.contains("--straightedge 10 reads as 10 m"),
         "{warned}"
     );
+}
+
+/// A manifest row's error names the row's own column (`column file`,
+/// `column deck_side`), and a setting the command gave by its flag
+/// (`--track` when the manifest has no track column).
+#[test]
+fn manifest_row_errors_name_their_columns() {
+    let dir = tmpdir("row-words");
+    let erd = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/bridge_end.erd");
+    let man = dir.join("m.csv");
+    let rows = [
+        "file,joint_m,deck_side,rules",
+        ",100,after,all",
+        &format!("{erd},100,sideways,all"),
+        &format!("{erd},100,after,nope"),
+    ];
+    std::fs::write(&man, rows.join("\n") + "\n").unwrap();
+    let out = dir.join("r.csv");
+    let o = bin()
+        .args([
+            "assess",
+            "--manifest",
+            man.to_str().unwrap(),
+            "--track",
+            "nope",
+        ])
+        .args(["--output", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    for want in [
+        "line 2: column file: is empty",
+        "line 3: column deck_side: expected 'before' or 'after'",
+        "line 4: column rules: unknown rule 'nope'",
+    ] {
+        assert!(err.contains(want), "{want}: {err}");
+    }
+    assert_eq!(common::unsaid_key(&err), None, "{err}");
+    // The same manifest with every row good but the command's track.
+    let good = format!("file,joint_m\n{erd},100\n");
+    std::fs::write(&man, good).unwrap();
+    let o = bin()
+        .args([
+            "assess",
+            "--manifest",
+            man.to_str().unwrap(),
+            "--track",
+            "nope",
+        ])
+        .args(["--output", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("line 2: --track: no track 'nope'"), "{err}");
 }

@@ -68,6 +68,19 @@ impl Error {
 /// The library's result type.
 pub type Result<T> = std::result::Result<T, Error>;
 
+/// The unit suffixes a setting's key may end in (names carry units:
+/// `speed_m_s`, `roadway_stiffness_n_m`), longest first.
+pub const UNIT_SUFFIXES: [&str; 7] = ["_n_s_m", "_m_s2", "_n_m", "_m3", "_m_s", "_m", "_s"];
+
+/// `key` without its unit suffix (`speed_m_s` → `speed`, `window` as it
+/// is): the name a front end builds its own word from.
+pub fn without_unit(key: &str) -> &str {
+    UNIT_SUFFIXES
+        .iter()
+        .find_map(|s| key.strip_suffix(s))
+        .unwrap_or(key)
+}
+
 /// Whether `name` is a setting's key: a lower-case identifier
 /// (`slab_length_m`) or a vehicle parameter `set.NAME` (`set.k3`,
 /// `set.sprung.mass_kg`).
@@ -211,6 +224,8 @@ mod tests {
         assert_eq!(e.to_string(), "sample interval: must be > 0, got 0");
         assert!(!is_key("vehicles[1].preset") && !is_key("body.mass_kg"));
         assert!(is_key("set.sprung.mass_kg") && is_key("tau_s"));
+        assert_eq!(without_unit("roadway_damping_n_s_m"), "roadway_damping");
+        assert_eq!(without_unit("max_tire_force_n"), "max_tire_force_n");
     }
 
     #[test]

@@ -840,59 +840,24 @@ fn skipping_the_structural_zeros_changes_no_bit() {
     // end registers early (five-dof: 3 of 5), and `run` skipping the
     // rest gives the same bits as `run` multiplying the zeros, on
     // arbitrary states and inputs.
-    for vehicle in ["five-dof", "half-car", "three-dof", "quarter-car"] {
-        for msdv in [false, true] {
-            let sc = bridgebump::scenario::Scenario {
-                vehicle: Some(vehicle.into()),
-                ..bridgebump::paper::case_two_slab()
-            };
-            let ev = sc.resolve().unwrap().evaluator(msdv).unwrap();
-            let md = ev.model.config(0).modal.as_ref().expect("a modal basis");
-            let (np, n_out) = (md.basis.np, md.out_z.n_outputs());
-            let (g, gs, full) = md.out_z.row_groups();
-            assert!(
-                gs < g && full != 0,
-                "{vehicle} {msdv}: {:?}",
-                md.out_z.row_groups()
-            );
-            if vehicle == "five-dof" && !msdv {
-                assert_eq!(md.out_z.row_groups(), (5, 3, 0b1000));
-            }
-            let general = md.out_z.without_skips();
-            let wave = |k: usize, f: f64| -> Vec<f64> {
-                (0..np).map(|i| ((i + k) as f64 * f).sin()).collect()
-            };
-            let a: Vec<f64> = (0..n_out).map(|r| 0.3 - r as f64).collect();
-            let d: Vec<f64> = (0..n_out).map(|r| 1e-3 * (r as f64 - 1.5)).collect();
-            let steps = 301;
-            let runs: Vec<_> = [&md.out_z, &general]
-                .into_iter()
-                .map(|outs| {
-                    let (mut zeta, mut s, ds) = (wave(1, 0.7), wave(2, 1.3), wave(3, 0.1));
-                    let mut y = vec![0.0; steps * n_out + 8];
-                    let affine = bridgebump::lti::modal::AffineOutputs {
-                        a: &a,
-                        d: &d,
-                        j0: 5.0,
-                    };
-                    bridgebump::lti::modal_run::run(bridgebump::lti::modal_run::ModalRun {
-                        st: &md.step,
-                        outs,
-                        zeta: &mut zeta,
-                        s: &mut s,
-                        ds: &ds,
-                        affine,
-                        n_out,
-                        n_steps: steps,
-                        y: &mut y,
-                    });
-                    (y, zeta, s)
-                })
-                .collect();
-            assert!(runs[0].0.iter().any(|v| *v != 0.0));
-            assert_eq!(runs[0], runs[1], "{vehicle} {msdv}");
+    common::for_each_modal_basis(|vehicle, msdv, md| {
+        let (g, gs, full) = md.out_z.row_groups();
+        assert!(
+            gs < g && full != 0,
+            "{vehicle} {msdv}: {:?}",
+            md.out_z.row_groups()
+        );
+        if vehicle == "five-dof" && !msdv {
+            assert_eq!(md.out_z.row_groups(), (5, 3, 0b1000));
         }
-    }
+        let general = md.out_z.without_skips();
+        let runs: Vec<_> = [&md.out_z, &general]
+            .into_iter()
+            .map(|outs| common::modal_run_of(md, outs, 301, bridgebump::lti::modal_run::run))
+            .collect();
+        assert!(runs[0][0].iter().any(|v| *v != 0.0));
+        assert_eq!(runs[0], runs[1], "{vehicle} {msdv}");
+    });
 }
 
 /// The MTVV's station (`mtvv_station_m`) comes from where the front wheel
@@ -943,7 +908,7 @@ fn the_front_wheel_is_at_the_joint_when_it_crosses_the_step() {
 #[cfg(target_arch = "x86_64")]
 #[test]
 fn each_kernel_is_the_portable_recurrence() {
-    use bridgebump::lti::modal_run::{ModalKernel, ModalRun, run_with};
+    use bridgebump::lti::modal_run::{ModalKernel, run_with};
     use bridgebump::lti::simd;
     assert!(
         simd::cpu_has_avx2_fma(),
@@ -953,58 +918,29 @@ fn each_kernel_is_the_portable_recurrence() {
     if simd::cpu_has_avx512() {
         kernels.push(ModalKernel::Avx512);
     }
-    for vehicle in ["five-dof", "half-car", "three-dof", "quarter-car"] {
-        for msdv in [false, true] {
-            let sc = bridgebump::scenario::Scenario {
-                vehicle: Some(vehicle.into()),
-                ..bridgebump::paper::case_two_slab()
-            };
-            let ev = sc.resolve().unwrap().evaluator(msdv).unwrap();
-            let md = ev.model.config(0).modal.as_ref().expect("a modal basis");
-            let (np, n_out) = (md.basis.np, md.out_z.n_outputs());
-            let wave = |k: usize, f: f64| -> Vec<f64> {
-                (0..np).map(|i| ((i + k) as f64 * f).sin()).collect()
-            };
-            let a: Vec<f64> = (0..n_out).map(|r| 0.3 - r as f64).collect();
-            let d: Vec<f64> = (0..n_out).map(|r| 1e-3 * (r as f64 - 1.5)).collect();
-            for steps in [1, 2, 3, 8, 255, 301] {
-                let one = |k: ModalKernel| {
-                    let (mut zeta, mut s, ds) = (wave(1, 0.7), wave(2, 1.3), wave(3, 0.1));
-                    let mut y = vec![0.0; steps * n_out + 8];
-                    let affine = bridgebump::lti::modal::AffineOutputs {
-                        a: &a,
-                        d: &d,
-                        j0: 5.0,
-                    };
-                    let r = ModalRun {
-                        st: &md.step,
-                        outs: &md.out_z,
-                        zeta: &mut zeta,
-                        s: &mut s,
-                        ds: &ds,
-                        affine,
-                        n_out,
-                        n_steps: steps,
-                        y: &mut y,
-                    };
+    common::for_each_modal_basis(|vehicle, msdv, md| {
+        let n_out = md.out_z.n_outputs();
+        for steps in [1, 2, 3, 8, 255, 301] {
+            let one = |k: ModalKernel| {
+                let mut r = common::modal_run_of(md, &md.out_z, steps, |r| {
                     assert!(run_with(k, r), "{k:?} did not run");
-                    y.truncate(steps * n_out);
-                    [y, zeta, s]
-                };
-                let want = one(ModalKernel::Portable);
-                for &k in &kernels {
-                    let got = one(k);
-                    for (g, w) in got.iter().zip(&want) {
-                        let size = w.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
-                        for (i, (p, q)) in g.iter().zip(w).enumerate() {
-                            assert!(
-                                (p - q).abs() <= 1e-12 * size,
-                                "{vehicle} {msdv} {k:?} {steps} steps, [{i}]: {p} vs {q}"
-                            );
-                        }
+                });
+                r[0].truncate(steps * n_out);
+                r
+            };
+            let want = one(ModalKernel::Portable);
+            for &k in &kernels {
+                let got = one(k);
+                for (g, w) in got.iter().zip(&want) {
+                    let size = w.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+                    for (i, (p, q)) in g.iter().zip(w).enumerate() {
+                        assert!(
+                            (p - q).abs() <= 1e-12 * size,
+                            "{vehicle} {msdv} {k:?} {steps} steps, [{i}]: {p} vs {q}"
+                        );
                     }
                 }
             }
         }
-    }
+    });
 }

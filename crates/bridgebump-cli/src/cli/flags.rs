@@ -4,15 +4,12 @@
 //! command prints or writes goes through [`in_flags`], so the user reads
 //! the flag that sets the value (`--slab-length`, `--set k3`).
 
-/// Unit suffixes a key carries and its flag does not, longest first
-/// (`speed_m_s` is `--speed`, `roadway_stiffness_n_m` `--roadway-stiffness`).
-const UNIT_SUFFIXES: [&str; 7] = ["_n_s_m", "_m_s2", "_n_m", "_m3", "_m_s", "_m", "_s"];
-
 /// Keys whose flag is not the key without its unit.
 const OTHER_FLAGS: [(&str, &str); 2] = [("left_track", "--left"), ("right_track", "--right")];
 
-/// The flag that sets the setting `key` (`slab_length_m` → `--slab-length`,
-/// `set.k3` → `--set k3`).
+/// The flag that sets the setting `key`: the key without its unit
+/// (`bridgebump::error::without_unit`) with `-` for `_` (`slab_length_m` →
+/// `--slab-length`), and `set.k3` → `--set k3`.
 pub fn flag(key: &str) -> String {
     if let Some(name) = key.strip_prefix("set.") {
         return format!("--set {name}");
@@ -20,10 +17,7 @@ pub fn flag(key: &str) -> String {
     if let Some((_, f)) = OTHER_FLAGS.iter().find(|(k, _)| *k == key) {
         return f.to_string();
     }
-    let plain = UNIT_SUFFIXES
-        .iter()
-        .find_map(|s| key.strip_suffix(s))
-        .unwrap_or(key);
+    let plain = bridgebump::error::without_unit(key);
     format!("--{}", plain.replace('_', "-"))
 }
 

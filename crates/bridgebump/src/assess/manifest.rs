@@ -52,28 +52,30 @@ pub const RESULT_COLUMNS: [&str; 27] = [
     "verdict",
 ];
 
-/// A row's error in the manifest's words: the settings that a manifest
-/// column sets for the row (`joint` → `column joint_m`, `mtvv_limit_m_s2`,
-/// …) named as that column; every other key is left for the front end to
-/// name (`bridgebump::error::in_words`).
-pub fn in_column_words(message: &str) -> String {
-    const COLUMNS: [(&str, &str); 10] = [
-        ("mtvv_limit_curve", "mtvv_limit_curve"),
-        ("mtvv_limit", "mtvv_limit_m_s2"),
-        ("mtvv_limit_m_s2", "mtvv_limit_m_s2"),
-        ("max_tire_force_n", "max_tire_force_n"),
-        ("max_dynamic_load_factor", "max_dynamic_load_factor"),
-        ("no_lift_off", "no_lift_off"),
-        ("joint", "joint_m"),
-        ("joint_m", "joint_m"),
-        ("track", "track"),
-        ("bridge", "bridge"),
-    ];
+/// The columns of a row that set its settings, besides [`CRITERIA_COLUMNS`].
+const SETTING_COLUMNS: [&str; 7] = [
+    "file",
+    "joint_m",
+    "track",
+    "bridge",
+    "deck_side",
+    "rules",
+    "rule_limit",
+];
+
+/// A row's error in the manifest's words: a key that one of the row's
+/// columns (of `header`) sets, with or without its unit (`joint` and
+/// `joint_m`, `mtvv_limit` and `mtvv_limit_m_s2`), named as that column
+/// (`column joint_m`); every other key is left for the front end to name
+/// (`bridgebump::error::in_words`).
+pub fn in_column_words(message: &str, header: &[String]) -> String {
+    use crate::error::without_unit;
     crate::error::in_words(message, |key| {
-        COLUMNS
+        SETTING_COLUMNS
             .iter()
-            .find(|(k, _)| *k == key)
-            .map_or(format!("`{key}`"), |(_, c)| format!("column {c}"))
+            .chain(&CRITERIA_COLUMNS)
+            .find(|c| without_unit(c) == without_unit(key) && header.iter().any(|h| h == *c))
+            .map_or(format!("`{key}`"), |c| format!("column {c}"))
     })
 }
 
@@ -396,7 +398,7 @@ pub fn run(
                 .map(|row| {
                     resolve(m, row, criteria, side)
                         .and_then(|end| assess_end(&end, wheel_paths, case, o))
-                        .map_err(|e| in_column_words(&e.to_string()))
+                        .map_err(|e| in_column_words(&e.to_string(), &m.header))
                 })
                 .collect()
         });
@@ -452,4 +454,24 @@ pub fn result_cells(a: &JointAssessment) -> Vec<String> {
         a.rules_failed(),
         a.verdict.clone(),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_rows_keys_are_named_as_its_columns() {
+        let header: Vec<String> = ["file", "joint_m", "mtvv_limit_m_s2"]
+            .map(String::from)
+            .to_vec();
+        let words = |m: &str| in_column_words(m, &header);
+        assert_eq!(words("`file`: is empty"), "column file: is empty");
+        // With or without the unit: the assess key and the scenario key.
+        assert_eq!(words("`joint`: bad"), "column joint_m: bad");
+        assert_eq!(words("`mtvv_limit`: bad"), "column mtvv_limit_m_s2: bad");
+        // A setting no column of this manifest sets is left to the front end.
+        assert_eq!(words("`track`: no track 'x'"), "`track`: no track 'x'");
+        assert_eq!(words("narrow `window`"), "narrow `window`");
+    }
 }

@@ -192,10 +192,7 @@ pub fn assess(
     let mut evaluators = Vec::new();
     let mut tires = Vec::new();
     for &kind in &o.vehicles {
-        let c = case.with_vehicle(&crate::vehicle::Vehicle::Preset {
-            kind,
-            params: case.preset_params(),
-        });
+        let c = case.with_preset(kind);
         evaluators.push(c.evaluator(false)?);
         tires.push(c.tire_names());
     }

@@ -139,10 +139,7 @@ impl Grid {
             let params = base.preset_params();
             self.vehicles
                 .iter()
-                .map(|&kind| {
-                    params.validate(kind)?;
-                    Ok(Vehicle::Preset { kind, params })
-                })
+                .map(|&kind| Vehicle::preset(kind, &params))
                 .collect::<Result<Vec<_>>>()?
         };
         let keep_approach = matches!(base.approach, Approach::Profile(..));

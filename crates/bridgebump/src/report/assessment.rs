@@ -457,18 +457,14 @@ pub fn page(
                 .unwrap_or_default();
             // The preset of that name (assess drives presets only).
             let driven = match crate::vehicle::VehicleKind::parse("vehicle", &vehicle) {
-                Ok(kind) => crate::vehicle::Vehicle::Preset {
-                    kind,
-                    params: case.preset_params(),
-                },
-                Err(_) => case.vehicle.clone(),
+                Ok(kind) => case.with_preset(kind),
+                Err(_) => case.clone(),
             };
             let dir = a.direction;
             let c = Case {
-                vehicle: driven,
                 speed_m_s: speed,
                 direction: dir,
-                ..case.clone()
+                ..driven
             };
             let rec = record_drive(&c, &roads.drive(&c, speed, dir, 0.0))?;
             let at = format!(

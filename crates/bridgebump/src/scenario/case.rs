@@ -520,4 +520,13 @@ impl Case {
             ..self.clone()
         }
     }
+
+    /// The case with the paper model `kind` on the case's preset
+    /// parameters ([`Case::preset_params`]).
+    pub fn with_preset(&self, kind: VehicleKind) -> Case {
+        self.with_vehicle(&Vehicle::Preset {
+            kind,
+            params: self.preset_params(),
+        })
+    }
 }

@@ -28,11 +28,15 @@ impl Vehicle {
         if let Some(d) = description::builtin(name) {
             return Ok(Vehicle::Described(Arc::new(d)));
         }
-        let kind = VehicleKind::parse(what, name)?;
-        base.validate(kind)?;
+        Vehicle::preset(VehicleKind::parse(what, name)?, base)
+    }
+
+    /// The paper model `kind` with the parameters `params`, checked for it.
+    pub fn preset(kind: VehicleKind, params: &VehicleParams) -> Result<Vehicle> {
+        params.validate(kind)?;
         Ok(Vehicle::Preset {
             kind,
-            params: *base,
+            params: *params,
         })
     }
 
