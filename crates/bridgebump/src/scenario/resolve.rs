@@ -114,14 +114,7 @@ impl Scenario {
         for (k, v) in &self.set {
             params.set(&format!("set.{k}"), k, *v)?;
         }
-        params.validate(kind).map_err(|e| match e {
-            // A value the user set is named as they set it.
-            Error::Invalid { name, message } if self.set.contains_key(&name) => {
-                Error::invalid(format!("set.{name}"), message)
-            }
-            other => other,
-        })?;
-        Ok(Vehicle::Preset { kind, params })
+        Vehicle::preset(kind, &params)
     }
 
     /// The approach road, the deck slope, and for a measured profile the

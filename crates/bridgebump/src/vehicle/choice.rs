@@ -61,9 +61,7 @@ impl Vehicle {
         match self {
             Vehicle::Preset { kind, params } => {
                 params.set(what, symbol, value)?;
-                params
-                    .validate(*kind)
-                    .map_err(|e| crate::error::Error::invalid(what, e.to_string()))
+                params.validate(*kind).map_err(|e| under(what, e))
             }
             Vehicle::Described(d) => Arc::make_mut(d).set(what, symbol, value),
         }
@@ -87,7 +85,7 @@ impl Vehicle {
             Vehicle::Preset { kind, params } => params.validate(*kind),
             Vehicle::Described(d) => d.validate(""),
         }
-        .map_err(|e| crate::error::Error::invalid(what, e.to_string()))
+        .map_err(|e| under(what, e))
     }
 
     /// The multibody model.
@@ -111,5 +109,19 @@ impl Vehicle {
             Some("c_n_s_m") => "N·s/m",
             _ => "",
         }
+    }
+}
+
+/// A parameter's error `e` under the key `what` (a fleet class's
+/// `vehicles[2].set.k3`), the parameter named by its symbol inside:
+/// `what: k3: must be > 0`.
+fn under(what: &str, e: crate::error::Error) -> crate::error::Error {
+    use crate::error::Error;
+    match e {
+        Error::Invalid { name, message } => {
+            let symbol = name.strip_prefix("set.").unwrap_or(&name);
+            Error::invalid(what, format!("{symbol}: {message}"))
+        }
+        other => Error::invalid(what, other.to_string()),
     }
 }

@@ -260,15 +260,17 @@ impl VehicleParams {
     }
 
     /// Checks physical validity for `kind`: masses and stiffnesses > 0
-    /// (J ≥ 0), damping ≥ 0, lever arms ≥ 0 with a wheelbase b + d > 0.
+    /// (J ≥ 0), damping ≥ 0, lever arms ≥ 0 with a wheelbase b + d > 0. An
+    /// error names the parameter by its setting's key (`set.k3`).
     pub fn validate(&self, kind: VehicleKind) -> Result<()> {
         let chk = |name: &str, v: f64, allow_zero: bool| -> Result<()> {
+            let key = format!("set.{name}");
             if !v.is_finite() {
-                return Err(Error::invalid(name, format!("must be finite, got {v}")));
+                return Err(Error::invalid(key, format!("must be finite, got {v}")));
             }
             if v < 0.0 || (!allow_zero && v == 0.0) {
                 let rel = if allow_zero { ">= 0" } else { "> 0" };
-                return Err(Error::invalid(name, format!("must be {rel}, got {v}")));
+                return Err(Error::invalid(key, format!("must be {rel}, got {v}")));
             }
             Ok(())
         };
@@ -283,7 +285,10 @@ impl VehicleParams {
         chk("b", self.b, true)?;
         chk("d", self.d, true)?;
         if self.b + self.d <= 0.0 {
-            return Err(Error::invalid("b", "the wheelbase L = b + d must be > 0"));
+            return Err(Error::invalid(
+                "set.b",
+                "the wheelbase L = b + d must be > 0",
+            ));
         }
         if rider {
             chk("m1", self.m1, false)?;
