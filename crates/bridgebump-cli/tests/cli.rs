@@ -1134,21 +1134,22 @@ fn manifest_row_errors_name_their_columns() {
         &format!("{erd},100,sideways,all"),
         &format!("{erd},100,after,nope"),
     ];
-    std::fs::write(&man, rows.join("\n") + "\n").unwrap();
     let out = dir.join("r.csv");
-    let o = bin()
-        .args([
-            "assess",
-            "--manifest",
-            man.to_str().unwrap(),
-            "--track",
-            "nope",
-        ])
-        .args(["--output", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{err}");
+    // The manifest `text` assessed with the command's `--track nope`.
+    let assess = |text: &str| {
+        std::fs::write(&man, text).unwrap();
+        let o = bin()
+            .args(["assess", "--manifest", man.to_str().unwrap()])
+            .args(["--track", "nope", "--output", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).to_string(),
+        )
+    };
+    let (code, err) = assess(&(rows.join("\n") + "\n"));
+    assert_eq!(code, Some(1), "{err}");
     for want in [
         "line 2: column file: is empty",
         "line 3: column deck_side: expected 'before' or 'after'",
@@ -1158,19 +1159,6 @@ fn manifest_row_errors_name_their_columns() {
     }
     assert_eq!(common::unsaid_key(&err), None, "{err}");
     // The same manifest with every row good but the command's track.
-    let good = format!("file,joint_m\n{erd},100\n");
-    std::fs::write(&man, good).unwrap();
-    let o = bin()
-        .args([
-            "assess",
-            "--manifest",
-            man.to_str().unwrap(),
-            "--track",
-            "nope",
-        ])
-        .args(["--output", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
+    let (_, err) = assess(&format!("file,joint_m\n{erd},100\n"));
     assert!(err.contains("line 2: --track: no track 'nope'"), "{err}");
 }

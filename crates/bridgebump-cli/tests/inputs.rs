@@ -126,8 +126,14 @@ fn bad_inputs_give_one_line() {
         (vec!["run", "--set", "a=1e200"], "overflow"),
         (vec!["run", "--set", "d=1e200"], "overflow"),
         // A check across parameters names the parameter by its flag.
-        (vec!["run", "--set", "b=0", "--set", "d=0"], "--set b: the wheelbase"),
-        (vec!["sweep", "--vehicles", "five-dof,three-dof", "--set", "J=-1"], "--set J"),
+        (
+            vec!["run", "--set", "b=0", "--set", "d=0"],
+            "--set b: the wheelbase",
+        ),
+        (
+            vec!["sweep", "--vehicles", "five-dof,three-dof", "--set", "J=-1"],
+            "--set J",
+        ),
         (vec!["run", "--tau", "1e308"], "--tau"),
         (vec!["run", "--tau", "1e6"], "--tau"),
         (vec!["run", "--dt", "5", "--duration", "3"], "--dt"),
