@@ -11,8 +11,6 @@ pub struct SpectrumWorkspace {
     input: Vec<f64>,
     output: Vec<Complex<f64>>,
     scratch: Vec<Complex<f64>>,
-    /// The record minus its mean in [`SEGMENTS`] interleaved segments.
-    lanes: Vec<f64>,
     /// The bins searched on the fine grid (power, bin) and the grid's
     /// points (frequency, amplitude): kept so that an evaluation allocates
     /// nothing here.
@@ -20,57 +18,47 @@ pub struct SpectrumWorkspace {
     fine: Vec<(f64, f64)>,
 }
 
-/// Consecutive segments of the record whose DTFTs are summed in parallel
-/// chains (one SIMD lane each), then combined with their phase shifts.
-const SEGMENTS: usize = 4;
-
-/// `x − mean` cut into [`SEGMENTS`] consecutive segments of L samples (zeros
-/// past the end), interleaved: `lanes[i·S + s] = x[s·L + i] − mean`.
-/// Returns L.
-fn interleave(x: &[f64], mean: f64, lanes: &mut Vec<f64>) -> usize {
-    let seg = x.len().div_ceil(SEGMENTS);
-    // Every entry is written below: only a longer buffer is filled first.
-    lanes.resize(seg * SEGMENTS, 0.0);
-    let (rows, _) = lanes.as_chunks_mut::<SEGMENTS>();
-    // Rows where every segment has a sample: four streams in, one out.
-    let full = x.len().saturating_sub((SEGMENTS - 1) * seg);
-    let parts: [&[f64]; SEGMENTS] = std::array::from_fn(|s| &x[(s * seg).min(x.len())..][..full]);
-    for (i, row) in rows[..full].iter_mut().enumerate() {
-        for s in 0..SEGMENTS {
-            row[s] = parts[s][i] - mean;
-        }
-    }
-    // The rows after the last segment's end.
-    for (i, row) in rows.iter_mut().enumerate().skip(full) {
-        for (s, v) in row.iter_mut().enumerate() {
-            *v = x.get(s * seg + i).map_or(0.0, |u| u - mean);
-        }
-    }
-    seg
+/// A record and its mean, whose DTFT [`dtft_mag`] takes of `x − mean`.
+#[derive(Debug, Clone, Copy)]
+struct Centred<'a> {
+    x: &'a [f64],
+    mean: f64,
 }
 
-/// |DTFT| `|Σ_k u_k e^{−iωk}|` of the interleaved record at `N` frequencies
-/// (Hz; ω = 2πf·dt): Goertzel recurrences over the segments in parallel, four
-/// frequencies a pass, each segment's sum `e^{−iω(L−1)}(s_{L−1} − e^{−iω}s_{L−2})`
-/// shifted by `e^{−iω·sL}` and the segments added.
-fn dtft_mag<const N: usize>(lanes: &[f64], seg: usize, f_hz: [f64; N], dt_s: f64) -> [f64; N] {
+/// |DTFT| `|Σ_k u_k e^{−iωk}|` of `u = x − mean` at `N` frequencies (Hz;
+/// ω = 2πf·dt), in `S` polyphase lanes (eight, a register of eight, where
+/// the processor has AVX-512, else four): with k = mS + s,
+/// `Σ_k u_k e^{−iωk} = Σ_s e^{−iωs} Y_s(Sω)`, `Y_s(θ) = Σ_m u_{mS+s} e^{−iθm}`,
+/// each `Y_s` a Goertzel recurrence over the rows of S consecutive samples
+/// (`e^{−iθ(M−1)}(s_{M−1} − e^{−iθ}s_{M−2})`, the factor common to the
+/// lanes dropped), four frequencies a pass.
+fn dtft_mag<const N: usize>(rec: Centred<'_>, f_hz: [f64; N], dt_s: f64) -> [f64; N] {
+    if crate::lti::simd::has_avx512() {
+        dtft_mag_by::<N, 8>(rec, f_hz, dt_s)
+    } else {
+        dtft_mag_by::<N, 4>(rec, f_hz, dt_s)
+    }
+}
+
+/// [`dtft_mag`] in `S` lanes.
+fn dtft_mag_by<const N: usize, const S: usize>(
+    rec: Centred<'_>,
+    f_hz: [f64; N],
+    dt_s: f64,
+) -> [f64; N] {
     let w: [f64; N] = f_hz.map(|f| 2.0 * std::f64::consts::PI * f * dt_s);
     let mut out = [0.0; N];
     for start in (0..N).step_by(4) {
         // Four at a time (a partial last pass repeats its last frequency).
         let wq: [f64; 4] = std::array::from_fn(|j| w[(start + j).min(N - 1)]);
-        let c = wq.map(|w| 2.0 * w.cos());
-        // Fused multiply-adds where the processor has them (a chain's step
-        // is then one FMA latency, the segments fill a register).
-        let (s1, s2) =
-            crate::lti::simd::with_avx2_fma(|| goertzel_by(lanes, &c, |c, s1, r| c.mul_add(s1, r)))
-                .unwrap_or_else(|| goertzel(lanes, &c));
+        let c = wq.map(|w| 2.0 * (S as f64 * w).cos());
+        let (s1, s2) = goertzel::<S>(rec, &c);
         for j in 0..4.min(N - start) {
-            let back = Complex::from_polar(1.0, -wq[j]);
-            let sum: Complex<f64> = (0..SEGMENTS)
+            let back = Complex::from_polar(1.0, -(S as f64) * wq[j]);
+            let sum: Complex<f64> = (0..S)
                 .map(|s| {
                     let y = Complex::new(s1[j][s], 0.0) - back * s2[j][s];
-                    y * Complex::from_polar(1.0, -wq[j] * (s * seg) as f64)
+                    y * Complex::from_polar(1.0, -wq[j] * s as f64)
                 })
                 .sum();
             out[start + j] = sum.norm();
@@ -79,22 +67,33 @@ fn dtft_mag<const N: usize>(lanes: &[f64], seg: usize, f_hz: [f64; N], dt_s: f64
     out
 }
 
-/// The Goertzel recurrences `s_n = u_n + c·s_{n−1} − s_{n−2}` of four
-/// coefficients over the interleaved segments (a chain per coefficient and
-/// segment), each step `step(c, s_{n−1}, u_n − s_{n−2})` (u − s_{n−2} is off
-/// the recurrence's critical path); returns the last two states of each.
+/// The last two states of each chain of [`goertzel_by`].
+type Chains<const S: usize> = ([[f64; S]; 4], [[f64; S]; 4]);
+
+/// The Goertzel recurrences `s_m = u_m + c·s_{m−1} − s_{m−2}` of four
+/// coefficients over the rows of `S` samples of `x − mean` (zeros past the
+/// end; a chain per coefficient and lane), each step
+/// `step(c, s_{m−1}, u_m − s_{m−2})` (u − s_{m−2} is off the recurrence's
+/// critical path); returns the last two states of each.
 #[inline(always)]
-fn goertzel_by(
-    lanes: &[f64],
+fn goertzel_by<const S: usize>(
+    rec: Centred<'_>,
     c: &[f64; 4],
     step: impl Fn(f64, f64, f64) -> f64,
-) -> ([[f64; SEGMENTS]; 4], [[f64; SEGMENTS]; 4]) {
-    let (mut s1, mut s2) = ([[0.0_f64; SEGMENTS]; 4], [[0.0_f64; SEGMENTS]; 4]);
-    let (rows, _) = lanes.as_chunks::<SEGMENTS>();
-    for u in rows {
+) -> Chains<S> {
+    let (mut s1, mut s2) = ([[0.0_f64; S]; 4], [[0.0_f64; S]; 4]);
+    let (rows, rest) = rec.x.as_chunks::<S>();
+    let last: [f64; S] = std::array::from_fn(|s| rest.get(s).map_or(rec.mean, |v| *v));
+    let tail = if rest.is_empty() {
+        &[][..]
+    } else {
+        std::slice::from_ref(&last)
+    };
+    for r in rows.iter().chain(tail) {
         for j in 0..4 {
-            for s in 0..SEGMENTS {
-                let s0 = step(c[j], s1[j][s], u[s] - s2[j][s]);
+            for s in 0..S {
+                // Past the end, x = mean: u = 0.
+                let s0 = step(c[j], s1[j][s], (r[s] - rec.mean) - s2[j][s]);
                 s2[j][s] = s1[j][s];
                 s1[j][s] = s0;
             }
@@ -103,9 +102,18 @@ fn goertzel_by(
     (s1, s2)
 }
 
-/// [`goertzel_by`] with a multiply and an add.
-fn goertzel(lanes: &[f64], c: &[f64; 4]) -> ([[f64; SEGMENTS]; 4], [[f64; SEGMENTS]; 4]) {
-    goertzel_by(lanes, c, |c, s1, r| c * s1 + r)
+/// [`goertzel_by`] with fused multiply-adds where the processor has them
+/// (a chain's step is then one FMA latency; the lanes fill a register of
+/// eight with AVX-512, of four with AVX2), else a multiply and an add.
+fn goertzel<const S: usize>(rec: Centred<'_>, c: &[f64; 4]) -> Chains<S> {
+    let fma = |c: f64, s1: f64, r: f64| c.mul_add(s1, r);
+    let wide = if S == 8 {
+        crate::lti::simd::with_avx512(|| goertzel_by::<S>(rec, c, fma))
+    } else {
+        None
+    };
+    wide.or_else(|| crate::lti::simd::with_avx2_fma(|| goertzel_by::<S>(rec, c, fma)))
+        .unwrap_or_else(|| goertzel_by::<S>(rec, c, |c, s1, r| c * s1 + r))
 }
 
 /// The vertex of the parabola through (−h, ym), (0, y0), (h, yp), as a
@@ -220,15 +228,14 @@ fn peak_hz(x: &[f64], mean: f64, dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
     ws.input.clear();
     ws.input
         .extend(ws.output.iter().skip(1).map(|c| c.norm_sqr()));
-    let Some(top) = crate::reduce::extremes(&ws.input) else {
-        return 0.0;
-    };
-    if top.max <= 0.0 {
+    // Powers are ≥ 0: the largest |p| is the largest p (NaNs passed over).
+    let top = crate::reduce::max_abs(&ws.input);
+    if top <= 0.0 {
         return 0.0;
     }
     let df = 1.0 / (nfft as f64 * dt_s);
-    let seg = interleave(x, mean, &mut ws.lanes);
-    let fine = fine_grid(ws, seg, top.max, df, dt_s);
+    let rec = Centred { x, mean };
+    let fine = fine_grid(ws, rec, top, df, dt_s);
     let best_amp = fine.iter().map(|p| p.1).fold(0.0, f64::max);
     let candidate = |i: usize| {
         let a = fine[i].1;
@@ -239,13 +246,13 @@ fn peak_hz(x: &[f64], mean: f64, dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
     let candidates = (0..fine.len()).filter(|&i| candidate(i)).count();
     let mut best = (f64::NEG_INFINITY, 0.0);
     for i in (0..fine.len()).filter(|&i| candidate(i)) {
-        let f = refine(ws, seg, fine[i].0, df, dt_s);
+        let f = refine(rec, fine[i].0, df, dt_s);
         if candidates == 1 {
             // The only candidate: its amplitude decides nothing.
             best = (0.0, f);
             break;
         }
-        let [amp] = dtft_mag(&ws.lanes, seg, [f], dt_s);
+        let [amp] = dtft_mag(rec, [f], dt_s);
         if amp > best.0 {
             best = (amp, f);
         }
@@ -261,7 +268,7 @@ fn peak_hz(x: &[f64], mean: f64, dt_s: f64, ws: &mut SpectrumWorkspace) -> f64 {
 /// zero-padded record), in `ws.fine`'s buffer (the caller puts it back).
 fn fine_grid(
     ws: &mut SpectrumWorkspace,
-    seg: usize,
+    rec: Centred<'_>,
     max_power: f64,
     df: f64,
     dt_s: f64,
@@ -285,7 +292,7 @@ fn fine_grid(
     for &(p, k) in &bins {
         pts.push((k as f64 * df, p.sqrt()));
         let f: [f64; 3] = std::array::from_fn(|j| (k as f64 + [-0.25, 0.25, 0.5][j]) * df);
-        let a = dtft_mag(&ws.lanes, seg, f, dt_s);
+        let a = dtft_mag(rec, f, dt_s);
         pts.extend(f.into_iter().zip(a));
     }
     ws.bins = bins;
@@ -299,13 +306,13 @@ fn fine_grid(
 /// towards the larger end until the largest is inside (at most 4 moves: ±1
 /// bin), and a parabola through it and its neighbours; then one pass at
 /// ±df/64: the location error falls far below 1e-3 Hz.
-fn refine(ws: &SpectrumWorkspace, seg: usize, start_hz: f64, df: f64, dt_s: f64) -> f64 {
+fn refine(rec: Centred<'_>, start_hz: f64, df: f64, dt_s: f64) -> f64 {
     let mut f0 = start_hz;
     let h = df / 8.0;
     let mut centre = f0;
     for moves in 0..=4 {
         let grid: [f64; 4] = std::array::from_fn(|i| (centre + (i as f64 - 1.5) * h).max(0.0));
-        let y = dtft_mag(&ws.lanes, seg, grid, dt_s);
+        let y = dtft_mag(rec, grid, dt_s);
         let best = (0..4).max_by(|&a, &b| y[a].total_cmp(&y[b])).unwrap_or(1);
         let inner = best.clamp(1, 2);
         if best == inner || moves == 4 || grid[0] == 0.0 && best == 0 {
@@ -315,7 +322,7 @@ fn refine(ws: &SpectrumWorkspace, seg: usize, start_hz: f64, df: f64, dt_s: f64)
         centre += if best == 0 { -2.0 } else { 2.0 } * h;
     }
     let h = df / 64.0;
-    let [ym, y0, yp] = dtft_mag(&ws.lanes, seg, [(f0 - h).max(0.0), f0, f0 + h], dt_s);
+    let [ym, y0, yp] = dtft_mag(rec, [(f0 - h).max(0.0), f0, f0 + h], dt_s);
     (f0 + vertex(ym, y0, yp) * h).max(0.0)
 }
 
@@ -325,9 +332,9 @@ mod tests {
     use std::f64::consts::PI;
 
     #[test]
-    fn segmented_goertzel_is_the_dtft() {
+    fn polyphase_goertzel_is_the_dtft() {
         // Against the direct sum Σ u_k e^{−iωk} on a pseudo-random record of
-        // a length that leaves the last segment short.
+        // lengths that leave the last row short, in four lanes and in eight.
         let mut seed = 3u64;
         let x: Vec<f64> = (0..8003)
             .map(|k| {
@@ -345,25 +352,32 @@ mod tests {
     fn check(x: &[f64]) {
         let mean = x.iter().sum::<f64>() / x.len() as f64;
         let dt = 1e-3;
-        let f = [0.0, 0.37, 1.59, 7.3, 49.9, 312.5];
-        let mut lanes = Vec::new();
-        let seg = interleave(x, mean, &mut lanes);
-        let got = dtft_mag(&lanes, seg, f, dt);
-        for (j, fj) in f.iter().enumerate() {
-            let w = 2.0 * PI * fj * dt;
-            let direct: Complex<f64> = x
-                .iter()
-                .enumerate()
-                .map(|(k, v)| (v - mean) * Complex::from_polar(1.0, -w * k as f64))
-                .sum();
-            // The direct sum's own rounding is ~√n·1e-16 of Σ|u|.
-            let scale: f64 = x.iter().map(|v| (v - mean).abs()).sum();
-            assert!(
-                (got[j] - direct.norm()).abs() < 1e-12 * scale,
-                "{fj} Hz: {} vs {}",
-                got[j],
-                direct.norm()
-            );
+        // With the lanes' own frequencies 8f·dt and 4f·dt at multiples of
+        // 1/2 (62.5, 125, 250, 500 Hz), where a lane's recurrence has a
+        // double root.
+        let f = [0.0, 0.37, 1.59, 7.3, 49.9, 62.5, 125.0, 250.0, 312.5, 500.0];
+        let rec = Centred { x, mean };
+        for (lanes, got) in [
+            (4, dtft_mag_by::<10, 4>(rec, f, dt)),
+            (8, dtft_mag_by::<10, 8>(rec, f, dt)),
+            (0, dtft_mag(rec, f, dt)),
+        ] {
+            for (j, fj) in f.iter().enumerate() {
+                let w = 2.0 * PI * fj * dt;
+                let direct: Complex<f64> = x
+                    .iter()
+                    .enumerate()
+                    .map(|(k, v)| (v - mean) * Complex::from_polar(1.0, -w * k as f64))
+                    .sum();
+                // The direct sum's own rounding is ~√n·1e-16 of Σ|u|.
+                let scale: f64 = x.iter().map(|v| (v - mean).abs()).sum();
+                assert!(
+                    (got[j] - direct.norm()).abs() < 1e-12 * scale,
+                    "{lanes} lanes, {fj} Hz: {} vs {}",
+                    got[j],
+                    direct.norm()
+                );
+            }
         }
     }
 

@@ -405,6 +405,34 @@ fn reduce4(
     _mm256_add_pd(_mm256_add_pd(lo, hi), plus)
 }
 
+/// Two steps' partial sums of four outputs (`p`, `q`: eight lanes each)
+/// reduced to one register `[p₀ p₁ p₂ p₃ q₀ q₁ q₂ q₃]` of their sums,
+/// `plus` added: unpacks and adds within 128-bit lanes, then two rounds of
+/// 128-bit lane shuffles and adds (21 operations for eight sums).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn reduce8(
+    p: [std::arch::x86_64::__m512d; 4],
+    q: [std::arch::x86_64::__m512d; 4],
+    plus: std::arch::x86_64::__m512d,
+) -> std::arch::x86_64::__m512d {
+    use std::arch::x86_64::*;
+    // Each 128-bit lane c of pair(u, v): (u's lanes 2c + 2c+1, v's).
+    let pair =
+        |u: __m512d, v: __m512d| _mm512_add_pd(_mm512_unpacklo_pd(u, v), _mm512_unpackhi_pd(u, v));
+    // 128-bit lanes [u₀+u₁, u₂+u₃, v₀+v₁, v₂+v₃].
+    let fold = |u: __m512d, v: __m512d| {
+        _mm512_add_pd(
+            _mm512_shuffle_f64x2::<0b10_00_10_00>(u, v),
+            _mm512_shuffle_f64x2::<0b11_01_11_01>(u, v),
+        )
+    };
+    let fp = fold(pair(p[0], p[1]), pair(p[2], p[3]));
+    let fq = fold(pair(q[0], q[1]), pair(q[2], q[3]));
+    _mm512_add_pd(fold(fp, fq), plus)
+}
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 /// `G` groups of 4 states, `OG` groups of 4 outputs: the outputs of a step
@@ -509,7 +537,9 @@ unsafe fn modal_run_avx<const G: usize, const OG: usize, const GS: usize, const 
 /// states (the 4·G4 states padded with zeros to 8·G), `OG` groups of 4
 /// outputs, the rows outside FULL using only the first `GS` registers.
 /// Each output's eight partial sums are folded to four (one extract, one
-/// add), then reduced four outputs together as in [`modal_run_avx`].
+/// add), then reduced four outputs together as in [`modal_run_avx`]; with
+/// exactly four outputs, the two steps of a pass are reduced together
+/// ([`reduce8`]: fewer shuffles a sum, one store of eight).
 ///
 /// # Safety
 ///
@@ -569,7 +599,6 @@ unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, con
     let oa: [__m256d; OG] = std::array::from_fn(|og| pad(affine.a, og));
     let od: [__m256d; OG] = std::array::from_fn(|og| pad(affine.d, og));
     let one = _mm256_set1_pd(1.0);
-    let mut jv = _mm256_set1_pd(affine.j0);
     // Two steps at once on the critical path: z_{j+2} = A²z_j + w_j with
     // w_j = (A + I)s_j + d, itself a ramp (w_{j+2} = w_j + 2(A + I)d);
     // z_{j+1} = Az_j + s_j beside it, off the path (it only feeds outputs).
@@ -589,48 +618,80 @@ unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, con
     });
     let d2: [__m512d; G] = std::array::from_fn(|g| _mm512_add_pd(d[g], d[g]));
     let mut next: [__m512d; G] = z;
-    for j in 0..n_steps {
-        if j % 2 == 0 {
-            if j + 1 < n_steps {
-                for g in 0..G {
-                    let zs = swap(z[g]);
-                    next[g] = _mm512_fmadd_pd(a2[g], z[g], _mm512_fmadd_pd(b2[g], zs, w[g]));
-                    z[g] = _mm512_fmadd_pd(a[g], z[g], _mm512_fmadd_pd(b[g], zs, sv[g]));
-                    w[g] = _mm512_add_pd(w[g], dw[g]);
-                    sv[g] = _mm512_add_pd(sv[g], d2[g]);
-                }
-            } else {
-                // The last of an odd count: one step.
-                for g in 0..G {
-                    let zs = swap(z[g]);
-                    z[g] = _mm512_fmadd_pd(a[g], z[g], _mm512_fmadd_pd(b[g], zs, sv[g]));
-                    sv[g] = _mm512_add_pd(sv[g], d[g]);
-                }
-            }
-        } else {
-            z = next;
+    // z ← z_{j+1} and next ← z_{j+2}, the ramps two steps on.
+    let advance2 = |z: &mut [__m512d; G],
+                    next: &mut [__m512d; G],
+                    w: &mut [__m512d; G],
+                    sv: &mut [__m512d; G]| {
+        for g in 0..G {
+            let zs = swap(z[g]);
+            next[g] = _mm512_fmadd_pd(a2[g], z[g], _mm512_fmadd_pd(b2[g], zs, w[g]));
+            z[g] = _mm512_fmadd_pd(a[g], z[g], _mm512_fmadd_pd(b[g], zs, sv[g]));
+            w[g] = _mm512_add_pd(w[g], dw[g]);
+            sv[g] = _mm512_add_pd(sv[g], d2[g]);
         }
-        for (og, cg) in c.iter().enumerate() {
-            let dot = |r: usize| {
-                let row = og * 4 + r;
-                let groups = if row < 8 && FULL >> row & 1 == 1 {
-                    G
-                } else {
-                    GS
-                };
-                let mut acc = _mm512_mul_pd(cg[r][0], z[0]);
-                for g in 1..groups {
-                    acc = _mm512_fmadd_pd(cg[r][g], z[g], acc);
-                }
+    };
+    // The eight-lane partial sums of output group og's four rows at z.
+    let dots = |og: usize, z: &[__m512d; G]| -> [__m512d; 4] {
+        std::array::from_fn(|r| {
+            let row = og * 4 + r;
+            let groups = if row < 8 && FULL >> row & 1 == 1 {
+                G
+            } else {
+                GS
+            };
+            let mut acc = _mm512_mul_pd(c[og][r][0], z[0]);
+            for g in 1..groups {
+                acc = _mm512_fmadd_pd(c[og][r][g], z[g], acc);
+            }
+            acc
+        })
+    };
+    // Four outputs: a pair of steps' eight sums reduced together.
+    let paired = OG == 1 && n_out == 4;
+    let twice = |v: __m256d| _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(v), v);
+    let (pair_a, pair_d) = (twice(oa[0]), twice(od[0]));
+    let mut pair_j = _mm512_add_pd(
+        _mm512_set1_pd(affine.j0),
+        _mm512_setr_pd(0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0),
+    );
+    let mut j = 0;
+    while paired && j + 1 < n_steps {
+        advance2(&mut z, &mut next, &mut w, &mut sv);
+        let sum = reduce8(
+            dots(0, &z),
+            dots(0, &next),
+            _mm512_fmadd_pd(pair_j, pair_d, pair_a),
+        );
+        // SAFETY: j + 1 < n_steps, so 4j + 8 <= n_steps·n_out <= y.len().
+        unsafe { _mm512_storeu_pd(y.as_mut_ptr().add(j * 4), sum) };
+        z = next;
+        pair_j = _mm512_add_pd(pair_j, _mm512_set1_pd(2.0));
+        j += 2;
+    }
+    // The rest a step at a time (all of it for other output counts).
+    let mut jv = _mm256_set1_pd(affine.j0 + j as f64);
+    for j in j..n_steps {
+        if j % 2 == 1 {
+            z = next;
+        } else if j + 1 < n_steps {
+            advance2(&mut z, &mut next, &mut w, &mut sv);
+        } else {
+            // The last of an odd count: one step.
+            for g in 0..G {
+                let zs = swap(z[g]);
+                z[g] = _mm512_fmadd_pd(a[g], z[g], _mm512_fmadd_pd(b[g], zs, sv[g]));
+                sv[g] = _mm512_add_pd(sv[g], d[g]);
+            }
+        }
+        for og in 0..OG {
+            let half = |acc: __m512d| {
                 _mm256_add_pd(
                     _mm512_castpd512_pd256(acc),
                     _mm512_extractf64x4_pd::<1>(acc),
                 )
             };
-            let sum = reduce4(
-                [dot(0), dot(1), dot(2), dot(3)],
-                _mm256_fmadd_pd(jv, od[og], oa[og]),
-            );
+            let sum = reduce4(dots(og, &z).map(half), _mm256_fmadd_pd(jv, od[og], oa[og]));
             let at = j * n_out + og * 4;
             // SAFETY: at + 4 <= n_steps·n_out + 4·OG <= y.len() (asserted).
             unsafe { _mm256_storeu_pd(y.as_mut_ptr().add(at), sum) };
@@ -733,6 +794,31 @@ pub(crate) fn with_avx2_fma<R>(f: impl FnOnce() -> R) -> Option<R> {
     }
     let _ = f;
     None
+}
+
+/// Runs `f` compiled for AVX-512F, AVX2 and FMA (what it inlines may use
+/// registers of eight doubles); `None` when the processor lacks them or
+/// `BRIDGEBUMP_SIMD` is `off` or `avx2`.
+#[inline]
+pub(crate) fn with_avx512<R>(f: impl FnOnce() -> R) -> Option<R> {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx512() {
+        // SAFETY: AVX-512F, AVX2 and FMA were detected.
+        return Some(unsafe { fused512(f) });
+    }
+    let _ = f;
+    None
+}
+
+/// `f()` in a function compiled with AVX-512F, AVX2 and FMA.
+///
+/// # Safety
+///
+/// The processor must have AVX-512F, AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn fused512<R>(f: impl FnOnce() -> R) -> R {
+    f()
 }
 
 /// `f()` in a function compiled with AVX2 and FMA.

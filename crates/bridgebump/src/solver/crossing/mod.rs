@@ -184,7 +184,7 @@ impl<'m> Crossing<'m> {
             zeta: Vec::with_capacity(max_np),
             sj: vec![0.0; max_np],
             // 8 doubles of slack for the kernel's full-width stores.
-            ybuf: vec![0.0; 256 * n_out + 8],
+            ybuf: vec![0.0; modal_block::BLOCK * n_out + 8],
             dxi: vec![0.0; nt],
             xi_k: vec![0.0; nt],
             road_a: vec![0.0; nt],

@@ -1,6 +1,6 @@
 //! Whole `dt` steps in modal form (docs/model.md §3): O(n) a step, in
-//! blocks of 256 computed in registers and handed to the observer at once;
-//! with unilateral contact each block is scanned for a contact event (and
+//! blocks computed in registers and handed to the observer at once; with
+//! unilateral contact each block is scanned for a contact event (and
 //! skipped sample by sample only when its bounds cannot hold one).
 
 use super::Crossing;
@@ -8,8 +8,14 @@ use super::inputs::set_inputs;
 use crate::lti::modal;
 use crate::solver::{Block, Observer};
 
-/// Steps a block computes in registers before handing them over.
-const BLOCK: usize = 256;
+/// Steps a block computes in registers before handing them over: the
+/// kernel's set-up is paid once a block.
+pub(super) const BLOCK: usize = 1024;
+
+/// A block's steps under unilateral contact, where the steps of a block
+/// after a contact event are computed again from the event: shorter blocks
+/// waste fewer.
+const EVENT_BLOCK: usize = 256;
 
 impl Crossing<'_> {
     /// The interval's remaining whole samples in modal form, when the
@@ -29,9 +35,10 @@ impl Crossing<'_> {
         let (k, dt, nt, n_out) = (self.k, self.dt, self.nt, self.out.len());
         let np = md.basis.np;
         let quiet_possible = self.unilateral;
+        let block = if quiet_possible { EVENT_BLOCK } else { BLOCK };
         let mut done = 0;
         while done < n_block {
-            let m = (n_block - done).min(BLOCK);
+            let m = (n_block - done).min(block);
             let s = &mut self.modal;
             crate::lti::modal_run::run(crate::lti::modal_run::ModalRun {
                 st: &md.step,
