@@ -8,7 +8,7 @@
 //! by its key in backticks (`` `speed_kmh`: … ``); [`in_keywords`] names
 //! each by the keyword that sets it.
 
-use bridgebump::error::{UNIT_SUFFIXES, nearest, without_unit};
+use bridgebump::error::{UNIT_SUFFIXES, nearest, plain_name};
 use serde::de::DeserializeOwned;
 use serde_json::{Map, Value};
 
@@ -37,11 +37,7 @@ pub fn keyword(key: &str, vocabulary: Vocabulary, scenario_keys: &[&str]) -> Str
     if vocabulary == Vocabulary::Scenario && scenario_keys.contains(&key) {
         return key.to_string();
     }
-    let plain = match key {
-        "left_track" => "left",
-        "right_track" => "right",
-        _ => without_unit(key),
-    };
+    let plain = plain_name(key);
     if vocabulary == Vocabulary::Flags || scenario_keys.contains(&plain) {
         return plain.to_string();
     }

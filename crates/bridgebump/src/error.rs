@@ -81,6 +81,17 @@ pub fn without_unit(key: &str) -> &str {
         .unwrap_or(key)
 }
 
+/// The plain word the front ends build a setting's flag or keyword from:
+/// the key without its unit ([`without_unit`]), and `left_track` /
+/// `right_track` (a wheel path's track) as `left` / `right`.
+pub fn plain_name(key: &str) -> &str {
+    match key {
+        "left_track" => "left",
+        "right_track" => "right",
+        _ => without_unit(key),
+    }
+}
+
 /// Whether `name` is a setting's key: a lower-case identifier
 /// (`slab_length_m`) or a vehicle parameter `set.NAME` (`set.k3`,
 /// `set.sprung.mass_kg`).
@@ -226,6 +237,8 @@ mod tests {
         assert!(is_key("set.sprung.mass_kg") && is_key("tau_s"));
         assert_eq!(without_unit("roadway_damping_n_s_m"), "roadway_damping");
         assert_eq!(without_unit("max_tire_force_n"), "max_tire_force_n");
+        assert_eq!(plain_name("right_track"), "right");
+        assert_eq!(plain_name("slab_length_m"), "slab_length");
     }
 
     #[test]

@@ -4,20 +4,15 @@
 //! command prints or writes goes through [`in_flags`], so the user reads
 //! the flag that sets the value (`--slab-length`, `--set k3`).
 
-/// Keys whose flag is not the key without its unit.
-const OTHER_FLAGS: [(&str, &str); 2] = [("left_track", "--left"), ("right_track", "--right")];
-
-/// The flag that sets the setting `key`: the key without its unit
-/// (`bridgebump::error::without_unit`) with `-` for `_` (`slab_length_m` →
-/// `--slab-length`), and `set.k3` → `--set k3`.
+/// The flag that sets the setting `key`: its plain name
+/// (`bridgebump::error::plain_name`: the key without its unit) with `-`
+/// for `_` (`slab_length_m` → `--slab-length`, `left_track` → `--left`),
+/// and `set.k3` → `--set k3`.
 pub fn flag(key: &str) -> String {
     if let Some(name) = key.strip_prefix("set.") {
         return format!("--set {name}");
     }
-    if let Some((_, f)) = OTHER_FLAGS.iter().find(|(k, _)| *k == key) {
-        return f.to_string();
-    }
-    let plain = bridgebump::error::without_unit(key);
+    let plain = bridgebump::error::plain_name(key);
     format!("--{}", plain.replace('_', "-"))
 }
 

@@ -1,8 +1,9 @@
 //! Every SIMD kernel of the library and all of its `unsafe`, in one place
 //! (docs/model.md §3, "Solver internals"): the AVX2/FMA forms of the dense
-//! `dt` step, the modal block recurrences and the modal filter, a fused
-//! context for the frequency search's Goertzel chains, the four-column
-//! transpose of the ride collector, and the subnormal flush.
+//! `dt` step, the modal block recurrences (and their AVX-512 form) and the
+//! modal filter, fused AVX2/FMA and AVX-512 contexts for the frequency
+//! search's Goertzel chains, the four-column transpose of the ride
+//! collector, and the subnormal flush.
 //!
 //! Each kernel has a safe entry that checks [`has_avx2_fma`] (so
 //! `BRIDGEBUMP_SIMD=off` forces the portable forms everywhere) and returns
