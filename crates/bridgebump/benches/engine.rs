@@ -100,7 +100,8 @@ fn run_step_50mm(bencher: divan::Bencher, contact: &str) {
 
 /// The modal kernel alone (`modal_run::run`): 8 000 steps of Case II with Wk
 /// (20 modal states, 4 outputs, the rider and tire rows skipping Wk's
-/// registers) in blocks of 256 as the solver runs them.
+/// registers) in blocks of 256, as the solver runs them under unilateral
+/// contact (the octet tables too: eight steps a pass on AVX-512).
 #[divan::bench]
 fn modal_kernel_8000_steps(bencher: divan::Bencher) {
     use bridgebump::lti::modal::AffineOutputs;
@@ -130,6 +131,7 @@ fn modal_kernel_8000_steps(bencher: divan::Bencher) {
                 s: &mut s,
                 ds: &ds,
                 affine,
+                octets: md.octets.as_ref(),
                 n_out: 4,
                 n_steps: m,
                 y: &mut y,

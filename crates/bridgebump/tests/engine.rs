@@ -920,7 +920,7 @@ fn each_kernel_is_the_portable_recurrence() {
     }
     common::for_each_modal_basis(|vehicle, msdv, md| {
         let n_out = md.out_z.n_outputs();
-        for steps in [1, 2, 3, 8, 255, 301] {
+        for steps in [1, 2, 3, 8, 33, 255, 301, 1024] {
             let one = |k: ModalKernel| {
                 let mut r = common::modal_run_of(md, &md.out_z, steps, |r| {
                     assert!(run_with(k, r), "{k:?} did not run");

@@ -9,6 +9,7 @@ pub mod balance;
 pub mod discrete;
 pub mod modal;
 pub mod modal_run;
+pub mod octets;
 pub mod partial;
 pub mod simd;
 pub mod state_space;

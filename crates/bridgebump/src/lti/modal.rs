@@ -544,6 +544,10 @@ pub struct ModalRun<'a> {
     pub ds: &'a [f64],
     /// The outputs' affine part.
     pub affine: AffineOutputs<'a>,
+    /// The octet tables of `st` and `outs` ([`super::octets`]), with
+    /// which the AVX-512 kernel takes a long block's steps eight a pass;
+    /// `None`: a step or two a pass.
+    pub octets: Option<&'a super::octets::OutputOctets>,
     /// Outputs per step.
     pub n_out: usize,
     /// Steps.

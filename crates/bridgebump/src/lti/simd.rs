@@ -17,6 +17,8 @@
 use super::modal::ModalOutputs;
 use super::modal::ModalRun;
 use super::modal_run::ModalFilter;
+#[cfg(target_arch = "x86_64")]
+use super::octets::{Lanes8, OutputOctets};
 
 /// The most outputs the vectorised kernel computes per step (rider
 /// acceleration, two tire forces, up to three filtered accelerations).
@@ -612,6 +614,16 @@ unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, con
     let apply = |g: usize, m: &[__m512d; G], v: __m512d, plus: __m512d| {
         _mm512_fmadd_pd(m[g], v, _mm512_fmadd_pd(b[g], swap(v), plus))
     };
+    // With four outputs and enough steps, the whole octets first, eight
+    // steps a pass from the octet tables (docs/model.md §3.2).
+    let mut j = 0;
+    if let Some(oc) = r
+        .octets
+        .filter(|oc| OG == 1 && n_out == 4 && n_steps >= OCTET_MIN_STEPS && oc.n() == n)
+    {
+        // SAFETY: the same processor features as this kernel's.
+        j = unsafe { octets_avx512::<G, FULL>(oc, &mut z, &mut sv, &d, affine, y, n_steps) };
+    }
     let mut w: [__m512d; G] = std::array::from_fn(|g| apply(g, &ap, sv[g], d[g]));
     let dw: [__m512d; G] = std::array::from_fn(|g| {
         let ad = apply(g, &ap, d[g], _mm512_setzero_pd());
@@ -653,10 +665,9 @@ unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, con
     let twice = |v: __m256d| _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(v), v);
     let (pair_a, pair_d) = (twice(oa[0]), twice(od[0]));
     let mut pair_j = _mm512_add_pd(
-        _mm512_set1_pd(affine.j0),
+        _mm512_set1_pd(affine.j0 + j as f64),
         _mm512_setr_pd(0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0),
     );
-    let mut j = 0;
     while paired && j + 1 < n_steps {
         advance2(&mut z, &mut next, &mut w, &mut sv);
         let sum = reduce8(
@@ -709,6 +720,198 @@ unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, con
     }
     zeta.copy_from_slice(&pz[..n]);
     s[..n].copy_from_slice(&ps[..n]);
+}
+
+/// Steps a block must have for [`modal_run_avx512`] to take its octets
+/// eight steps a pass: the pass's set-up (three sums over the tables)
+/// pays for itself after a few octets.
+#[cfg(target_arch = "x86_64")]
+const OCTET_MIN_STEPS: usize = 32;
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+/// The whole octets of a block of [`modal_run_avx512`] with four outputs,
+/// eight steps a pass from the tables `oc` ([`super::octets`]): the
+/// outputs of steps j … j+7 as four registers of eight (an output's eight
+/// steps: each state broadcast once and added with one fused
+/// multiply-add an output, from two chains an output), transposed to the
+/// steps' rows and stored; then ζ and s eight steps on. `z` and `sv` hold
+/// the state and input term (registers of eight states), `d` the input
+/// term's increment; returns the steps done (a multiple of eight), after
+/// which `z` and `sv` are those of the next step.
+///
+/// # Safety
+///
+/// The processor must have AVX-512F, AVX2 and FMA. Lengths are asserted;
+/// the rows outside FULL must be zero in every table past the longest of
+/// their [`OutputOctets::row_len`] (true by its definition).
+unsafe fn octets_avx512<const G: usize, const FULL: u8>(
+    oc: &OutputOctets,
+    z: &mut [std::arch::x86_64::__m512d; G],
+    sv: &mut [std::arch::x86_64::__m512d; G],
+    d: &[std::arch::x86_64::__m512d; G],
+    affine: super::modal::AffineOutputs<'_>,
+    y: &mut [f64],
+    n_steps: usize,
+) -> usize {
+    use std::arch::x86_64::*;
+    let n = oc.n();
+    let tables = oc.tables();
+    assert!(n <= 8 * G && n.is_multiple_of(2) && 8 * G <= 32);
+    assert!(tables.iter().all(|t| t.len() == 4 * n));
+    assert!(y.len() >= n_steps * 4 && affine.a.len() >= 4 && affine.d.len() >= 4);
+    let [tz, ts, td] = tables;
+    // The pairs every row sums in its first chains (at least those of the
+    // rows outside FULL), then the rest, in chains of their own, for the
+    // rows in FULL (all rows when FULL is empty). The split is the tables'
+    // own ([`OutputOctets::leading_len`]) wherever it can be, so that
+    // skipping the zeros changes no bit.
+    let short = (0..4)
+        .filter(|&r| FULL >> r & 1 == 0)
+        .map(|r| oc.row_len()[r])
+        .max()
+        .unwrap_or(0);
+    let split = if FULL == 0 {
+        oc.leading_len()
+    } else {
+        oc.leading_len().max(short)
+    };
+    let tail_rows = if FULL == 0 { 0b1111 } else { FULL };
+    let (pairs_short, pairs) = (split.div_ceil(2), n / 2);
+    let spill = |v: &[__m512d; G]| -> [f64; 32] {
+        let mut p = [0.0; 32];
+        for (g, v) in v.iter().enumerate() {
+            // SAFETY: 8g + 7 < 8G <= 32.
+            unsafe { _mm512_storeu_pd(p.as_mut_ptr().add(8 * g), *v) };
+        }
+        p
+    };
+    let load = |l: &Lanes8| -> __m512d {
+        // SAFETY: a Lanes8 is eight f64 aligned to 64 bytes.
+        unsafe { _mm512_load_pd(l.0.as_ptr()) }
+    };
+    // init + Σ_i v_i·t[i] for each row, a pair of states a turn: every
+    // row over the short rows' pairs, the rows in FULL over the rest, in
+    // four chains a row (even and odd states, the two ranges).
+    let sums = |v: &[__m512d; G], t: &[Lanes8], init: [__m512d; 4]| -> [__m512d; 4] {
+        let v = spill(v);
+        let zero = [_mm512_setzero_pd(); 4];
+        let (vp, tp) = (v.as_chunks::<2>().0, t.as_chunks::<8>().0);
+        let turn = |acc: &mut [[__m512d; 4]; 2], vv: &[f64; 2], tt: &[Lanes8; 8], all: bool| {
+            let (ve, vo) = (_mm512_set1_pd(vv[0]), _mm512_set1_pd(vv[1]));
+            for r in 0..4 {
+                if all || tail_rows >> r & 1 == 1 {
+                    acc[0][r] = _mm512_fmadd_pd(ve, load(&tt[r]), acc[0][r]);
+                    acc[1][r] = _mm512_fmadd_pd(vo, load(&tt[4 + r]), acc[1][r]);
+                }
+            }
+        };
+        let mut both = vp.iter().zip(tp).take(pairs);
+        let (mut head, mut tail) = ([init, zero], [zero, zero]);
+        for (vv, tt) in both.by_ref().take(pairs_short) {
+            turn(&mut head, vv, tt, true);
+        }
+        for (vv, tt) in both {
+            turn(&mut tail, vv, tt, false);
+        }
+        std::array::from_fn(|r| {
+            let h = _mm512_add_pd(head[0][r], head[1][r]);
+            if tail_rows >> r & 1 == 1 {
+                _mm512_add_pd(h, _mm512_add_pd(tail[0][r], tail[1][r]))
+            } else {
+                h
+            }
+        })
+    };
+    // The octet's affine part and the modal part of its input terms, at
+    // j = 0 (base) and per step (slope).
+    let lanes = |f: &dyn Fn(f64) -> f64| -> __m512d {
+        let v: [f64; 8] = std::array::from_fn(|k| f(k as f64));
+        // SAFETY: v has 8 entries.
+        unsafe { _mm512_loadu_pd(v.as_ptr()) }
+    };
+    let aff: [__m512d; 4] =
+        std::array::from_fn(|r| lanes(&|k| affine.a[r] + (affine.j0 + k) * affine.d[r]));
+    let base = sums(d, td, sums(sv, ts, aff));
+    let slope = sums(d, ts, std::array::from_fn(|r| _mm512_set1_pd(affine.d[r])));
+    // Eight steps on: ζ ← A⁸ζ + S₇s + T₇Δs, s ← s + 8Δs.
+    let blocks = |b: &super::octets::PairBlocks| -> ([__m512d; G], [__m512d; G]) {
+        let (pa, pb) = (spill_f64(&b.alpha), spill_f64(&b.beta));
+        let reg = |p: &[f64; 32], g: usize| {
+            // SAFETY: 8g + 7 < 8G <= 32.
+            unsafe { _mm512_loadu_pd(p.as_ptr().add(8 * g)) }
+        };
+        (
+            std::array::from_fn(|g| reg(&pa, g)),
+            std::array::from_fn(|g| reg(&pb, g)),
+        )
+    };
+    let [a8, s7, t7] = oc.eight_on().map(blocks);
+    let swap = |v: __m512d| _mm512_permute_pd::<0b0101_0101>(v);
+    let apply = |m: &([__m512d; G], [__m512d; G]), g: usize, v: __m512d, plus: __m512d| {
+        _mm512_fmadd_pd(m.0[g], v, _mm512_fmadd_pd(m.1[g], swap(v), plus))
+    };
+    // The input part of the state eight steps on, w = S₇s + T₇Δs, is a
+    // ramp (s grows by 8Δs an octet): additions a pass, as are the
+    // outputs' affine ramps, which leaves the FMA units to the sums.
+    let eight = _mm512_set1_pd(8.0);
+    let t7d: [__m512d; G] = std::array::from_fn(|g| apply(&t7, g, d[g], _mm512_setzero_pd()));
+    let mut w: [__m512d; G] = std::array::from_fn(|g| apply(&s7, g, sv[g], t7d[g]));
+    let dw: [__m512d; G] =
+        std::array::from_fn(|g| apply(&s7, g, _mm512_mul_pd(d[g], eight), _mm512_setzero_pd()));
+    let d8: [__m512d; G] = std::array::from_fn(|g| _mm512_mul_pd(d[g], eight));
+    let slope8: [__m512d; 4] = std::array::from_fn(|r| _mm512_mul_pd(slope[r], eight));
+    // Four registers of an output's eight steps to eight steps' rows.
+    let idx = |v: [i64; 8]| _mm512_setr_epi64(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]);
+    let (lo, hi) = (
+        idx([0, 8, 1, 9, 2, 10, 3, 11]),
+        idx([4, 12, 5, 13, 6, 14, 7, 15]),
+    );
+    let (first, second) = (
+        idx([0, 1, 8, 9, 2, 3, 10, 11]),
+        idx([4, 5, 12, 13, 6, 7, 14, 15]),
+    );
+    let mut init = base;
+    let octets = n_steps / 8;
+    for q in 0..octets {
+        let out = sums(z, tz, init);
+        for g in 0..G {
+            z[g] = apply(&a8, g, z[g], w[g]);
+            w[g] = _mm512_add_pd(w[g], dw[g]);
+            sv[g] = _mm512_add_pd(sv[g], d8[g]);
+        }
+        for r in 0..4 {
+            init[r] = _mm512_add_pd(init[r], slope8[r]);
+        }
+        let (p, r) = (
+            _mm512_permutex2var_pd(out[0], lo, out[1]),
+            _mm512_permutex2var_pd(out[2], lo, out[3]),
+        );
+        let (ph, rh) = (
+            _mm512_permutex2var_pd(out[0], hi, out[1]),
+            _mm512_permutex2var_pd(out[2], hi, out[3]),
+        );
+        let rows = [
+            _mm512_permutex2var_pd(p, first, r),
+            _mm512_permutex2var_pd(p, second, r),
+            _mm512_permutex2var_pd(ph, first, rh),
+            _mm512_permutex2var_pd(ph, second, rh),
+        ];
+        for (h, v) in rows.into_iter().enumerate() {
+            // SAFETY: q < n_steps / 8, so 32q + 8h + 8 <= 4·n_steps <= y.len().
+            unsafe { _mm512_storeu_pd(y.as_mut_ptr().add(32 * q + 8 * h), v) };
+        }
+    }
+    8 * octets
+}
+
+/// The first entries of `v` (at most 32), zero past them, to 32.
+#[cfg(target_arch = "x86_64")]
+fn spill_f64(v: &[f64]) -> [f64; 32] {
+    let mut p = [0.0; 32];
+    let n = v.len().min(32);
+    p[..n].copy_from_slice(&v[..n]);
+    p
 }
 
 /// [`super::modal_run::filter_run`]'s AVX2/FMA form (up to 16 states in

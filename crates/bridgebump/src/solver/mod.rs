@@ -114,6 +114,9 @@ pub struct ModalData {
     /// of measured roads (`None` with a free rigid-body motion or a mode
     /// too fast for the series at this `dt`).
     pub partial: Option<crate::lti::partial::PartialSteps>,
+    /// The outputs of eight steps from one state, for long blocks
+    /// (`None` unless there are four outputs).
+    pub octets: Option<crate::lti::octets::OutputOctets>,
 }
 
 impl Config {
@@ -400,12 +403,14 @@ impl Model {
             let b_modal = &basis.vinv * &ss.b;
             let partial =
                 crate::lti::partial::PartialSteps::new(&basis, &b_modal, &out_z, self.dt_s);
+            let octets = crate::lti::octets::OutputOctets::new(&step, &out_z);
             ModalData {
                 basis,
                 step,
                 out_z,
                 b_modal,
                 partial,
+                octets,
             }
         });
         Ok(Config {

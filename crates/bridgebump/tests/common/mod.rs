@@ -60,6 +60,7 @@ pub fn modal_run_of(
     let d: Vec<f64> = (0..n_out).map(|r| 1e-3 * (r as f64 - 1.5)).collect();
     let (mut zeta, mut s, ds) = (wave(1, 0.7), wave(2, 1.3), wave(3, 0.1));
     let mut y = vec![0.0; steps * n_out + 8];
+    let octets = bridgebump::lti::octets::OutputOctets::new(&md.step, outs);
     run(bridgebump::lti::modal_run::ModalRun {
         st: &md.step,
         outs,
@@ -71,6 +72,7 @@ pub fn modal_run_of(
             d: &d,
             j0: 5.0,
         },
+        octets: octets.as_ref(),
         n_out,
         n_steps: steps,
         y: &mut y,

@@ -51,6 +51,7 @@ impl Crossing<'_> {
                     d: &s.d_o,
                     j0: (done + 1) as f64,
                 },
+                octets: md.octets.as_ref(),
                 n_out,
                 n_steps: m,
                 y: &mut s.ybuf,
