@@ -32,3 +32,24 @@ fn wk_running_rms_10_min(bencher: divan::Bencher) {
         divan::black_box(m.metrics().mtvv_m_s2)
     });
 }
+
+/// The frequency search (FFT, fine grid and refinement on the exact DTFT)
+/// on an 8 001-sample record (Case II's 8 s at 1 ms): a body mode at
+/// 1.9 Hz and a wheel hop at 11.3 Hz, both decaying, as a rider
+/// acceleration after a bump.
+#[divan::bench]
+fn vibration_frequency_8001(bencher: divan::Bencher) {
+    let dt = 1e-3;
+    let x: Vec<f64> = (0..8001)
+        .map(|k| {
+            let t = k as f64 * dt;
+            let tau = std::f64::consts::TAU;
+            (-0.6 * t).exp() * (tau * 1.9 * t).sin()
+                + 0.4 * (-3.0 * t).exp() * (tau * 11.3 * t).sin()
+        })
+        .collect();
+    let mut ws = bridgebump::comfort::SpectrumWorkspace::default();
+    bencher.bench_local(|| {
+        divan::black_box(bridgebump::comfort::vibration_frequency_hz(&x, dt, &mut ws))
+    });
+}

@@ -1,6 +1,7 @@
 //! The vibration frequency of a record (docs/model.md §4): the largest peak
 //! of its amplitude spectrum, located on an FFT and refined on the exact DTFT.
 
+use crate::lti::simd::{Kernel, MulAdd};
 use realfft::RealFftPlanner;
 use realfft::num_complex::Complex;
 
@@ -26,25 +27,30 @@ struct Centred<'a> {
 }
 
 /// |DTFT| `|Σ_k u_k e^{−iωk}|` of `u = x − mean` at `N` frequencies (Hz;
-/// ω = 2πf·dt), in `S` polyphase lanes (eight, a register of eight, where
-/// the processor has AVX-512, else four): with k = mS + s,
-/// `Σ_k u_k e^{−iωk} = Σ_s e^{−iωs} Y_s(Sω)`, `Y_s(θ) = Σ_m u_{mS+s} e^{−iθm}`,
-/// each `Y_s` a Goertzel recurrence over the rows of S consecutive samples
-/// (`e^{−iθ(M−1)}(s_{M−1} − e^{−iθ}s_{M−2})`, the factor common to the
-/// lanes dropped), four frequencies a pass.
+/// ω = 2πf·dt), in `S` polyphase lanes (sixteen, two registers of eight,
+/// where the processor has AVX-512 — eight chains of a coefficient fill
+/// its FMA units where four wait on their latency —, else four): with
+/// k = mS + s, `Σ_k u_k e^{−iωk} = Σ_s e^{−iωs} Y_s(Sω)`,
+/// `Y_s(θ) = Σ_m u_{mS+s} e^{−iθm}`, each `Y_s` a Goertzel recurrence over
+/// the rows of S consecutive samples (`e^{−iθ(M−1)}(s_{M−1} − e^{−iθ}s_{M−2})`,
+/// the factor common to the lanes dropped), four frequencies a pass.
 fn dtft_mag<const N: usize>(rec: Centred<'_>, f_hz: [f64; N], dt_s: f64) -> [f64; N] {
     if crate::lti::simd::has_avx512() {
-        dtft_mag_by::<N, 8>(rec, f_hz, dt_s)
+        let chains = |c: &[f64; 4]| {
+            crate::lti::simd::goertzel16(rec.x, rec.mean, c)
+                .unwrap_or_else(|| goertzel::<16>(rec, c))
+        };
+        dtft_mag_by::<N, 16>(f_hz, dt_s, chains)
     } else {
-        dtft_mag_by::<N, 4>(rec, f_hz, dt_s)
+        dtft_mag_by::<N, 4>(f_hz, dt_s, |c| goertzel::<4>(rec, c))
     }
 }
 
-/// [`dtft_mag`] in `S` lanes.
+/// [`dtft_mag`] in `S` lanes, the chains of four coefficients by `chains`.
 fn dtft_mag_by<const N: usize, const S: usize>(
-    rec: Centred<'_>,
     f_hz: [f64; N],
     dt_s: f64,
+    chains: impl Fn(&[f64; 4]) -> Chains<S>,
 ) -> [f64; N] {
     let w: [f64; N] = f_hz.map(|f| 2.0 * std::f64::consts::PI * f * dt_s);
     let mut out = [0.0; N];
@@ -52,15 +58,18 @@ fn dtft_mag_by<const N: usize, const S: usize>(
         // Four at a time (a partial last pass repeats its last frequency).
         let wq: [f64; 4] = std::array::from_fn(|j| w[(start + j).min(N - 1)]);
         let c = wq.map(|w| 2.0 * (S as f64 * w).cos());
-        let (s1, s2) = goertzel::<S>(rec, &c);
+        let (s1, s2) = chains(&c);
         for j in 0..4.min(N - start) {
             let back = Complex::from_polar(1.0, -(S as f64) * wq[j]);
-            let sum: Complex<f64> = (0..S)
-                .map(|s| {
-                    let y = Complex::new(s1[j][s], 0.0) - back * s2[j][s];
-                    y * Complex::from_polar(1.0, -wq[j] * s as f64)
-                })
-                .sum();
+            // The lanes' phases e^{−iωs} by products (S of them: their
+            // rounding stays near S·1e-16, far below the sums').
+            let step = Complex::from_polar(1.0, -wq[j]);
+            let mut phase = Complex::new(1.0, 0.0);
+            let mut sum = Complex::new(0.0, 0.0);
+            for s in 0..S {
+                sum += (Complex::new(s1[j][s], 0.0) - back * s2[j][s]) * phase;
+                phase *= step;
+            }
             out[start + j] = sum.norm();
         }
     }
@@ -102,18 +111,33 @@ fn goertzel_by<const S: usize>(
     (s1, s2)
 }
 
-/// [`goertzel_by`] with fused multiply-adds where the processor has them
-/// (a chain's step is then one FMA latency; the lanes fill a register of
-/// eight with AVX-512, of four with AVX2), else a multiply and an add.
+/// [`goertzel_by`] as a [`Kernel`]: with fused multiply-adds where the
+/// processor has them (a chain's step is then one FMA latency; the lanes
+/// fill a register of eight with AVX-512, of four with AVX2), else a
+/// multiply and an add.
+#[derive(Clone, Copy)]
+struct Goertzel<'a, const S: usize> {
+    rec: Centred<'a>,
+    c: &'a [f64; 4],
+}
+
+impl<const S: usize> Kernel for Goertzel<'_, S> {
+    type Out = Chains<S>;
+    #[inline(always)]
+    fn run<M: MulAdd>(self) -> Chains<S> {
+        goertzel_by::<S>(self.rec, self.c, M::mad)
+    }
+}
+
+/// The chains of [`goertzel_by`] in the widest context this processor has
+/// for `S` lanes (more than four: AVX-512).
 fn goertzel<const S: usize>(rec: Centred<'_>, c: &[f64; 4]) -> Chains<S> {
-    let fma = |c: f64, s1: f64, r: f64| c.mul_add(s1, r);
-    let wide = if S == 8 {
-        crate::lti::simd::with_avx512(|| goertzel_by::<S>(rec, c, fma))
+    let k = Goertzel::<S> { rec, c };
+    if S > 4 {
+        crate::lti::simd::wide512(k)
     } else {
-        None
-    };
-    wide.or_else(|| crate::lti::simd::with_avx2_fma(|| goertzel_by::<S>(rec, c, fma)))
-        .unwrap_or_else(|| goertzel_by::<S>(rec, c, |c, s1, r| c * s1 + r))
+        crate::lti::simd::wide(k)
+    }
 }
 
 /// The vertex of the parabola through (−h, ym), (0, y0), (h, yp), as a
@@ -276,13 +300,15 @@ fn fine_grid(
     let floor = SEARCH_FRACTION * SEARCH_FRACTION * max_power;
     let mut bins = std::mem::take(&mut ws.bins);
     bins.clear();
-    bins.extend(
-        ws.input
-            .iter()
-            .enumerate()
-            .filter(|(_, p)| **p >= floor)
-            .map(|(i, &p)| (p, i + 1)),
-    );
+    // Blocks of 32 bins tested at once (one vectorisable reduction), the
+    // few that hold a bin above the floor then bin by bin.
+    const BLOCK: usize = 32;
+    for (b, block) in ws.input.chunks(BLOCK).enumerate() {
+        if block.iter().fold(false, |any, &p| any | (p >= floor)) {
+            let above = block.iter().enumerate().filter(|(_, p)| **p >= floor);
+            bins.extend(above.map(|(i, &p)| (p, b * BLOCK + i + 1)));
+        }
+    }
     if bins.len() > MAX_SEARCH_BINS {
         bins.sort_by(|a, b| b.0.total_cmp(&a.0));
         bins.truncate(MAX_SEARCH_BINS);
@@ -334,7 +360,8 @@ mod tests {
     #[test]
     fn polyphase_goertzel_is_the_dtft() {
         // Against the direct sum Σ u_k e^{−iωk} on a pseudo-random record of
-        // lengths that leave the last row short, in four lanes and in eight.
+        // lengths that leave the last row short, in four, eight and
+        // sixteen lanes.
         let mut seed = 3u64;
         let x: Vec<f64> = (0..8003)
             .map(|k| {
@@ -344,7 +371,7 @@ mod tests {
                 (seed >> 11) as f64 / (1u64 << 53) as f64 + (k as f64 * 0.01).sin()
             })
             .collect();
-        for len in [4, 5, 6, 7, 9, 13, 8003] {
+        for len in [4, 5, 6, 7, 9, 13, 17, 25, 8003] {
             check(&x[..len]);
         }
     }
@@ -352,14 +379,17 @@ mod tests {
     fn check(x: &[f64]) {
         let mean = x.iter().sum::<f64>() / x.len() as f64;
         let dt = 1e-3;
-        // With the lanes' own frequencies 8f·dt and 4f·dt at multiples of
-        // 1/2 (62.5, 125, 250, 500 Hz), where a lane's recurrence has a
-        // double root.
-        let f = [0.0, 0.37, 1.59, 7.3, 49.9, 62.5, 125.0, 250.0, 312.5, 500.0];
+        // With the lanes' own frequencies 16f·dt, 8f·dt and 4f·dt at
+        // multiples of 1/2 (31.25, 62.5, 93.75, 125, 250, 500 Hz), where a
+        // lane's recurrence has a double root.
+        let f = [
+            0.0, 0.37, 1.59, 7.3, 31.25, 49.9, 62.5, 93.75, 125.0, 250.0, 312.5, 500.0,
+        ];
         let rec = Centred { x, mean };
         for (lanes, got) in [
-            (4, dtft_mag_by::<10, 4>(rec, f, dt)),
-            (8, dtft_mag_by::<10, 8>(rec, f, dt)),
+            (4, dtft_mag_by::<12, 4>(f, dt, |c| goertzel::<4>(rec, c))),
+            (8, dtft_mag_by::<12, 8>(f, dt, |c| goertzel::<8>(rec, c))),
+            (16, dtft_mag_by::<12, 16>(f, dt, |c| goertzel::<16>(rec, c))),
             (0, dtft_mag(rec, f, dt)),
         ] {
             for (j, fj) in f.iter().enumerate() {

@@ -232,6 +232,8 @@ pub struct MetricsAccumulator {
     mtvv_time_s: f64,
     /// Scratch of [`MetricsAccumulator::record`] (squares of the record).
     scratch: Vec<f64>,
+    /// The window sums' marks of [`largest_window_sum`] (scratch).
+    marks: Vec<Mark>,
 }
 
 impl MetricsAccumulator {
@@ -247,6 +249,7 @@ impl MetricsAccumulator {
             mtvv_ms: 0.0,
             mtvv_time_s: 0.0,
             scratch: Vec::new(),
+            marks: Vec::new(),
         }
     }
 
@@ -294,7 +297,7 @@ impl MetricsAccumulator {
         self.n = x.len();
         let (ms, at) = match self.running.averaging {
             Averaging::Linear => {
-                let (sum, at) = largest_window_sum(x.len(), lead, &self.scratch);
+                let (sum, at) = largest_window_sum(x.len(), lead, &self.scratch, &mut self.marks);
                 (sum * self.running.dt_over_tau, at)
             }
             Averaging::Exponential => {
@@ -350,10 +353,19 @@ fn power_sums(x: &[f64], lead: usize, sq: &mut Vec<f64>) -> (f64, f64, f64) {
     )
 }
 
+/// Steps of a segment between two marks of [`largest_window_sum`].
+const MARK_STEPS: usize = 64;
+
+/// A mark of [`largest_window_sum`]: the four lanes' running sums and
+/// largest sums after a run of [`MARK_STEPS`] steps.
+type Mark = ([f64; 4], [f64; 4]);
+
 /// The largest sum of `n` consecutive squares of a record of `len` samples
 /// (zeros before the record: the window at sample k holds `x[k+1−n ..= k]`)
 /// and the first k where it occurs; `sq` holds n zeros then the squares.
-fn largest_window_sum(len: usize, n: usize, sq: &[f64]) -> (f64, usize) {
+/// `marks` is scratch: the lanes' sums every [`MARK_STEPS`] steps, from
+/// which the search for where the largest occurs replays one run only.
+fn largest_window_sum(len: usize, n: usize, sq: &[f64], marks: &mut Vec<Mark>) -> (f64, usize) {
     if len == 0 {
         return (0.0, 0);
     }
@@ -363,21 +375,28 @@ fn largest_window_sum(len: usize, n: usize, sq: &[f64]) -> (f64, usize) {
     let bounds = |s: usize| ((s * seg).min(len), ((s + 1) * seg).min(len));
     // The window ending just before sample c0: sq[c0 .. c0 + n].
     let before = |c0: usize| crate::reduce::sum(&sq[c0..c0 + n]);
-    // First the largest sum, four segments at a time, without branches.
+    // The steps every segment of a group has (the last may be shorter).
+    let common_of = |group: usize| (0..4).map(|l| bounds(group + l)).map(|(s, e)| e - s).min();
+    // First the largest sum, four segments at a time, without branches,
+    // marking the lanes' sums every MARK_STEPS steps.
+    marks.clear();
     let (mut best, mut best_seg) = (f64::NEG_INFINITY, 0usize);
     for group in (0..segments).step_by(4) {
         let se: [(usize, usize); 4] = std::array::from_fn(|l| bounds(group + l));
         let mut sum: [f64; 4] = std::array::from_fn(|l| before(se[l].0));
         let mut top = [f64::NEG_INFINITY; 4];
-        let common = se.iter().map(|(s, e)| e - s).min().unwrap_or(0);
+        let common = common_of(group).unwrap_or(0);
         // Exact-length slices: the added and the removed square of each lane.
         let add: [&[f64]; 4] = std::array::from_fn(|l| &sq[se[l].0 + n..se[l].0 + n + common]);
         let sub: [&[f64]; 4] = std::array::from_fn(|l| &sq[se[l].0..se[l].0 + common]);
-        for i in 0..common {
-            for l in 0..4 {
-                sum[l] += add[l][i] - sub[l][i];
-                top[l] = if sum[l] > top[l] { sum[l] } else { top[l] };
+        for run in (0..common).step_by(MARK_STEPS) {
+            for i in run..(run + MARK_STEPS).min(common) {
+                for l in 0..4 {
+                    sum[l] += add[l][i] - sub[l][i];
+                    top[l] = if sum[l] > top[l] { sum[l] } else { top[l] };
+                }
             }
+            marks.push((sum, top));
         }
         for l in 0..4 {
             for k in se[l].0 + common..se[l].1 {
@@ -390,11 +409,30 @@ fn largest_window_sum(len: usize, n: usize, sq: &[f64]) -> (f64, usize) {
             }
         }
     }
-    // Then where it first occurs: the winning segment's sums again, in the
-    // same order of operations (so equal to the bit).
+    // Then where it first occurs: from the mark before the first run whose
+    // largest is the best (or the segment's start), the winning segment's
+    // sums again in the same order of operations (so equal to the bit).
+    let (group, lane) = (best_seg - best_seg % 4, best_seg % 4);
+    let first_mark = (0..group / 4)
+        .map(|g| common_of(4 * g).unwrap_or(0).div_ceil(MARK_STEPS))
+        .sum::<usize>();
+    let runs = common_of(group).unwrap_or(0).div_ceil(MARK_STEPS);
+    let group_marks = &marks[first_mark..first_mark + runs];
     let (c0, c1) = bounds(best_seg);
-    let mut sum = before(c0);
-    for k in c0..c1 {
+    // The runs before the one where the best is reached (all of them when
+    // it is reached after the last mark, in the segment's own tail).
+    let done = group_marks
+        .iter()
+        .position(|m| m.1[lane] == best)
+        .unwrap_or(runs);
+    let (mut sum, from) = match done.checked_sub(1) {
+        None => (before(c0), c0),
+        Some(r) => (
+            group_marks[r].0[lane],
+            c0 + (done * MARK_STEPS).min(common_of(group).unwrap_or(0)),
+        ),
+    };
+    for k in from..c1 {
         sum += sq[k + n] - sq[k];
         if sum == best {
             return (best.max(0.0), k);
@@ -562,6 +600,43 @@ mod tests {
                 assert_eq!(got.peak_m_s2, want.peak_m_s2);
                 assert_eq!(got.mtvv_time_s, want.mtvv_time_s, "{len} {avg:?}");
             }
+        }
+    }
+
+    /// Where the largest window sum first occurs, wherever it falls: a
+    /// rising ramp of one window's length ending at sample p and nothing
+    /// after it, so that the one largest window ends at p, with p at the
+    /// start, at and beside the marks every 64 steps, at segment
+    /// boundaries and in a segment's own last step (8003 samples:
+    /// segments of 2001 and one of 2000): the sample-by-sample
+    /// accumulator's time and value.
+    #[test]
+    fn the_largest_window_is_found_wherever_it_falls() {
+        let (dt, n) = (1e-3, 1000);
+        for p in [
+            0, 1, 63, 64, 65, 127, 1999, 2000, 2001, 4001, 4002, 6002, 6003, 8002,
+        ] {
+            let x: Vec<f64> = (0..8003_usize)
+                .map(|k| {
+                    if k <= p && k + n > p {
+                        1.0 + 1e-3 * (k + n - p) as f64
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let mut a = MetricsAccumulator::new(Averaging::Linear, 1.0, dt);
+            for &v in &x {
+                a.push(v);
+            }
+            let want = a.metrics();
+            assert!(
+                (want.mtvv_time_s - p as f64 * dt).abs() < 1e-12,
+                "spike at {p}"
+            );
+            let got = MetricsAccumulator::new(Averaging::Linear, 1.0, dt).record(&x);
+            assert_eq!(got.mtvv_time_s, want.mtvv_time_s, "ramp to {p}");
+            assert!((got.mtvv_m_s2 - want.mtvv_m_s2).abs() <= 1e-12 * want.mtvv_m_s2);
         }
     }
 

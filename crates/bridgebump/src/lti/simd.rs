@@ -1,9 +1,10 @@
 //! Every SIMD kernel of the library and all of its `unsafe`, in one place
 //! (docs/model.md §3, "Solver internals"): the AVX2/FMA forms of the dense
 //! `dt` step, the modal block recurrences (and their AVX-512 form) and the
-//! modal filter, fused AVX2/FMA and AVX-512 contexts for the frequency
-//! search's Goertzel chains, the four-column transpose of the ride
-//! collector, and the subnormal flush.
+//! modal filter, the AVX2/FMA and AVX-512 contexts of a [`Kernel`]
+//! ([`wide`], [`wide512`]: the kink chains' blocks, the frequency search's
+//! Goertzel chains), the four-column transpose of the ride collector, and
+//! the subnormal flush.
 //!
 //! Each kernel has a safe entry that checks [`has_avx2_fma`] (so
 //! `BRIDGEBUMP_SIMD=off` forces the portable forms everywhere) and returns
@@ -138,6 +139,25 @@ pub fn wide<K: Kernel>(k: K) -> K::Out {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn wide_avx<K: Kernel>(k: K) -> K::Out {
+    k.run::<Fused>()
+}
+
+/// [`wide`] compiled for AVX-512F besides AVX2 and FMA where
+/// [`has_avx512`] (what `k` inlines may use registers of eight doubles),
+/// else [`wide`] itself.
+#[inline]
+pub fn wide512<K: Kernel>(k: K) -> K::Out {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx512() {
+        // SAFETY: AVX-512F, AVX2 and FMA were detected on this processor.
+        return unsafe { wide_avx512(k) };
+    }
+    wide(k)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn wide_avx512<K: Kernel>(k: K) -> K::Out {
     k.run::<Fused>()
 }
 
@@ -986,54 +1006,68 @@ unsafe fn modal_filter_run_avx<const G: usize>(
     }
 }
 
-/// Runs `f` compiled for AVX2 and FMA (what it inlines — `f64::mul_add`
-/// becomes one instruction); `None` when the processor lacks them or
-/// `BRIDGEBUMP_SIMD=off` (run the portable form then).
-#[inline]
-pub(crate) fn with_avx2_fma<R>(f: impl FnOnce() -> R) -> Option<R> {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2_fma() {
-        // SAFETY: AVX2 and FMA were detected.
-        return Some(unsafe { fused(f) });
-    }
-    let _ = f;
-    None
-}
-
-/// Runs `f` compiled for AVX-512F, AVX2 and FMA (what it inlines may use
-/// registers of eight doubles); `None` when the processor lacks them or
-/// `BRIDGEBUMP_SIMD` is `off` or `avx2`.
-#[inline]
-pub(crate) fn with_avx512<R>(f: impl FnOnce() -> R) -> Option<R> {
+/// The frequency search's Goertzel chains (docs/model.md §4) in sixteen
+/// polyphase lanes of `x − mean` (two registers of eight a coefficient,
+/// eight chains for four coefficients `c`: enough to fill the FMA units),
+/// the last row padded with `mean`: the last two states of each chain
+/// (coefficient, lane), as the portable `comfort::frequency` form gives
+/// them bit for bit; `None` without AVX-512 ([`has_avx512`]).
+pub(crate) fn goertzel16(x: &[f64], mean: f64, c: &[f64; 4]) -> Option<Goertzel16> {
     #[cfg(target_arch = "x86_64")]
     if has_avx512() {
         // SAFETY: AVX-512F, AVX2 and FMA were detected.
-        return Some(unsafe { fused512(f) });
+        return Some(unsafe { goertzel16_avx512(x, mean, c) });
     }
-    let _ = f;
+    let _ = (x, mean, c);
     None
 }
 
-/// `f()` in a function compiled with AVX-512F, AVX2 and FMA.
+/// The last two states `(s_{M−1}, s_{M−2})` of [`goertzel16`]'s chains.
+pub(crate) type Goertzel16 = ([[f64; 16]; 4], [[f64; 16]; 4]);
+
+/// [`goertzel16`]'s kernel: `s_m = c·s_{m−1} + ((x_m − mean) − s_{m−2})`.
 ///
 /// # Safety
 ///
 /// The processor must have AVX-512F, AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn fused512<R>(f: impl FnOnce() -> R) -> R {
-    f()
-}
-
-/// `f()` in a function compiled with AVX2 and FMA.
-///
-/// # Safety
-///
-/// The processor must have AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn fused<R>(f: impl FnOnce() -> R) -> R {
-    f()
+unsafe fn goertzel16_avx512(x: &[f64], mean: f64, c: &[f64; 4]) -> Goertzel16 {
+    use std::arch::x86_64::*;
+    let (rows, rest) = x.as_chunks::<16>();
+    let last: [f64; 16] = std::array::from_fn(|s| rest.get(s).map_or(mean, |v| *v));
+    let tail = if rest.is_empty() {
+        &[][..]
+    } else {
+        std::slice::from_ref(&last)
+    };
+    let m = _mm512_set1_pd(mean);
+    let cc: [__m512d; 4] = std::array::from_fn(|j| _mm512_set1_pd(c[j]));
+    let (mut s1, mut s2) = ([[_mm512_setzero_pd(); 2]; 4], [[_mm512_setzero_pd(); 2]; 4]);
+    for r in rows.iter().chain(tail) {
+        // SAFETY: a row is 16 contiguous f64.
+        let u: [__m512d; 2] = std::array::from_fn(|h| unsafe {
+            _mm512_sub_pd(_mm512_loadu_pd(r.as_ptr().add(8 * h)), m)
+        });
+        for j in 0..4 {
+            for h in 0..2 {
+                let s0 = _mm512_fmadd_pd(cc[j], s1[j][h], _mm512_sub_pd(u[h], s2[j][h]));
+                s2[j][h] = s1[j][h];
+                s1[j][h] = s0;
+            }
+        }
+    }
+    let spill = |v: &[[__m512d; 2]; 4]| -> [[f64; 16]; 4] {
+        let mut out = [[0.0; 16]; 4];
+        for (o, v) in out.iter_mut().zip(v) {
+            for (h, v) in v.iter().enumerate() {
+                // SAFETY: 8h + 8 <= 16.
+                unsafe { _mm512_storeu_pd(o.as_mut_ptr().add(8 * h), *v) };
+            }
+        }
+        out
+    };
+    (spill(&s1), spill(&s2))
 }
 
 /// [`extend_columns4`] on any processor with AVX2, whatever
