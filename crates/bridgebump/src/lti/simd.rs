@@ -1,10 +1,12 @@
 //! Every SIMD kernel of the library and all of its `unsafe`, in one place
 //! (docs/model.md §3, "Solver internals"): the AVX2/FMA forms of the dense
-//! `dt` step, the modal block recurrences (and their AVX-512 form) and the
-//! modal filter, the AVX2/FMA and AVX-512 contexts of a [`Kernel`]
-//! ([`wide`], [`wide512`]: the kink chains' blocks, the frequency search's
-//! Goertzel chains), the four-column transpose of the ride collector, and
-//! the subnormal flush.
+//! `dt` step, the modal block recurrences (and their AVX-512 form, which
+//! takes a long block's octets eight steps a pass from the tables of
+//! [`super::octets`]) and the modal filter, the frequency search's
+//! Goertzel chains in sixteen AVX-512 lanes, the AVX2/FMA and AVX-512
+//! contexts of a [`Kernel`] ([`wide`], [`wide512`]: the kink chains'
+//! blocks, the Goertzel chains' portable form), the four-column transpose
+//! of the ride collector, and the subnormal flush.
 //!
 //! Each kernel has a safe entry that checks [`has_avx2_fma`] (so
 //! `BRIDGEBUMP_SIMD=off` forces the portable forms everywhere) and returns
