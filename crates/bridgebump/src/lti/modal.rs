@@ -557,6 +557,24 @@ pub struct ModalRun<'a> {
     pub y: &'a mut [f64],
 }
 
+/// A single-input, single-output filter in real modal coordinates (a
+/// comfort weighting, docs/model.md §4): its exact step with the input
+/// ramped over each interval, `ζ_k = α⊙ζ_{k−1} + β⊙swap(ζ_{k−1}) +
+/// g0·v_{k−1} + g1·(v_k − v_{k−1})/dt`, and its output `y_k = c·ζ_k + d·v_k`.
+#[derive(Debug, Clone)]
+pub struct ModalFilter {
+    /// The modal step (α, β of each 2×2 block).
+    pub step: ModalStep,
+    /// The input's weight at the interval's start.
+    pub g0: Vec<f64>,
+    /// The weight of the input's slope over the interval.
+    pub g1: Vec<f64>,
+    /// The output row in modal coordinates.
+    pub c: Vec<f64>,
+    /// The direct feedthrough.
+    pub d: f64,
+}
+
 /// `(G, GS, FULL)` of output rows (`n_out` rows of `np` coefficients): G
 /// registers of 4 states; the rows in the bit mask FULL need all of them,
 /// the others only the first GS (their coefficients past are exact zeros);
@@ -639,6 +657,13 @@ impl ModalOutputs {
     #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     pub(crate) fn rows(&self) -> &[f64] {
         &self.rows
+    }
+
+    /// The octet tables of these rows on the step `st` (eight steps'
+    /// outputs from one state, [`super::octets`]); `None` unless there are
+    /// four rows.
+    pub fn octets(&self, st: &ModalStep) -> Option<super::octets::OutputOctets> {
+        super::octets::OutputOctets::new(&st.alpha, &st.beta, &self.rows)
     }
 
     /// The number of output rows.

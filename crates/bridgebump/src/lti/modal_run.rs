@@ -4,8 +4,7 @@
 //! kernel in [`super::simd`] where the processor has one, with the scalar
 //! form here as the fallback and the reference.
 
-pub use super::modal::ModalRun;
-use super::modal::ModalStep;
+pub use super::modal::{ModalFilter, ModalRun};
 use super::simd;
 
 /// Runs `r` with the state held in registers (AVX-512 or AVX2 where the
@@ -64,24 +63,6 @@ fn run_portable(r: &mut ModalRun<'_>) {
             *v += r.affine.a[k] + jj * r.affine.d[k];
         }
     }
-}
-
-/// A single-input, single-output filter in real modal coordinates (a
-/// comfort weighting, docs/model.md §4): its exact step with the input
-/// ramped over each interval, `ζ_k = α⊙ζ_{k−1} + β⊙swap(ζ_{k−1}) +
-/// g0·v_{k−1} + g1·(v_k − v_{k−1})/dt`, and its output `y_k = c·ζ_k + d·v_k`.
-#[derive(Debug, Clone)]
-pub struct ModalFilter {
-    /// The modal step (α, β of each 2×2 block).
-    pub step: ModalStep,
-    /// The input's weight at the interval's start.
-    pub g0: Vec<f64>,
-    /// The weight of the input's slope over the interval.
-    pub g1: Vec<f64>,
-    /// The output row in modal coordinates.
-    pub c: Vec<f64>,
-    /// The direct feedthrough.
-    pub d: f64,
 }
 
 /// A whole record `v` (sampled every `1/inv_dt` s) through the filter `f`

@@ -11,8 +11,6 @@
 //! broadcasts each state once and adds it to the four outputs' eight steps
 //! with one fused multiply-add each, with no horizontal sums.
 
-use super::modal::{ModalOutputs, ModalStep};
-
 /// Outputs an octet table holds (rider acceleration, two tire forces and
 /// the weighted acceleration: every vehicle's rows with Wk).
 pub const OCTET_OUTPUTS: usize = 4;
@@ -23,7 +21,7 @@ pub const OCTET_OUTPUTS: usize = 4;
 pub struct Lanes8(pub [f64; 8]);
 
 /// A block-diagonal matrix of 2×2 blocks on the states (2p, 2p+1), stored
-/// as [`ModalStep`] stores e^{Λh}: `(M·ζ)_i = alpha_i·ζ_i + beta_i·ζ_{i^1}`
+/// as [`super::modal::ModalStep`] stores e^{Λh}: `(M·ζ)_i = alpha_i·ζ_i + beta_i·ζ_{i^1}`
 /// (`i^1` the other state of i's pair).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PairBlocks {
@@ -102,20 +100,22 @@ pub struct OutputOctets {
 }
 
 impl OutputOctets {
-    /// The tables of `st` and `outs`; `None` unless `outs` has exactly
-    /// [`OCTET_OUTPUTS`] rows on an even number of states.
-    pub fn new(st: &ModalStep, outs: &ModalOutputs) -> Option<OutputOctets> {
-        let n = st.alpha.len();
-        if outs.n_outputs() != OCTET_OUTPUTS || outs.np() != n || !n.is_multiple_of(2) {
+    /// The tables of the step `A` (its 2×2 blocks as `alpha`, `beta`:
+    /// [`PairBlocks`]) and the output rows `rows` (row-major, each as long
+    /// as `alpha`); `None` unless there are exactly [`OCTET_OUTPUTS`] rows
+    /// on an even number of states.
+    pub fn new(alpha: &[f64], beta: &[f64], rows: &[f64]) -> Option<OutputOctets> {
+        let n = alpha.len();
+        if beta.len() != n || rows.len() != n * OCTET_OUTPUTS || n == 0 || !n.is_multiple_of(2) {
             return None;
         }
         let a = PairBlocks {
-            alpha: st.alpha.clone(),
-            beta: st.beta.clone(),
+            alpha: alpha.to_vec(),
+            beta: beta.to_vec(),
         };
         let lanes = || vec![Lanes8::default(); n * OCTET_OUTPUTS];
         let (mut state, mut ramp, mut slope) = (lanes(), lanes(), lanes());
-        for (r, c) in outs.rows().chunks_exact(n).enumerate() {
+        for (r, c) in rows.chunks_exact(n).enumerate() {
             // Rows by their recurrences: c·A^{k+1} = (c·A^k)·A,
             // c·S_k = (c·S_{k−1})·A + c, c·T_k = (c·T_{k−1})·A + k·c.
             let (mut pw, mut sk, mut tk) = (c.to_vec(), c.to_vec(), vec![0.0; n]);
@@ -220,25 +220,17 @@ impl OutputOctets {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lti::modal::Modal;
-    use nalgebra::DMatrix;
+    use nalgebra::{DMatrix, DVector};
 
-    /// A damped two-mass chain with a first-order filter on the second
-    /// mass's velocity: two complex pairs and a real mode (odd, so the
-    /// basis pads one state).
-    fn system() -> (Modal, ModalStep, DMatrix<f64>) {
-        #[rustfmt::skip]
-        let a = DMatrix::from_row_slice(5, 5, &[
-            0.0, 1.0, 0.0, 0.0, 0.0,
-            -30.0, -1.2, 10.0, 0.4, 0.0,
-            0.0, 0.0, 0.0, 1.0, 0.0,
-            8.0, 0.3, -200.0, -6.0, 0.0,
-            0.0, 0.0, 0.0, 2.0, -3.0,
-        ]);
-        let b = DMatrix::from_row_slice(5, 1, &[0.0, 0.0, 0.0, 150.0, 0.0]);
-        let m = Modal::new(&a).expect("well conditioned");
-        let st = ModalStep::new(&m, &b, 0.01);
-        (m, st, a)
+    /// A step of general 2×2 blocks on six states (a damped rotation, a
+    /// pair of real modes, a sheared block) and four output rows.
+    fn system() -> (PairBlocks, Vec<f64>) {
+        let a = PairBlocks {
+            alpha: vec![0.97, 0.97, 0.9, 0.6, 0.95, 0.8],
+            beta: vec![0.12, -0.12, 0.0, 0.0, 0.05, -0.3],
+        };
+        let rows: Vec<f64> = (0..4 * 6).map(|i| ((i * 7) as f64 * 0.37).sin()).collect();
+        (a, rows)
     }
 
     /// The dense matrix of `blocks` (n × n).
@@ -257,18 +249,14 @@ mod tests {
 
     /// Every table against the matrix powers and sums formed densely
     /// (nalgebra), and the octet's outputs and state against eight steps
-    /// of the recurrence `ζ ← Aζ + s, s ← s + Δs`.
+    /// of the recurrence `ζ ← Aζ + s, s ← s + Δs` stepped densely.
     #[test]
     fn octets_are_eight_steps_of_the_recurrence() {
-        let (m, st, _) = system();
-        let n = m.np;
-        let c = DMatrix::from_fn(4, n, |r, i| ((r * 7 + i * 3) as f64 * 0.37).sin());
-        let outs = ModalOutputs::new(&c);
-        let oc = OutputOctets::new(&st, &outs).expect("four rows");
-        let a = dense(&PairBlocks {
-            alpha: st.alpha.clone(),
-            beta: st.beta.clone(),
-        });
+        let (blocks, rows) = system();
+        let n = blocks.alpha.len();
+        let oc = OutputOctets::new(&blocks.alpha, &blocks.beta, &rows).expect("four rows");
+        let c = DMatrix::from_row_slice(4, n, &rows);
+        let a = dense(&blocks);
         let eye = DMatrix::<f64>::identity(n, n);
         let (mut pw, mut sk, mut tk) = (a.clone(), eye.clone(), DMatrix::zeros(n, n));
         for k in 0..8 {
@@ -287,21 +275,18 @@ mod tests {
             }
         }
         let want = [pw, sk, tk];
-        for (blocks, w) in oc.eight_on().into_iter().zip(&want) {
-            assert!((dense(blocks) - w).abs().max() <= 1e-13);
+        for (b, w) in oc.eight_on().into_iter().zip(&want) {
+            assert!((dense(b) - w).abs().max() <= 1e-13);
         }
         // Outputs and state against stepping.
-        let wave = |f: f64| -> Vec<f64> { (0..n).map(|i| (i as f64 * f + 0.2).sin()).collect() };
+        let wave = |f: f64| DVector::from_fn(n, |i, _| (i as f64 * f + 0.2).sin());
         let (z0, s0, ds) = (wave(0.9), wave(1.7), wave(0.3));
-        let got = oc.outputs(&z0, &s0, &ds);
+        let got = oc.outputs(z0.as_slice(), s0.as_slice(), ds.as_slice());
         let (mut z, mut s) = (z0.clone(), s0.clone());
-        let mut y = [0.0; 4];
         for k in 0..8 {
-            st.advance(&mut z, &s);
-            for (x, d) in s.iter_mut().zip(&ds) {
-                *x += d;
-            }
-            outs.apply(&z, &mut y);
+            z = &a * &z + &s;
+            s += &ds;
+            let y = &c * &z;
             for r in 0..4 {
                 let g = got[k * 4 + r];
                 assert!(
@@ -311,34 +296,23 @@ mod tests {
             }
         }
         let [a8, s7, t7] = oc.eight_on();
-        let on: Vec<f64> = a8
-            .apply(&z0)
-            .iter()
-            .zip(s7.apply(&s0))
-            .zip(t7.apply(&ds))
-            .map(|((p, q), r)| p + q + r)
-            .collect();
-        for (p, q) in on.iter().zip(&z) {
-            assert!((p - q).abs() <= 1e-12 * (1.0 + q.abs()));
-        }
+        let on = dense(a8) * &z0 + dense(s7) * &s0 + dense(t7) * &ds;
+        assert!((on - z).abs().max() <= 1e-12);
     }
 
-    /// A row on the first states only has zeros past its pairs in every
-    /// table (its length is what the kernel skips by), and other counts of
-    /// rows than four have no tables.
+    /// Rows on the first pair only have zeros past it in every table (the
+    /// length the kernel skips by), and other shapes have no tables.
     #[test]
     fn rows_on_the_leading_states_end_early() {
-        let (m, st, _) = system();
-        let n = m.np;
-        let c = DMatrix::from_fn(
-            4,
-            n,
-            |r, i| if r < 3 && i >= 2 { 0.0 } else { 1.0 + i as f64 },
-        );
-        let oc = OutputOctets::new(&st, &ModalOutputs::new(&c)).expect("four rows");
+        let (blocks, mut rows) = system();
+        let n = blocks.alpha.len();
+        for r in 0..3 {
+            rows[r * n + 2..(r + 1) * n].fill(0.0);
+        }
+        let oc = OutputOctets::new(&blocks.alpha, &blocks.beta, &rows).expect("four rows");
         assert_eq!(oc.row_len(), [2, 2, 2, n]);
         assert_eq!(oc.leading_len(), 2);
-        let three = DMatrix::from_element(3, n, 1.0);
-        assert!(OutputOctets::new(&st, &ModalOutputs::new(&three)).is_none());
+        assert!(OutputOctets::new(&blocks.alpha, &blocks.beta, &rows[..3 * n]).is_none());
+        assert!(OutputOctets::new(&blocks.alpha[..5], &blocks.beta[..5], &rows[..20]).is_none());
     }
 }

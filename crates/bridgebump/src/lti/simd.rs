@@ -18,8 +18,7 @@
 
 #[cfg(target_arch = "x86_64")]
 use super::modal::ModalOutputs;
-use super::modal::ModalRun;
-use super::modal_run::ModalFilter;
+use super::modal::{ModalFilter, ModalRun};
 #[cfg(target_arch = "x86_64")]
 use super::octets::{Lanes8, OutputOctets};
 

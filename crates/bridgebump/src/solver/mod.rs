@@ -403,7 +403,7 @@ impl Model {
             let b_modal = &basis.vinv * &ss.b;
             let partial =
                 crate::lti::partial::PartialSteps::new(&basis, &b_modal, &out_z, self.dt_s);
-            let octets = crate::lti::octets::OutputOctets::new(&step, &out_z);
+            let octets = out_z.octets(&step);
             ModalData {
                 basis,
                 step,

@@ -60,7 +60,7 @@ pub fn modal_run_of(
     let d: Vec<f64> = (0..n_out).map(|r| 1e-3 * (r as f64 - 1.5)).collect();
     let (mut zeta, mut s, ds) = (wave(1, 0.7), wave(2, 1.3), wave(3, 0.1));
     let mut y = vec![0.0; steps * n_out + 8];
-    let octets = bridgebump::lti::octets::OutputOctets::new(&md.step, outs);
+    let octets = outs.octets(&md.step);
     run(bridgebump::lti::modal_run::ModalRun {
         st: &md.step,
         outs,
