@@ -129,15 +129,11 @@ impl<const S: usize> Kernel for Goertzel<'_, S> {
     }
 }
 
-/// The chains of [`goertzel_by`] in the widest context this processor has
-/// for `S` lanes (more than four: AVX-512).
+/// The chains of [`goertzel_by`] in `S` lanes, compiled for AVX2/FMA
+/// where the processor has them (four lanes in production; the AVX-512
+/// form of sixteen is `simd::goertzel16`).
 fn goertzel<const S: usize>(rec: Centred<'_>, c: &[f64; 4]) -> Chains<S> {
-    let k = Goertzel::<S> { rec, c };
-    if S > 4 {
-        crate::lti::simd::wide512(k)
-    } else {
-        crate::lti::simd::wide(k)
-    }
+    crate::lti::simd::wide(Goertzel::<S> { rec, c })
 }
 
 /// The vertex of the parabola through (−h, ym), (0, y0), (h, yp), as a

@@ -375,17 +375,18 @@ fn largest_window_sum(len: usize, n: usize, sq: &[f64], marks: &mut Vec<Mark>) -
     let bounds = |s: usize| ((s * seg).min(len), ((s + 1) * seg).min(len));
     // The window ending just before sample c0: sq[c0 .. c0 + n].
     let before = |c0: usize| crate::reduce::sum(&sq[c0..c0 + n]);
-    // The steps every segment of a group has (the last may be shorter).
-    let common_of = |group: usize| (0..4).map(|l| bounds(group + l)).map(|(s, e)| e - s).min();
     // First the largest sum, four segments at a time, without branches,
-    // marking the lanes' sums every MARK_STEPS steps.
+    // marking the lanes' sums every MARK_STEPS steps; the winning
+    // segment, its group's marks and the steps all its group's lanes take.
     marks.clear();
     let (mut best, mut best_seg) = (f64::NEG_INFINITY, 0usize);
+    let (mut best_marks, mut best_common) = (0..0, 0usize);
     for group in (0..segments).step_by(4) {
         let se: [(usize, usize); 4] = std::array::from_fn(|l| bounds(group + l));
         let mut sum: [f64; 4] = std::array::from_fn(|l| before(se[l].0));
         let mut top = [f64::NEG_INFINITY; 4];
-        let common = common_of(group).unwrap_or(0);
+        let common = se.iter().map(|(s, e)| e - s).min().unwrap_or(0);
+        let first = marks.len();
         // Exact-length slices: the added and the removed square of each lane.
         let add: [&[f64]; 4] = std::array::from_fn(|l| &sq[se[l].0 + n..se[l].0 + n + common]);
         let sub: [&[f64]; 4] = std::array::from_fn(|l| &sq[se[l].0..se[l].0 + common]);
@@ -406,30 +407,27 @@ fn largest_window_sum(len: usize, n: usize, sq: &[f64], marks: &mut Vec<Mark>) -
             // Segments in order: a tie keeps the earlier one.
             if top[l] > best {
                 (best, best_seg) = (top[l], group + l);
+                (best_marks, best_common) = (first..marks.len(), common);
             }
         }
     }
     // Then where it first occurs: from the mark before the first run whose
     // largest is the best (or the segment's start), the winning segment's
     // sums again in the same order of operations (so equal to the bit).
-    let (group, lane) = (best_seg - best_seg % 4, best_seg % 4);
-    let first_mark = (0..group / 4)
-        .map(|g| common_of(4 * g).unwrap_or(0).div_ceil(MARK_STEPS))
-        .sum::<usize>();
-    let runs = common_of(group).unwrap_or(0).div_ceil(MARK_STEPS);
-    let group_marks = &marks[first_mark..first_mark + runs];
+    let lane = best_seg % 4;
+    let group_marks = &marks[best_marks];
     let (c0, c1) = bounds(best_seg);
     // The runs before the one where the best is reached (all of them when
     // it is reached after the last mark, in the segment's own tail).
     let done = group_marks
         .iter()
         .position(|m| m.1[lane] == best)
-        .unwrap_or(runs);
+        .unwrap_or(group_marks.len());
     let (mut sum, from) = match done.checked_sub(1) {
         None => (before(c0), c0),
         Some(r) => (
             group_marks[r].0[lane],
-            c0 + (done * MARK_STEPS).min(common_of(group).unwrap_or(0)),
+            c0 + (done * MARK_STEPS).min(best_common),
         ),
     };
     for k in from..c1 {

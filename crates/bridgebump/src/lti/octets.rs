@@ -69,13 +69,6 @@ impl PairBlocks {
             .map(|i| r[i] * self.alpha[i] + r[i ^ 1] * self.beta[i ^ 1])
             .collect()
     }
-
-    /// `M·v`.
-    pub fn apply(&self, v: &[f64]) -> Vec<f64> {
-        (0..v.len())
-            .map(|i| self.alpha[i] * v[i] + self.beta[i] * v[i ^ 1])
-            .collect()
-    }
 }
 
 /// The octet tables of one configuration's modal step and four output rows.

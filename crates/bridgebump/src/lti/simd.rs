@@ -3,10 +3,10 @@
 //! `dt` step, the modal block recurrences (and their AVX-512 form, which
 //! takes a long block's octets eight steps a pass from the tables of
 //! [`super::octets`]) and the modal filter, the frequency search's
-//! Goertzel chains in sixteen AVX-512 lanes, the AVX2/FMA and AVX-512
-//! contexts of a [`Kernel`] ([`wide`], [`wide512`]: the kink chains'
-//! blocks, the Goertzel chains' portable form), the four-column transpose
-//! of the ride collector, and the subnormal flush.
+//! Goertzel chains in sixteen AVX-512 lanes, the AVX2/FMA context of a
+//! [`Kernel`] ([`wide`]: the kink chains' blocks, the Goertzel chains'
+//! portable form), the four-column transpose of the ride collector, and
+//! the subnormal flush.
 //!
 //! Each kernel has a safe entry that checks [`has_avx2_fma`] (so
 //! `BRIDGEBUMP_SIMD=off` forces the portable forms everywhere) and returns
@@ -140,25 +140,6 @@ pub fn wide<K: Kernel>(k: K) -> K::Out {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn wide_avx<K: Kernel>(k: K) -> K::Out {
-    k.run::<Fused>()
-}
-
-/// [`wide`] compiled for AVX-512F besides AVX2 and FMA where
-/// [`has_avx512`] (what `k` inlines may use registers of eight doubles),
-/// else [`wide`] itself.
-#[inline]
-pub fn wide512<K: Kernel>(k: K) -> K::Out {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx512() {
-        // SAFETY: AVX-512F, AVX2 and FMA were detected on this processor.
-        return unsafe { wide_avx512(k) };
-    }
-    wide(k)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn wide_avx512<K: Kernel>(k: K) -> K::Out {
     k.run::<Fused>()
 }
 
@@ -585,30 +566,16 @@ unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, con
             .iter()
             .all(|&l| l >= n)
     );
-    // The first n values of v, zero past them, to 32.
-    let padded = |v: &[f64]| -> [f64; 32] {
-        let mut p = [0.0; 32];
-        p[..n].copy_from_slice(&v[..n]);
-        p
-    };
-    let load = |p: &[f64; 32], g: usize| -> __m512d {
-        // SAFETY: 8g + 7 < 8G <= 32 (asserted).
-        unsafe { _mm512_loadu_pd(p.as_ptr().add(8 * g)) }
-    };
-    let (pa, pb, pd) = (padded(&st.alpha), padded(&st.beta), padded(ds));
-    let a: [__m512d; G] = std::array::from_fn(|g| load(&pa, g));
-    let b: [__m512d; G] = std::array::from_fn(|g| load(&pb, g));
-    let d: [__m512d; G] = std::array::from_fn(|g| load(&pd, g));
-    let (pz, ps) = (padded(zeta), padded(s));
-    let mut z: [__m512d; G] = std::array::from_fn(|g| load(&pz, g));
-    let mut sv: [__m512d; G] = std::array::from_fn(|g| load(&ps, g));
+    // The first n values of v in G registers of eight, zeros past them.
+    let regs = |v: &[f64]| -> [__m512d; G] { regs8::<G>(&padded32(&v[..n])) };
+    let (a, b, d) = (regs(&st.alpha), regs(&st.beta), regs(ds));
+    let (mut z, mut sv) = (regs(zeta), regs(s));
     // Output rows, each padded to 8·G, and zero rows to 4·OG.
     let c: [[[__m512d; G]; 4]; OG] = std::array::from_fn(|og| {
         std::array::from_fn(|r| {
             let row = og * 4 + r;
             if row < n_out {
-                let p = padded(&rows[row * n..(row + 1) * n]);
-                std::array::from_fn(|g| load(&p, g))
+                regs(&rows[row * n..(row + 1) * n])
             } else {
                 [_mm512_setzero_pd(); G]
             }
@@ -731,16 +698,8 @@ unsafe fn modal_run_avx512<const G: usize, const OG: usize, const GS: usize, con
         }
         jv = _mm256_add_pd(jv, one);
     }
-    let (mut pz, mut ps) = ([0.0; 32], [0.0; 32]);
-    for g in 0..G {
-        // SAFETY: 8g + 7 < 8G <= 32.
-        unsafe {
-            _mm512_storeu_pd(pz.as_mut_ptr().add(8 * g), z[g]);
-            _mm512_storeu_pd(ps.as_mut_ptr().add(8 * g), sv[g]);
-        }
-    }
-    zeta.copy_from_slice(&pz[..n]);
-    s[..n].copy_from_slice(&ps[..n]);
+    zeta.copy_from_slice(&unregs8(&z)[..n]);
+    s[..n].copy_from_slice(&unregs8(&sv)[..n]);
 }
 
 /// Steps a block must have for [`modal_run_avx512`] to take its octets
@@ -799,14 +758,6 @@ unsafe fn octets_avx512<const G: usize, const FULL: u8>(
     };
     let tail_rows = if FULL == 0 { 0b1111 } else { FULL };
     let (pairs_short, pairs) = (split.div_ceil(2), n / 2);
-    let spill = |v: &[__m512d; G]| -> [f64; 32] {
-        let mut p = [0.0; 32];
-        for (g, v) in v.iter().enumerate() {
-            // SAFETY: 8g + 7 < 8G <= 32.
-            unsafe { _mm512_storeu_pd(p.as_mut_ptr().add(8 * g), *v) };
-        }
-        p
-    };
     let load = |l: &Lanes8| -> __m512d {
         // SAFETY: a Lanes8 is eight f64 aligned to 64 bytes.
         unsafe { _mm512_load_pd(l.0.as_ptr()) }
@@ -815,7 +766,7 @@ unsafe fn octets_avx512<const G: usize, const FULL: u8>(
     // row over the short rows' pairs, the rows in FULL over the rest, in
     // four chains a row (even and odd states, the two ranges).
     let sums = |v: &[__m512d; G], t: &[Lanes8], init: [__m512d; 4]| -> [__m512d; 4] {
-        let v = spill(v);
+        let v = unregs8(v);
         let zero = [_mm512_setzero_pd(); 4];
         let (vp, tp) = (v.as_chunks::<2>().0, t.as_chunks::<8>().0);
         let turn = |acc: &mut [[__m512d; 4]; 2], vv: &[f64; 2], tt: &[Lanes8; 8], all: bool| {
@@ -846,25 +797,19 @@ unsafe fn octets_avx512<const G: usize, const FULL: u8>(
     };
     // The octet's affine part and the modal part of its input terms, at
     // j = 0 (base) and per step (slope).
-    let lanes = |f: &dyn Fn(f64) -> f64| -> __m512d {
-        let v: [f64; 8] = std::array::from_fn(|k| f(k as f64));
+    let aff: [__m512d; 4] = std::array::from_fn(|r| {
+        let v: [f64; 8] =
+            std::array::from_fn(|k| affine.a[r] + (affine.j0 + k as f64) * affine.d[r]);
         // SAFETY: v has 8 entries.
         unsafe { _mm512_loadu_pd(v.as_ptr()) }
-    };
-    let aff: [__m512d; 4] =
-        std::array::from_fn(|r| lanes(&|k| affine.a[r] + (affine.j0 + k) * affine.d[r]));
+    });
     let base = sums(d, td, sums(sv, ts, aff));
     let slope = sums(d, ts, std::array::from_fn(|r| _mm512_set1_pd(affine.d[r])));
     // Eight steps on: ζ ← A⁸ζ + S₇s + T₇Δs, s ← s + 8Δs.
     let blocks = |b: &super::octets::PairBlocks| -> ([__m512d; G], [__m512d; G]) {
-        let (pa, pb) = (spill_f64(&b.alpha), spill_f64(&b.beta));
-        let reg = |p: &[f64; 32], g: usize| {
-            // SAFETY: 8g + 7 < 8G <= 32.
-            unsafe { _mm512_loadu_pd(p.as_ptr().add(8 * g)) }
-        };
         (
-            std::array::from_fn(|g| reg(&pa, g)),
-            std::array::from_fn(|g| reg(&pb, g)),
+            regs8::<G>(&padded32(&b.alpha)),
+            regs8::<G>(&padded32(&b.beta)),
         )
     };
     let [a8, s7, t7] = oc.eight_on().map(blocks);
@@ -926,12 +871,37 @@ unsafe fn octets_avx512<const G: usize, const FULL: u8>(
     8 * octets
 }
 
-/// The first entries of `v` (at most 32), zero past them, to 32.
+/// The first entries of `v` (at most 32), zeros past them, to 32: a
+/// block's vector padded to whole registers.
 #[cfg(target_arch = "x86_64")]
-fn spill_f64(v: &[f64]) -> [f64; 32] {
+fn padded32(v: &[f64]) -> [f64; 32] {
     let mut p = [0.0; 32];
     let n = v.len().min(32);
     p[..n].copy_from_slice(&v[..n]);
+    p
+}
+
+/// The first `G` registers of eight of `p`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn regs8<const G: usize>(p: &[f64; 32]) -> [std::arch::x86_64::__m512d; G] {
+    assert!(8 * G <= 32);
+    // SAFETY: 8g + 7 < 8G <= 32 (asserted).
+    std::array::from_fn(|g| unsafe { std::arch::x86_64::_mm512_loadu_pd(p.as_ptr().add(8 * g)) })
+}
+
+/// `G` registers of eight as 32 values (zeros past them).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn unregs8<const G: usize>(v: &[std::arch::x86_64::__m512d; G]) -> [f64; 32] {
+    assert!(8 * G <= 32);
+    let mut p = [0.0; 32];
+    for (g, v) in v.iter().enumerate() {
+        // SAFETY: 8g + 7 < 8G <= 32 (asserted).
+        unsafe { std::arch::x86_64::_mm512_storeu_pd(p.as_mut_ptr().add(8 * g), *v) };
+    }
     p
 }
 
